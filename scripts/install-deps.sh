@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages wheeltrack needs, only those that are missing.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev          # Eigen 3.4: linear algebra
+  libtomlplusplus-dev      # toml++ 3: case files
+  libcli11-dev           # CLI11: command line
+  libgtest-dev libgmock-dev  # GoogleTest
+  libbenchmark-dev       # Google Benchmark
+  libceres-dev           # Ceres Solver 2.1 (calibration/)
+  libnlopt-cxx-dev       # NLopt 2.7, C++ build (calibration/)
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "install-deps: installing ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "install-deps: all packages present"
+fi

@@ -1,0 +1,171 @@
+#include "cli/commands.h"
+
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "io/case_io.h"
+#include "io/errors.h"
+#include "io/run_output.h"
+#include "model/simulation.h"
+
+namespace wt {
+namespace fs = std::filesystem;
+
+int RunSimulate(const SimulateOptions& options) {
+  const Case c = LoadCase(options.case_file, options.overrides);
+  const fs::path out = options.out.empty() ? fs::path("runs") / c.name : fs::path(options.out);
+  StagedDirectory staged(out, options.overwrite);
+  Simulation simulation(c);
+  const SimulationResult result = simulation.Run();
+  WriteRunFolder(staged.path(), c, simulation, result);
+  staged.Commit();
+  if (!options.quiet) {
+    std::cout << BriefReport(c, result.summary);
+    std::cout << "results: " << staged.target().string() << "/ (summary.json, rail.csv, "
+              << "track.csv, vehicle.csv, contact.csv, load_distribution.csv, "
+                 "wheel_profile.csv, case.resolved.toml)\n";
+  }
+  return 0;
+}
+
+std::vector<double> ParseRange(const std::string& text, std::string* key) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--range", text, "expected KEY=FROM:TO:STEP");
+  *key = text.substr(0, eq);
+  double parts[3];
+  size_t start = eq + 1;
+  for (int i = 0; i < 3; ++i) {
+    size_t colon = text.find(':', start);
+    if (i < 2 && colon == std::string::npos)
+      throw InputError("--range", text, "expected KEY=FROM:TO:STEP");
+    if (i == 2) colon = text.size();
+    const std::string token = text.substr(start, colon - start);
+    auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), parts[i]);
+    if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(parts[i]))
+      throw InputError("--range", text, "'" + token + "' is not a number");
+    start = colon + 1;
+  }
+  const double from = parts[0], to = parts[1], step = parts[2];
+  if (step == 0 || (to - from) / step < 0)
+    throw InputError("--range", text, "STEP must be non-zero and go from FROM towards TO");
+  const double count = std::floor((to - from) / step + 1e-9) + 1;
+  if (count > 100000) throw InputError("--range", text, "more than 100000 values");
+  std::vector<double> values;
+  for (int i = 0; i < static_cast<int>(count); ++i) values.push_back(from + i * step);
+  return values;
+}
+
+namespace {
+
+std::string Format(double x) {
+  std::string s;
+  AppendNumber(&s, x);
+  return s;
+}
+
+}  // namespace
+
+int RunSweep(const SweepOptions& options) {
+  std::string key;
+  const std::vector<double> values = ParseRange(options.range, &key);
+  const toml::table base = ReadTomlFile(options.case_file);
+  // Validate the key and the first value up front: a typo fails the whole sweep at once.
+  auto make_case = [&](double value) {
+    std::vector<std::string> overrides = options.overrides;
+    overrides.push_back(key + "=" + Format(value));
+    return CaseFromToml(base, options.case_file, overrides);
+  };
+  const Case first = make_case(values.front());
+  const fs::path out =
+      options.out.empty() ? fs::path("runs") / (first.name + "-sweep") : fs::path(options.out);
+  StagedDirectory staged(out, options.overwrite);
+
+  struct Row {
+    bool ok = false;
+    std::string error;
+    RunSummary summary;
+  };
+  std::vector<Row> rows(values.size());
+  std::atomic<size_t> next{0};
+  std::mutex log_mutex;
+  auto worker = [&]() {
+    for (size_t i = next++; i < values.size(); i = next++) {
+      try {
+        const Case c = make_case(values[i]);
+        Simulation simulation(c);
+        rows[i].summary = simulation.Run().summary;
+        rows[i].ok = true;
+      } catch (const std::exception& e) {
+        rows[i].error = e.what();
+      }
+      std::lock_guard<std::mutex> lock(log_mutex);
+      std::cerr << "sweep: " << key << " = " << Format(values[i]) << ": "
+                << (rows[i].ok ? "ok" : "failed: " + rows[i].error) << "\n";
+    }
+  };
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(values.size())));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+
+  // Table: one row per value.
+  std::vector<std::string> mass_names = first.vehicle.names;
+  std::string csv = key +
+                    ",status,peak_contact_force_N,peak_time_s,impact_force_ratio,"
+                    "static_wheel_load_N,impacts,first_impact_time_s,first_impact_peak_N,"
+                    "contact_loss_intervals,contact_loss_total_s";
+  for (const std::string& n : mass_names) csv += "," + n + "_accel_g";
+  csv += ",wall_time_s,error\n";
+  toml::array json_rows;
+  for (size_t i = 0; i < values.size(); ++i) {
+    const Row& r = rows[i];
+    csv += Format(values[i]) + "," + (r.ok ? "ok" : "failed");
+    toml::table json;
+    json.insert("value", values[i]);
+    json.insert("status", r.ok ? "ok" : "failed");
+    if (r.ok) {
+      const RunSummary& s = r.summary;
+      double loss = 0.0;
+      for (const auto& l : s.contact_loss) loss += l.end_s - l.start_s;
+      const double first_time = s.impacts.empty() ? NAN : s.impacts[0].time_s;
+      const double first_peak = s.impacts.empty() ? NAN : s.impacts[0].peak_force_N;
+      for (double x : {s.peak_force, s.peak_time, s.peak_force / s.static_state.wheel_load,
+                       s.static_state.wheel_load, static_cast<double>(s.impacts.size()), first_time,
+                       first_peak, static_cast<double>(s.contact_loss.size()), loss})
+        csv += "," + (std::isfinite(x) ? Format(x) : std::string());
+      for (const MassPeak& m : s.accelerations) csv += "," + Format(m.max_abs_accel / 9.81);
+      csv += "," + Format(s.wall_time) + ",\n";
+      json.insert("summary", SummaryTable(make_case(values[i]), s));
+    } else {
+      for (int k = 0; k < 9 + static_cast<int>(mass_names.size()) + 1; ++k) csv += ",";
+      std::string error = r.error;
+      for (char& ch : error)
+        if (ch == ',' || ch == '\n') ch = ';';
+      csv += "," + error + "\n";
+      json.insert("error", r.error);
+    }
+    json_rows.push_back(json);
+  }
+  WriteText(staged.path() / "sweep.csv", csv);
+  toml::table doc{{"key", key}, {"case", options.case_file}, {"rows", json_rows}};
+  WriteText(staged.path() / "sweep.json", ToJson(doc));
+  staged.Commit();
+  size_t failed = 0;
+  for (const Row& r : rows) failed += !r.ok;
+  std::cout << "sweep of " << key << ": " << values.size() << " values, " << failed << " failed, "
+            << threads << " threads\nresults: " << staged.target().string()
+            << "/ (sweep.csv, sweep.json)\n";
+  return failed == values.size() ? 4 : 0;
+}
+
+}  // namespace wt

@@ -1,0 +1,31 @@
+// The CLI's commands, thin wrappers that parse nothing and call the library.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace wt {
+
+struct SimulateOptions {
+  std::string case_file;
+  std::vector<std::string> overrides;  // --set key=value
+  std::string out;                     // run folder; default runs/<name>
+  bool overwrite = false;
+  bool quiet = false;
+};
+int RunSimulate(const SimulateOptions& options);
+
+struct SweepOptions {
+  std::string case_file;
+  std::vector<std::string> overrides;
+  std::string range;  // KEY=FROM:TO:STEP
+  std::string out;
+  bool overwrite = false;
+  int threads = 0;  // 0 = hardware concurrency
+};
+int RunSweep(const SweepOptions& options);
+
+// The values of FROM:TO:STEP (inclusive of TO within round-off). Throws InputError.
+std::vector<double> ParseRange(const std::string& text, std::string* key);
+
+}  // namespace wt

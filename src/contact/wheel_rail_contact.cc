@@ -1,0 +1,230 @@
+#include "contact/wheel_rail_contact.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "io/errors.h"
+
+namespace wt {
+
+WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int wheel_dof,
+                                   const WheelProfile& profile,
+                                   const RailIrregularity& irregularity)
+    : case_(c),
+      track_(track),
+      profile_(profile),
+      irregularity_(irregularity),
+      model_(c.contact.model),
+      wheel_dof_(wheel_dof) {
+  const ContactParams& p = c.contact;
+  radius_ = c.wheel.radius;
+  law_.exponent = p.exponent;
+  law_.damping_slope = 0.75 * (1 - p.restitution * p.restitution) / p.max_penetration_rate;
+  hertz_constant_ = p.hertz_constant_mode == HertzConstantMode::kFixed
+                        ? p.hertz_constant
+                        : HertzConstant(c.rail.youngs_modulus, c.rail.poisson_ratio,
+                                        c.wheel.youngs_modulus, c.wheel.poisson_ratio, radius_);
+  const double bed_power = p.exponent - 0.5;
+  bed_constant_ = hertz_constant_ / (std::sqrt(2 * radius_) * BedIntegral(bed_power));
+  power_ = model_ == ContactModel::kDistributed ? bed_power : p.exponent;
+  speed_ = c.vehicle.speed_kmh / 3.6;
+  start_position_ = c.vehicle.start_position;
+  initial_bottom_angle_ = -c.wheel.defect_angle;
+  contact_damping_ =
+      c.vehicle.contact_damper == ContactDamperMode::kContact ? c.vehicle.contact_damping : 0.0;
+
+  const int count = model_ == ContactModel::kPoint ? 1 : p.points;
+  const double half_width = p.zone_half_width;
+  for (int k = 0; k < count; ++k) {
+    const double s = count == 1 ? 0.0 : -half_width + 2 * half_width * k / (count - 1);
+    Ray ray{};
+    ray.psi = std::asin(s / radius_);
+    ray.weight =
+        count == 1 ? 1.0 : 2 * half_width / (count - 1) * ((k == 0 || k == count - 1) ? 0.5 : 1.0);
+    rays_.push_back(ray);
+    offsets_.push_back(s);
+  }
+  accepted_q_.assign(rays_.size(), 0.0);
+  dofs_.reserve(kMaxDofs);
+}
+
+std::vector<int> WheelRailContact::PotentialDofs() const {
+  const double margin = case_.contact.zone_half_width + track_.element_length();
+  const double x_min = start_position_ - margin;
+  const double x_max = wheel_position(case_.simulation.duration) + margin;
+  std::vector<int> result{wheel_dof_};
+  int first, last;
+  double xi;
+  track_.Locate(std::max(x_min, 0.0), &first, &xi);
+  track_.Locate(std::min(x_max, track_.rail_length()), &last, &xi);
+  for (int e = first; e <= last; ++e)
+    for (int dof : track_.element_dofs(e))
+      if (dof >= 0) result.push_back(dof);
+  std::sort(result.begin(), result.end());
+  result.erase(std::unique(result.begin(), result.end()), result.end());
+  return result;
+}
+
+double WheelRailContact::defect_passage_time(int n) const {
+  // theta_bottom(t) = initial + V t / R reaches 2 pi n.
+  return (2 * std::numbers::pi * n - initial_bottom_angle_) * radius_ / speed_;
+}
+
+void WheelRailContact::BeginStep(double t) {
+  const double x_wheel = wheel_position(t);
+  const double theta_bottom = initial_bottom_angle_ + speed_ * t / radius_;
+  const double angular_rate = speed_ / radius_;
+  const bool point_law = model_ != ContactModel::kDistributed;
+  dofs_.clear();
+  dofs_.push_back(wheel_dof_);
+  wheel_local_ = 0;
+  auto local_index = [this](int dof) {
+    if (dof < 0) return -1;
+    for (size_t i = 0; i < dofs_.size(); ++i)
+      if (dofs_[i] == dof) return static_cast<int>(i);
+    WT_CHECK(dofs_.size() < static_cast<size_t>(kMaxDofs), "contact zone spans too many DOFs");
+    dofs_.push_back(dof);
+    return static_cast<int>(dofs_.size() - 1);
+  };
+  for (Ray& ray : rays_) {
+    double r, r_slope;
+    profile_.Evaluate(case_.wheel.profile, theta_bottom + ray.psi, &r, &r_slope);
+    const double sin_psi = std::sin(ray.psi), cos_psi = std::cos(ray.psi);
+    ray.x = x_wheel + r * sin_psi;
+    ray.x_rate = speed_ + r_slope * angular_rate * sin_psi;
+    double height = 0.0, slope = 0.0;
+    double stiffness = point_law ? hertz_constant_ : bed_constant_;
+    if (!irregularity_.is_none()) {
+      const IrregularitySample sample = irregularity_.Evaluate(ray.x);
+      height = sample.height;
+      slope = sample.slope;
+      if (point_law && case_.contact.hertz_constant_mode == HertzConstantMode::kFromRadius) {
+        // 1/R = 1/R_R + 1/R_W (eq. 8), kept within [R_W/10, 10 R_W] (conformal dips).
+        const double inverse = std::clamp(irregularity_.InverseRadius(ray.x) + 1 / radius_,
+                                          0.1 / radius_, 10 / radius_);
+        stiffness =
+            HertzConstant(case_.rail.youngs_modulus, case_.rail.poisson_ratio,
+                          case_.wheel.youngs_modulus, case_.wheel.poisson_ratio, 1 / inverse);
+      }
+    }
+    ray.stiffness = stiffness;
+    ray.gap = height - (radius_ - r * cos_psi);
+    ray.gap_rate = slope * ray.x_rate + r_slope * angular_rate * cos_psi;
+    int element;
+    double xi;
+    track_.Locate(ray.x, &element, &xi);
+    const HermiteShape shape = EvaluateHermite(xi, track_.element_length());
+    ray.shape = shape.value;
+    ray.shape_slope = shape.slope;
+    const auto element_dofs = track_.element_dofs(element);
+    for (int i = 0; i < 4; ++i) ray.local[i] = local_index(element_dofs[i]);
+  }
+  current_.wheel_position = x_wheel;
+}
+
+void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
+                                LocalMatrix* dforce_du, LocalMatrix* dforce_dv) {
+  const int m = static_cast<int>(dofs_.size());
+  const double z = u(wheel_local_), z_rate = v(wheel_local_);
+  double max_delta = -1e300, max_rate = 0.0;
+  int max_ray = 0;
+  for (size_t k = 0; k < rays_.size(); ++k) {
+    Ray& ray = rays_[k];
+    double w = 0.0, w_rate = 0.0, w_slope = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      if (ray.local[i] < 0) continue;
+      w += ray.shape[i] * u(ray.local[i]);
+      w_rate += ray.shape[i] * v(ray.local[i]);
+      w_slope += ray.shape_slope[i] * u(ray.local[i]);
+    }
+    ray.delta = z - w + ray.gap;
+    ray.delta_rate = static_ ? 0.0 : z_rate - w_rate - ray.x_rate * w_slope + ray.gap_rate;
+    if (ray.delta > max_delta) {
+      max_delta = ray.delta;
+      max_rate = ray.delta_rate;
+      max_ray = static_cast<int>(k);
+    }
+  }
+  if (force) force->setZero(m);
+  if (dforce_du) dforce_du->setZero(m, m);
+  if (dforce_dv) dforce_dv->setZero(m, m);
+
+  // Elastic (eq. 8 with D) force of each active ray, and the force-weighted rate.
+  double elastic_total = 0.0, weighted_rate = 0.0;
+  const bool single = model_ != ContactModel::kDistributed;
+  for (size_t k = 0; k < rays_.size(); ++k) {
+    Ray& ray = rays_[k];
+    ray.force = 0.0;
+    ray.total = 0.0;
+    if (single && static_cast<int>(k) != max_ray) continue;
+    if (ray.delta <= 0.0) continue;
+    double d_delta, d_rate;
+    ray.force = ray.weight *
+                law_.Force(ray.stiffness, power_, ray.delta, ray.delta_rate, &d_delta, &d_rate);
+    elastic_total += ray.force;
+    weighted_rate += ray.force * ray.delta_rate;
+  }
+  double damper = 0.0, scale = 1.0;
+  if (elastic_total > 0.0 && contact_damping_ > 0.0 && !static_) {
+    weighted_rate /= elastic_total;
+    damper = contact_damping_ * weighted_rate;
+    if (elastic_total + damper <= 0.0) scale = 0.0;  // the damper would pull: no force
+  }
+  current_.force = 0.0;
+  current_.penetration = max_delta;
+  current_.penetration_rate = max_rate;
+  double extent_min = 1e300, extent_max = -1e300, moment = 0.0;
+
+  // Local load vector b_k of a ray: +N on the rail DOFs, -1 on the wheel; delta = -b.u + gap.
+  LocalVector b(m), d(m), weighted_b(m), weighted_d(m);
+  weighted_b.setZero(m);
+  weighted_d.setZero(m);
+  for (size_t k = 0; k < rays_.size(); ++k) {
+    Ray& ray = rays_[k];
+    if (ray.force <= 0.0) continue;
+    const double share = ray.force / elastic_total;
+    const double total = scale * (ray.force + share * damper);
+    ray.total = total;
+    b.setZero(m);
+    d.setZero(m);
+    b(wheel_local_) = -1.0;
+    for (int i = 0; i < 4; ++i) {
+      if (ray.local[i] < 0) continue;
+      b(ray.local[i]) += ray.shape[i];
+      d(ray.local[i]) += ray.x_rate * ray.shape_slope[i];
+    }
+    if (force) *force += total * b;
+    if (scale > 0.0) {
+      double d_delta, d_rate;
+      law_.Force(ray.stiffness, power_, ray.delta, ray.delta_rate, &d_delta, &d_rate);
+      d_delta *= ray.weight;
+      d_rate *= ray.weight;
+      if (static_) d_rate = 0.0;
+      // d delta / du = -b, d rate / du = -d, d rate / dv = -b.
+      if (dforce_du) dforce_du->noalias() -= b * (d_delta * b + d_rate * d).transpose();
+      if (dforce_dv) dforce_dv->noalias() -= (d_rate * b) * b.transpose();
+      weighted_b += share * b;
+      weighted_d += share * d;
+    }
+    current_.force += total;
+    extent_min = std::min(extent_min, ray.x);
+    extent_max = std::max(extent_max, ray.x);
+    moment += total * ray.x;
+  }
+  if (damper != 0.0 && scale > 0.0) {
+    // Damper C * sum_j w_j rate_j distributed with weights w_k (weights frozen).
+    if (dforce_du) dforce_du->noalias() -= contact_damping_ * weighted_b * weighted_d.transpose();
+    if (dforce_dv) dforce_dv->noalias() -= contact_damping_ * weighted_b * weighted_b.transpose();
+  }
+  current_.contact_length = current_.force > 0.0 ? extent_max - extent_min : 0.0;
+  current_.position = current_.force > 0.0 ? moment / current_.force : current_.wheel_position;
+  if (scale == 0.0) current_.force = 0.0;
+}
+
+void WheelRailContact::AcceptStep() {
+  accepted_ = current_;
+  for (size_t k = 0; k < rays_.size(); ++k) accepted_q_[k] = rays_[k].total / rays_[k].weight;
+}
+
+}  // namespace wt

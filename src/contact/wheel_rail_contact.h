@@ -1,0 +1,98 @@
+// Wheel-rail contact as the local nonlinearity of the coupled system (eqs. 7-11).
+//
+// Geometry (heights up positive, displacements down positive): rays at angles psi_k from the
+// downward vertical through the wheel centre meet the wheel surface at radius R_W(theta_k),
+// theta_k = theta_bottom(t) + psi_k, so at x_k = x_w + R_k sin(psi_k). The penetration there
+// (eq. 7) is
+//   delta_k = z_wheel - w(x_k) + dz_R(x_k) - (R_W0 - R_k cos psi_k),
+// positive when the bodies overlap. Three models:
+//  * point: one ray, psi = 0 (the paper's bottom-point spring); force of eq. (8).
+//  * minimum_gap: the eq. (8) force at the ray of largest penetration (the wheel-centre
+//    trajectory of Wu & Thompson 2002).
+//  * distributed: a bed over all rays, q_k = k_q delta_k^(n - 1/2) D(delta_dot_k) (eqs. 9-11),
+//    with k_q = k / (sqrt(2 R) B(n - 1/2)) so that a round wheel gets exactly eq. (8).
+// The contact damper C_bg1 (vehicle.contact_damper = "contact") acts in parallel with the
+// spring while in contact, on the force-weighted penetration rate, and never pulls.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "contact/hertz_law.h"
+#include "integration/second_order_system.h"
+#include "io/case.h"
+#include "track/track_model.h"
+#include "wheel/rail_irregularity.h"
+#include "wheel/wheel_profile.h"
+
+namespace wt {
+
+// What the contact was at the accepted state of a step (for recording).
+struct ContactState {
+  double force = 0.0;             // N, total (eq. 11)
+  double penetration = 0.0;       // m, largest delta_k (negative: the smallest gap)
+  double penetration_rate = 0.0;  // m/s, at that ray
+  double contact_length = 0.0;    // m, extent of rays in contact
+  double position = 0.0;          // m, force-weighted x of the contact
+  double wheel_position = 0.0;    // m, x of the wheel centre
+};
+
+class WheelRailContact final : public LocalNonlinearity {
+ public:
+  WheelRailContact(const Case& c, const TrackModel& track, int wheel_dof,
+                   const WheelProfile& profile, const RailIrregularity& irregularity);
+
+  std::vector<int> PotentialDofs() const override;
+  void BeginStep(double t) override;
+  std::span<const int> dofs() const override { return {dofs_.data(), dofs_.size()}; }
+  void Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
+                LocalMatrix* dforce_du, LocalMatrix* dforce_dv) override;
+  void AcceptStep() override;
+
+  // Static mode: penetration rates are zero (for the static equilibrium).
+  void set_static(bool is_static) { static_ = is_static; }
+  int wheel_local_index() const { return wheel_local_; }
+  const ContactState& accepted() const { return accepted_; }
+  // Ray offsets s_k = R_W0 sin psi_k (m) and the accepted load distribution q_k (N/m).
+  const std::vector<double>& ray_offsets() const { return offsets_; }
+  const std::vector<double>& load_distribution() const { return accepted_q_; }
+  double wheel_position(double t) const { return start_position_ + speed_ * t; }
+  // Time at which the defect centre passes the bottom, n-th passage (n = 0, 1, ...).
+  double defect_passage_time(int n) const;
+  double hertz_constant() const { return hertz_constant_; }  // N/m^n, for a straight rail
+  double distributed_bed_constant() const { return bed_constant_; }
+
+ private:
+  struct Ray {
+    double psi, weight;  // rad, m (trapezoid weight along s; 1 for a point)
+    // Per step:
+    double x, x_rate;      // m, m/s
+    double gap, gap_rate;  // geometric part of delta and its time derivative
+    double stiffness;      // k of eq. (8) at x (point models) or k_q (bed)
+    int local[4];          // local indices of the element DOFs (-1: constrained)
+    Eigen::Vector4d shape, shape_slope;
+    // Per evaluation:
+    double delta, delta_rate, force, total;  // force: elastic; total: with the damper
+  };
+
+  const Case& case_;
+  const TrackModel& track_;
+  const WheelProfile& profile_;
+  const RailIrregularity& irregularity_;
+  ContactModel model_;
+  ContactLaw law_;
+  double power_;
+  double hertz_constant_, bed_constant_;
+  double speed_, start_position_, initial_bottom_angle_, radius_;
+  double contact_damping_;
+  int wheel_dof_;
+  bool static_ = false;
+  std::vector<Ray> rays_;
+  std::vector<double> offsets_;
+  std::vector<int> dofs_;
+  int wheel_local_ = 0;
+  ContactState current_, accepted_;
+  std::vector<double> accepted_q_;
+};
+
+}  // namespace wt

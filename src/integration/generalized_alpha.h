@@ -1,0 +1,79 @@
+// Generalized-alpha time integration (Chung & Hulbert, J. Appl. Mech. 60 (1993) 371-375), with
+// Newmark's average acceleration (Newmark, J. Eng. Mech. Div. 85 (1959) 67-94) and HHT-alpha
+// (Hilber, Hughes & Taylor, Earthq. Eng. Struct. Dyn. 5 (1977) 283-292) as parameter choices:
+//
+//   M a_{n+1-am} + C v_{n+1-af} + K u_{n+1-af} = f_const + f_local,{n+1-af},
+//   x_{n+1-a} = (1 - a) x_{n+1} + a x_n,
+//   u_{n+1} = u_n + dt v_n + dt^2 ((1/2 - beta) a_n + beta a_{n+1}),
+//   v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1}).
+//
+// The effective matrix is factored once (sparse LDL^T). The local nonlinearity is solved inside
+// each step by Newton's method on its own DOFs S, using precomputed responses of the factored
+// system to unit loads on S; nothing is lagged by a step.
+#pragma once
+
+#include <Eigen/SparseCholesky>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "integration/second_order_system.h"
+#include "integration/time_integrator.h"
+
+namespace wt {
+
+struct GeneralizedAlphaOptions {
+  double alpha_m = 0.0;  // weight of a_n in the inertia term
+  double alpha_f = 0.0;  // weight of the old state in the other terms
+  double beta = 0.25;
+  double gamma = 0.5;
+  double time_step = 5e-6;          // s
+  double newton_tolerance = 1e-13;  // m, max |correction| of the local displacements
+  int max_newton_iterations = 50;
+
+  static GeneralizedAlphaOptions Newmark(double dt);
+  // Chung-Hulbert optimal parameters for spectral radius rho_inf in [0, 1].
+  static GeneralizedAlphaOptions ChungHulbert(double dt, double rho_infinity);
+  // HHT with alpha in [0, 1/3] (alpha_f = alpha, alpha_m = 0).
+  static GeneralizedAlphaOptions Hht(double dt, double alpha);
+  bool IsValid(std::string* error) const;
+};
+
+class GeneralizedAlpha final : public TimeIntegrator {
+ public:
+  // `system` and `nonlinearity` must outlive the integrator.
+  GeneralizedAlpha(const SecondOrderSystem& system, LocalNonlinearity* nonlinearity,
+                   const GeneralizedAlphaOptions& options);
+
+  void Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
+                  const Eigen::VectorXd& a0) override;
+  void Step() override;
+  double time() const override { return time_; }
+  double time_step() const override { return options_.time_step; }
+  const Eigen::VectorXd& displacement() const override { return u_; }
+  const Eigen::VectorXd& velocity() const override { return v_; }
+  const Eigen::VectorXd& acceleration() const override { return a_; }
+  IntegratorStats stats() const override { return stats_; }
+  std::string name() const override;
+
+ private:
+  using LocalVector = LocalNonlinearity::LocalVector;
+  using LocalMatrix = LocalNonlinearity::LocalMatrix;
+  const SecondOrderSystem& system_;
+  LocalNonlinearity* nonlinearity_;
+  GeneralizedAlphaOptions options_;
+  Eigen::SimplicialLDLT<SparseMatrix> factor_;
+  // Responses K_eff^-1 e_p for every potential local DOF p (one column each).
+  Eigen::MatrixXd responses_;
+  std::vector<int> response_column_;  // DOF -> column of responses_, -1 if none
+
+  double time_ = 0.0;
+  Eigen::VectorXd u_, v_, a_;
+  Eigen::VectorXd rhs_, work_, predicted_, a_bar_, v_bar_;
+  // Local force of the accepted state, kept for the alpha_f weighting.
+  std::vector<int> last_dofs_;
+  LocalVector last_force_;
+  IntegratorStats stats_;
+};
+
+}  // namespace wt

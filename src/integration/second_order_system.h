@@ -1,0 +1,44 @@
+// The contract between a model and a time integrator (cf. MFEM's SecondOrderTimeDependentOperator):
+//
+//   M a + C v + K u = f_const + f_local(t, u_S, v_S)
+//
+// M, C, K are constant and sparse; f_local acts on a small, time-dependent set S of DOFs (the
+// contact) and is the only nonlinearity. The integrator knows nothing else about the physics.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <span>
+#include <vector>
+
+namespace wt {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+struct SecondOrderSystem {
+  SparseMatrix mass, damping, stiffness;
+  Eigen::VectorXd constant_load;
+  int size() const { return static_cast<int>(constant_load.size()); }
+};
+
+class LocalNonlinearity {
+ public:
+  static constexpr int kMaxDofs = 32;
+  using LocalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1>;
+  using LocalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDofs, kMaxDofs>;
+
+  virtual ~LocalNonlinearity() = default;
+  // Every DOF that may belong to S during the run (for precomputed responses).
+  virtual std::vector<int> PotentialDofs() const = 0;
+  // Fixes S and the explicit geometry for the state at time t.
+  virtual void BeginStep(double t) = 0;
+  virtual std::span<const int> dofs() const = 0;
+  // Load on the DOFs of S (same sign as f_const) at local displacements u and velocities v, and
+  // its Jacobians. Any of the output pointers may be null.
+  virtual void Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
+                        LocalMatrix* dforce_du, LocalMatrix* dforce_dv) = 0;
+  // The last Evaluate is the accepted state of the step.
+  virtual void AcceptStep() = 0;
+};
+
+}  // namespace wt

@@ -1,0 +1,34 @@
+// A time integrator of a SecondOrderSystem with a LocalNonlinearity. The simulator sees only
+// this interface, so that a faster solver can replace the direct one without touching physics.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+
+namespace wt {
+
+struct IntegratorStats {
+  long steps = 0;
+  long newton_iterations = 0;
+  int max_newton_iterations = 0;  // in one step
+};
+
+class TimeIntegrator {
+ public:
+  virtual ~TimeIntegrator() = default;
+  // Sets the state at time t0 (normally a static equilibrium: a0 = 0).
+  virtual void Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
+                          const Eigen::VectorXd& a0) = 0;
+  // Advances one step; throws SimulationError if the local Newton iteration fails or the state
+  // stops being finite.
+  virtual void Step() = 0;
+  virtual double time() const = 0;
+  virtual double time_step() const = 0;
+  virtual const Eigen::VectorXd& displacement() const = 0;
+  virtual const Eigen::VectorXd& velocity() const = 0;
+  virtual const Eigen::VectorXd& acceleration() const = 0;
+  virtual IntegratorStats stats() const = 0;
+  virtual std::string name() const = 0;
+};
+
+}  // namespace wt

@@ -1,0 +1,360 @@
+// Template definitions of io/schema.h. Not to be included directly.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+
+#include "io/errors.h"
+
+namespace wt {
+namespace schema_detail {
+
+std::string TypeName(const toml::node& node);
+std::string FormatReal(double value);
+std::string FormatRealList(const std::vector<double>& values);
+double DecodeReal(const toml::node& node, const Range& range, const std::string& file,
+                  const std::string& where);
+int DecodeInteger(const toml::node& node, const Range& range, const std::string& file,
+                  const std::string& where);
+std::vector<double> DecodeRealList(const toml::node& node, const Range& range,
+                                   const std::string& file, const std::string& where);
+// Inserts `value` at dotted `key` in `table`, creating sub-tables.
+void InsertDotted(toml::table& table, const std::string& key, toml::node&& value);
+toml::array ToArray(const std::vector<double>& values);
+[[noreturn]] void ThrowAt(const std::string& file, const toml::node& node, const std::string& where,
+                          const std::string& reason);
+
+}  // namespace schema_detail
+
+template <class Owner>
+void Schema<Owner>::Real(std::string key, std::string unit, Range range, std::string doc,
+                         std::function<double&(Owner&)> ref) {
+  Field f{key, "real", unit, doc, range.Describe()};
+  f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
+                          const std::string& where) {
+    ref(o) = schema_detail::DecodeReal(n, range, file, where);
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    schema_detail::InsertDotted(t, key, toml::value<double>(ref(const_cast<Owner&>(o))));
+  };
+  f.to_text = [ref](const Owner& o) {
+    return schema_detail::FormatReal(ref(const_cast<Owner&>(o)));
+  };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::OptionalReal(std::string key, std::string unit, Range range, std::string doc,
+                                 std::function<std::optional<double>&(Owner&)> ref) {
+  Field f{key, "real", unit, doc, range.Describe(), true};
+  f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
+                          const std::string& where) {
+    ref(o) = schema_detail::DecodeReal(n, range, file, where);
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    const auto& v = ref(const_cast<Owner&>(o));
+    if (v) schema_detail::InsertDotted(t, key, toml::value<double>(*v));
+  };
+  f.to_text = [ref](const Owner& o) {
+    const auto& v = ref(const_cast<Owner&>(o));
+    return v ? schema_detail::FormatReal(*v) : std::string("(inherited)");
+  };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::Integer(std::string key, Range range, std::string doc,
+                            std::function<int&(Owner&)> ref) {
+  Field f{key, "integer", "", doc, range.Describe()};
+  f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
+                          const std::string& where) {
+    ref(o) = schema_detail::DecodeInteger(n, range, file, where);
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    schema_detail::InsertDotted(t, key, toml::value<int64_t>(int64_t{ref(const_cast<Owner&>(o))}));
+  };
+  f.to_text = [ref](const Owner& o) { return std::to_string(ref(const_cast<Owner&>(o))); };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::Bool(std::string key, std::string doc, std::function<bool&(Owner&)> ref) {
+  Field f{key, "bool", "", doc, "true, false"};
+  f.decode = [ref](const toml::node& n, Owner& o, const std::string& file,
+                   const std::string& where) {
+    if (!n.is_boolean())
+      schema_detail::ThrowAt(file, n, where,
+                             "expected true or false, got " + schema_detail::TypeName(n));
+    ref(o) = n.as_boolean()->get();
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    schema_detail::InsertDotted(t, key, toml::value<bool>(ref(const_cast<Owner&>(o))));
+  };
+  f.to_text = [ref](const Owner& o) {
+    return std::string(ref(const_cast<Owner&>(o)) ? "true" : "false");
+  };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::Text(std::string key, std::string doc,
+                         std::function<std::string&(Owner&)> ref) {
+  Field f{key, "string", "", doc, "any text"};
+  f.decode = [ref](const toml::node& n, Owner& o, const std::string& file,
+                   const std::string& where) {
+    if (!n.is_string())
+      schema_detail::ThrowAt(file, n, where,
+                             "expected a string, got " + schema_detail::TypeName(n));
+    ref(o) = n.as_string()->get();
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    schema_detail::InsertDotted(t, key, toml::value<std::string>(ref(const_cast<Owner&>(o))));
+  };
+  f.to_text = [ref](const Owner& o) { return "\"" + ref(const_cast<Owner&>(o)) + "\""; };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+template <class Enum>
+void Schema<Owner>::Choice(std::string key, std::vector<std::pair<std::string, Enum>> choices,
+                           std::string doc, std::function<Enum&(Owner&)> ref) {
+  std::string names;
+  for (const auto& [name, value] : choices) names += (names.empty() ? "" : ", ") + name;
+  Field f{key, "choice", "", doc, names};
+  f.decode = [ref, choices, names](const toml::node& n, Owner& o, const std::string& file,
+                                   const std::string& where) {
+    if (!n.is_string())
+      schema_detail::ThrowAt(file, n, where,
+                             "expected one of " + names + ", got " + schema_detail::TypeName(n));
+    const std::string text = n.as_string()->get();
+    for (const auto& [name, value] : choices) {
+      if (name == text) {
+        ref(o) = value;
+        return;
+      }
+    }
+    schema_detail::ThrowAt(file, n, where, "'" + text + "' is not one of " + names);
+  };
+  auto name_of = [ref, choices](const Owner& o) {
+    for (const auto& [name, value] : choices)
+      if (value == ref(const_cast<Owner&>(o))) return name;
+    return std::string("?");
+  };
+  f.encode = [name_of, key](const Owner& o, toml::table& t) {
+    schema_detail::InsertDotted(t, key, toml::value<std::string>(name_of(o)));
+  };
+  f.to_text = [name_of](const Owner& o) { return "\"" + name_of(o) + "\""; };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::RealList(std::string key, std::string unit, Range range, std::string doc,
+                             std::function<std::vector<double>&(Owner&)> ref) {
+  Field f{key, "real list", unit, doc, "each " + range.Describe()};
+  f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
+                          const std::string& where) {
+    ref(o) = schema_detail::DecodeRealList(n, range, file, where);
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    schema_detail::InsertDotted(t, key, schema_detail::ToArray(ref(const_cast<Owner&>(o))));
+  };
+  f.to_text = [ref](const Owner& o) {
+    return schema_detail::FormatRealList(ref(const_cast<Owner&>(o)));
+  };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::OptionalRealList(
+    std::string key, std::string unit, Range range, std::string doc,
+    std::function<std::optional<std::vector<double>>&(Owner&)> ref) {
+  Field f{key, "real list", unit, doc, "each " + range.Describe(), true};
+  f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
+                          const std::string& where) {
+    ref(o) = schema_detail::DecodeRealList(n, range, file, where);
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    const auto& v = ref(const_cast<Owner&>(o));
+    if (v) schema_detail::InsertDotted(t, key, schema_detail::ToArray(*v));
+  };
+  f.to_text = [ref](const Owner& o) {
+    const auto& v = ref(const_cast<Owner&>(o));
+    return v ? schema_detail::FormatRealList(*v) : std::string("(inherited)");
+  };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::IntegerList(std::string key, Range range, std::string doc,
+                                std::function<std::vector<int>&(Owner&)> ref) {
+  Field f{key, "integer list", "", doc, "each " + range.Describe()};
+  f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
+                          const std::string& where) {
+    const toml::array* array = n.as_array();
+    if (!array)
+      schema_detail::ThrowAt(file, n, where,
+                             "expected a list of integers, got " + schema_detail::TypeName(n));
+    std::vector<int> values;
+    for (size_t i = 0; i < array->size(); ++i)
+      values.push_back(schema_detail::DecodeInteger((*array)[i], range, file,
+                                                    where + "[" + std::to_string(i) + "]"));
+    ref(o) = std::move(values);
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    toml::array a;
+    for (int v : ref(const_cast<Owner&>(o))) a.push_back(int64_t{v});
+    schema_detail::InsertDotted(t, key, std::move(a));
+  };
+  f.to_text = [ref](const Owner& o) {
+    std::string s = "[";
+    for (int v : ref(const_cast<Owner&>(o))) s += (s.size() > 1 ? ", " : "") + std::to_string(v);
+    return s + "]";
+  };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+void Schema<Owner>::TextList(std::string key, std::string doc,
+                             std::function<std::vector<std::string>&(Owner&)> ref) {
+  Field f{key, "string list", "", doc, "non-empty strings"};
+  f.decode = [ref](const toml::node& n, Owner& o, const std::string& file,
+                   const std::string& where) {
+    const toml::array* array = n.as_array();
+    if (!array)
+      schema_detail::ThrowAt(file, n, where,
+                             "expected a list of strings, got " + schema_detail::TypeName(n));
+    std::vector<std::string> values;
+    for (size_t i = 0; i < array->size(); ++i) {
+      const toml::node& e = (*array)[i];
+      if (!e.is_string() || e.as_string()->get().empty())
+        schema_detail::ThrowAt(file, e, where + "[" + std::to_string(i) + "]",
+                               "expected a non-empty string");
+      values.push_back(e.as_string()->get());
+    }
+    ref(o) = std::move(values);
+  };
+  f.encode = [ref, key](const Owner& o, toml::table& t) {
+    toml::array a;
+    for (const auto& v : ref(const_cast<Owner&>(o))) a.push_back(v);
+    schema_detail::InsertDotted(t, key, std::move(a));
+  };
+  f.to_text = [ref](const Owner& o) {
+    std::string s = "[";
+    for (const auto& v : ref(const_cast<Owner&>(o))) s += (s.size() > 1 ? ", \"" : "\"") + v + "\"";
+    return s + "]";
+  };
+  fields_.push_back(std::move(f));
+}
+
+template <class Owner>
+template <class Element>
+void Schema<Owner>::Tables(std::string key, std::string doc,
+                           std::shared_ptr<const Schema<Element>> element,
+                           std::function<std::vector<Element>&(Owner&)> ref) {
+  TableArray t;
+  t.key = key;
+  t.doc = doc;
+  t.decode = [ref, element, key](const toml::array& array, Owner& o, const std::string& file) {
+    std::vector<Element> values;
+    for (size_t i = 0; i < array.size(); ++i) {
+      const toml::table* table = array[i].as_table();
+      if (!table)
+        schema_detail::ThrowAt(file, array[i], key + "[" + std::to_string(i) + "]",
+                               "expected a table");
+      Element e;
+      element->Decode(*table, e, file, {}, key + "[" + std::to_string(i) + "].");
+      values.push_back(std::move(e));
+    }
+    ref(o) = std::move(values);
+  };
+  t.encode = [ref, element, key](const Owner& o, toml::table& table) {
+    toml::array array;
+    for (const Element& e : ref(const_cast<Owner&>(o))) array.push_back(element->Encode(e));
+    if (!array.empty()) schema_detail::InsertDotted(table, key, std::move(array));
+  };
+  t.reference = [element]() { return element->Reference(Element{}); };
+  table_arrays_.push_back(std::move(t));
+}
+
+template <class Owner>
+const typename Schema<Owner>::Field* Schema<Owner>::Find(const std::string& key) const {
+  for (const Field& f : fields_)
+    if (f.key == key) return &f;
+  return nullptr;
+}
+
+template <class Owner>
+bool Schema<Owner>::IsTableArray(const std::string& key) const {
+  for (const TableArray& t : table_arrays_)
+    if (t.key == key) return true;
+  return false;
+}
+
+template <class Owner>
+void Schema<Owner>::Decode(const toml::table& doc, Owner& owner, const std::string& file,
+                           const std::vector<std::string>& required,
+                           const std::string& where_prefix) const {
+  std::vector<std::string> seen;
+  std::function<void(const toml::table&, const std::string&)> walk =
+      [&](const toml::table& table, const std::string& prefix) {
+        for (const auto& [k, node] : table) {
+          const std::string key = prefix + std::string(k.str());
+          if (const toml::table* sub = node.as_table(); sub && !Find(key)) {
+            walk(*sub, key + ".");
+            continue;
+          }
+          if (IsTableArray(key)) {
+            const toml::array* array = node.as_array();
+            if (!array)
+              schema_detail::ThrowAt(file, node, where_prefix + key,
+                                     "expected an array of tables ([[" + key + "]])");
+            for (const TableArray& t : table_arrays_)
+              if (t.key == key) t.decode(*array, owner, file);
+            continue;
+          }
+          const Field* field = Find(key);
+          if (!field) {
+            std::vector<std::string> keys;
+            for (const Field& f : fields_) keys.push_back(f.key);
+            for (const TableArray& t : table_arrays_) keys.push_back(t.key);
+            const std::string hint = ClosestKey(key, keys);
+            schema_detail::ThrowAt(
+                file, node, where_prefix + key,
+                "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+          }
+          field->decode(node, owner, file, where_prefix + key);
+          seen.push_back(key);
+        }
+      };
+  walk(doc, "");
+  for (const std::string& key : required) {
+    bool found = false;
+    for (const std::string& s : seen) found = found || s == key;
+    if (!found) throw InputError(file, where_prefix + key, "required key is missing");
+  }
+}
+
+template <class Owner>
+toml::table Schema<Owner>::Encode(const Owner& owner) const {
+  toml::table table;
+  for (const Field& f : fields_) f.encode(owner, table);
+  for (const TableArray& t : table_arrays_) t.encode(owner, table);
+  return table;
+}
+
+template <class Owner>
+std::string Schema<Owner>::Reference(const Owner& defaults) const {
+  std::ostringstream out;
+  out << "| key | kind | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+  for (const Field& f : fields_) {
+    out << "| `" << f.key << "` | " << f.kind << " | " << (f.unit.empty() ? "-" : f.unit) << " | `"
+        << f.to_text(defaults) << "` | " << f.range << " | " << f.doc << " |\n";
+  }
+  for (const TableArray& t : table_arrays_) {
+    out << "\n`[[" << t.key << "]]`: " << t.doc << " Each entry has these keys:\n\n"
+        << t.reference();
+  }
+  return out.str();
+}
+
+}  // namespace wt

@@ -1,0 +1,391 @@
+#include "model/simulation.h"
+
+#include <Eigen/LU>
+#include <Eigen/SparseCholesky>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "integration/generalized_alpha.h"
+#include "io/errors.h"
+#include "post/filters.h"
+
+namespace wt {
+
+Simulation::Simulation(const Case& c) : case_(c) {
+  track_ = std::make_unique<TrackModel>(case_);
+  vehicle_ = std::make_unique<VehicleChain>(case_.vehicle, track_->dof_count());
+  profile_ =
+      std::make_unique<WheelProfile>(case_.wheel.radius, case_.wheel.defect, case_.wheel.harmonics);
+  irregularity_ = std::make_unique<RailIrregularity>(case_.irregularity);
+  contact_ = std::make_unique<WheelRailContact>(case_, *track_, vehicle_->contact_dof(), *profile_,
+                                                *irregularity_);
+  const int n = track_->dof_count() + vehicle_->size();
+  Triplets m, c_, k;
+  track_->Assemble(&m, &c_, &k);
+  vehicle_->Assemble(&m, &c_, &k);
+  for (auto [matrix, list] : {std::pair{&system_.mass, &m}, std::pair{&system_.damping, &c_},
+                              std::pair{&system_.stiffness, &k}}) {
+    matrix->resize(n, n);
+    matrix->setFromTriplets(list->begin(), list->end());
+  }
+  system_.constant_load = Eigen::VectorXd::Zero(n);
+  track_->AddSelfWeight(case_.simulation.gravity, &system_.constant_load);
+  vehicle_->AddGravity(case_.simulation.gravity, &system_.constant_load);
+}
+
+Simulation::~Simulation() = default;
+
+double Simulation::RailDeflection(const Eigen::VectorXd& state, double x) const {
+  int element;
+  double xi;
+  track_->Locate(x, &element, &xi);
+  const HermiteShape shape = EvaluateHermite(xi, track_->element_length());
+  double w = 0.0;
+  const auto dofs = track_->element_dofs(element);
+  for (int i = 0; i < 4; ++i)
+    if (dofs[i] >= 0) w += shape.value[i] * state(dofs[i]);
+  return w;
+}
+
+StaticState Simulation::SolveStatic() {
+  // Track alone under its self-weight and the wheel load; the vehicle chain follows from
+  // equilibrium (each spring carries the weight above it).
+  const int nt = track_->dof_count();
+  const double gravity = case_.simulation.gravity;
+  const double weight = vehicle_->total_weight(gravity);
+  SparseMatrix k_track = system_.stiffness.topLeftCorner(nt, nt);
+  Eigen::SimplicialLDLT<SparseMatrix> factor(k_track);
+  if (factor.info() != Eigen::Success)
+    throw SimulationError("the track stiffness matrix is singular: the track is not supported");
+  const Eigen::VectorXd track_load = system_.constant_load.head(nt);
+  const Eigen::VectorXd u_track = factor.solve(track_load);
+
+  contact_->set_static(true);
+  contact_->BeginStep(0.0);
+  const auto dofs = contact_->dofs();
+  const int m = static_cast<int>(dofs.size());
+  const int wheel = contact_->wheel_local_index();
+  // Responses of the track to unit loads on the local rail DOFs.
+  Eigen::MatrixXd responses = Eigen::MatrixXd::Zero(nt, m);
+  Eigen::VectorXd unit = Eigen::VectorXd::Zero(nt);
+  for (int j = 0; j < m; ++j) {
+    if (j == wheel) continue;
+    unit(dofs[j]) = 1.0;
+    responses.col(j) = factor.solve(unit);
+    unit(dofs[j]) = 0.0;
+  }
+  using LocalVector = LocalNonlinearity::LocalVector;
+  using LocalMatrix = LocalNonlinearity::LocalMatrix;
+  LocalMatrix flexibility = LocalMatrix::Zero(m, m);
+  LocalVector u_lin(m);
+  for (int i = 0; i < m; ++i) {
+    u_lin(i) = i == wheel ? 0.0 : u_track(dofs[i]);
+    if (i == wheel) continue;
+    for (int j = 0; j < m; ++j)
+      if (j != wheel) flexibility(i, j) = responses(dofs[i], j);
+  }
+
+  // Initial guess: the rail deflected by the wheel load at the wheel centre, the wheel pressed
+  // in by 1.5 times the Hertz penetration at the deepest ray.
+  LocalVector u = u_lin, v = LocalVector::Zero(m), force(m);
+  LocalMatrix dforce_du(m, m), dforce_dv(m, m);
+  {
+    const double x = contact_->wheel_position(0.0);
+    // Wheel load at the element of the wheel centre, lumped by the shape functions.
+    int element;
+    double xi;
+    track_->Locate(x, &element, &xi);
+    const HermiteShape shape = EvaluateHermite(xi, track_->element_length());
+    const auto element_dofs = track_->element_dofs(element);
+    for (int i = 0; i < m; ++i) {
+      if (i == wheel) continue;
+      for (int e = 0; e < 4; ++e) {
+        if (element_dofs[e] < 0) continue;
+        for (int j = 0; j < m; ++j)
+          if (dofs[j] == element_dofs[e]) u(i) += flexibility(i, j) * weight * shape.value[e];
+      }
+    }
+    u(wheel) = -1.0;  // far above the rail: all gaps negative
+    contact_->Evaluate(u, v, &force, nullptr, nullptr);
+  }
+  // Largest penetration at u(wheel) = -1 gives the offset to the deepest ray.
+  contact_->AcceptStep();
+  const double gap_at_minus_one = contact_->accepted().penetration;
+  const double hertz_penetration =
+      std::pow(weight / contact_->hertz_constant(), 1.0 / case_.contact.exponent);
+  u(wheel) = -1.0 + (1.5 * hertz_penetration - gap_at_minus_one);
+
+  LocalVector residual(m), correction(m);
+  LocalMatrix jacobian(m, m);
+  auto evaluate_residual = [&](const LocalVector& x, LocalVector* r, LocalMatrix* j) {
+    contact_->Evaluate(x, v, &force, j ? &dforce_du : nullptr, nullptr);
+    *r = x - u_lin - flexibility * force;
+    (*r)(wheel) = (force(wheel) + weight) / weight;  // force on the wheel balances its weight
+    if (j) {
+      *j = LocalMatrix::Identity(m, m) - flexibility * dforce_du;
+      j->row(wheel) = dforce_du.row(wheel) / weight;
+    }
+  };
+  bool converged = false;
+  for (int iteration = 0; iteration < 200 && !converged; ++iteration) {
+    evaluate_residual(u, &residual, &jacobian);
+    correction = jacobian.partialPivLu().solve(residual);
+    if (!correction.allFinite()) break;
+    // Keep the wheel in contact: halve a step that would lift it off entirely.
+    double step = 1.0;
+    LocalVector trial = u - correction;
+    for (int halving = 0; halving < 30; ++halving) {
+      contact_->Evaluate(trial, v, &force, nullptr, nullptr);
+      if (force(wheel) < 0.0) break;
+      step *= 0.5;
+      trial = u - step * correction;
+    }
+    u = trial;
+    converged = (step * correction).cwiseAbs().maxCoeff() <= 1e-15 + 1e-12 * hertz_penetration;
+  }
+  evaluate_residual(u, &residual, nullptr);
+  if (!converged || std::abs(residual(wheel)) > 1e-9)
+    throw SimulationError("the static equilibrium of the wheel on the rail did not converge");
+  contact_->AcceptStep();
+  contact_->set_static(false);
+
+  StaticState s;
+  s.displacement = Eigen::VectorXd::Zero(system_.size());
+  s.displacement.head(nt) = u_track;
+  for (int j = 0; j < m; ++j)
+    if (j != wheel) s.displacement.head(nt) += force(j) * responses.col(j);
+  vehicle_->StaticDisplacements(gravity, u(wheel), &s.displacement);
+  s.wheel_load = contact_->accepted().force;
+  s.penetration = contact_->accepted().penetration;
+  s.contact_displacement = u(wheel);
+  s.rail_deflection = RailDeflection(s.displacement, contact_->wheel_position(0.0));
+  return s;
+}
+
+std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderSystem& system,
+                                               LocalNonlinearity* nonlinearity) {
+  const double dt = c.simulation.time_step;
+  GeneralizedAlphaOptions options;
+  switch (c.integration.scheme) {
+    case SchemeKind::kNewmark:
+      options = GeneralizedAlphaOptions::Newmark(dt);
+      break;
+    case SchemeKind::kGeneralizedAlpha:
+      options = GeneralizedAlphaOptions::ChungHulbert(dt, c.integration.rho_infinity);
+      break;
+    case SchemeKind::kHht:
+      options = GeneralizedAlphaOptions::Hht(dt, c.integration.hht_alpha);
+      break;
+  }
+  options.newton_tolerance = c.contact.newton_tolerance;
+  options.max_newton_iterations = c.contact.max_iterations;
+  return std::make_unique<GeneralizedAlpha>(system, nonlinearity, options);
+}
+
+namespace {
+
+std::string FormatNumber(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+// Where a rail output channel reads from.
+struct RailProbe {
+  std::string label;
+  int element = 0;
+  Eigen::Vector4d shape;
+  std::array<int, 4> dofs;
+};
+
+}  // namespace
+
+SimulationResult Simulation::Run() {
+  const auto wall_start = std::chrono::steady_clock::now();
+  SimulationResult result;
+  RunSummary& summary = result.summary;
+  summary.dofs = dofs();
+  summary.static_state = SolveStatic();
+
+  const double dt = case_.simulation.time_step;
+  const long steps = std::lround(case_.simulation.duration / dt);
+  const int every = case_.output.every;
+  const long outputs = steps / every + 1;
+
+  // Rail probes: nodes and positions.
+  std::vector<RailProbe> probes;
+  auto add_probe = [&](const std::string& label, double x) {
+    RailProbe p;
+    p.label = label;
+    double xi;
+    track_->Locate(x, &p.element, &xi);
+    p.shape = EvaluateHermite(xi, track_->element_length()).value;
+    p.dofs = track_->element_dofs(p.element);
+    probes.push_back(p);
+  };
+  for (int node : case_.output.rail_nodes)
+    add_probe("node" + std::to_string(node), track_->node_position(node - 1));
+  for (double x : case_.output.rail_positions) add_probe("x" + FormatNumber(x) + "m", x);
+
+  auto make_group = [&](const std::string& file) {
+    ChannelGroup g;
+    g.file = file;
+    return g;
+  };
+  ChannelGroup rail = make_group("rail.csv"), supports = make_group("track.csv"),
+               vehicle = make_group("vehicle.csv"), contact = make_group("contact.csv");
+  auto add = [&](ChannelGroup& g, const std::string& name, const std::string& unit) {
+    g.channels.push_back(Channel{name, unit, std::vector<double>(outputs, 0.0)});
+  };
+  for (const RailProbe& p : probes) {
+    add(rail, p.label + "_displacement", "m");
+    add(rail, p.label + "_velocity", "m/s");
+    add(rail, p.label + "_accel", "m/s^2");
+  }
+  std::vector<int> support_dofs;
+  for (int sl : case_.output.sleepers) {
+    add(supports, "sleeper" + std::to_string(sl) + "_displacement", "m");
+    support_dofs.push_back(track_->sleeper_dof(sl - 1));
+    for (int j = 0; j < track_->ballast_layers(); ++j) {
+      add(supports,
+          "sleeper" + std::to_string(sl) + "_ballast" + std::to_string(j + 1) + "_displacement",
+          "m");
+      support_dofs.push_back(track_->ballast_dof(sl - 1, j));
+    }
+  }
+  add(vehicle, "wheel_position", "m");
+  for (int i = 0; i < vehicle_->size(); ++i) {
+    add(vehicle, vehicle_->name(i) + "_displacement", "m");
+    add(vehicle, vehicle_->name(i) + "_accel", "m/s^2");
+  }
+  for (const auto& [name, unit] : {std::pair{"contact_force", "N"},
+                                   {"penetration", "m"},
+                                   {"penetration_rate", "m/s"},
+                                   {"penetration_accel", "m/s^2"},
+                                   {"contact_length", "m"},
+                                   {"contact_position", "m"}})
+    add(contact, name, unit);
+
+  result.time.assign(outputs, 0.0);
+  result.step_time.assign(steps + 1, 0.0);
+  result.step_force.assign(steps + 1, 0.0);
+  const bool distributed = case_.contact.model == ContactModel::kDistributed;
+  const int load_every = case_.output.load_distribution_every;
+  if (distributed) {
+    result.load_offsets = contact_->ray_offsets();
+    const long snapshots = steps / load_every + 1;
+    result.load_times.reserve(snapshots);
+    result.load_wheel_positions.reserve(snapshots);
+    result.load_values.reserve(snapshots);
+  }
+  summary.accelerations.resize(vehicle_->size());
+  for (int i = 0; i < vehicle_->size(); ++i) summary.accelerations[i].name = vehicle_->name(i);
+
+  std::unique_ptr<TimeIntegrator> integrator = MakeIntegrator(case_, system_, contact_.get());
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(dofs());
+  integrator->Initialize(0.0, summary.static_state.displacement, zero, zero);
+  summary.integrator = integrator->name();
+
+  double previous_rate = contact_->accepted().penetration_rate;
+  auto record = [&](long step) {
+    const Eigen::VectorXd& u = integrator->displacement();
+    const Eigen::VectorXd& v = integrator->velocity();
+    const Eigen::VectorXd& a = integrator->acceleration();
+    const ContactState& cs = contact_->accepted();
+    const double t = integrator->time();
+    result.step_time[step] = t;
+    result.step_force[step] = cs.force;
+    for (int i = 0; i < vehicle_->size(); ++i) {
+      const double acc = std::abs(a(vehicle_->dof(i)));
+      if (acc > summary.accelerations[i].max_abs_accel) {
+        summary.accelerations[i].max_abs_accel = acc;
+        summary.accelerations[i].time = t;
+      }
+    }
+    if (cs.force > summary.peak_force) {
+      summary.peak_force = cs.force;
+      summary.peak_time = t;
+    }
+    const double rate_change = step == 0 ? 0.0 : (cs.penetration_rate - previous_rate) / dt;
+    previous_rate = cs.penetration_rate;
+    if (distributed && step % load_every == 0) {
+      result.load_times.push_back(t);
+      result.load_wheel_positions.push_back(cs.wheel_position);
+      result.load_values.push_back(contact_->load_distribution());
+    }
+    if (step % every != 0) return;
+    const long row = step / every;
+    result.time[row] = t;
+    int c = 0;
+    for (const RailProbe& p : probes) {
+      double w = 0, wv = 0, wa = 0;
+      for (int i = 0; i < 4; ++i) {
+        if (p.dofs[i] < 0) continue;
+        w += p.shape[i] * u(p.dofs[i]);
+        wv += p.shape[i] * v(p.dofs[i]);
+        wa += p.shape[i] * a(p.dofs[i]);
+      }
+      rail.channels[c++].values[row] = w;
+      rail.channels[c++].values[row] = wv;
+      rail.channels[c++].values[row] = wa;
+    }
+    for (size_t i = 0; i < support_dofs.size(); ++i)
+      supports.channels[i].values[row] = u(support_dofs[i]);
+    vehicle.channels[0].values[row] = cs.wheel_position;
+    for (int i = 0; i < vehicle_->size(); ++i) {
+      vehicle.channels[1 + 2 * i].values[row] = u(vehicle_->dof(i));
+      vehicle.channels[2 + 2 * i].values[row] = a(vehicle_->dof(i));
+    }
+    const double values[] = {cs.force,    cs.penetration,    cs.penetration_rate,
+                             rate_change, cs.contact_length, cs.position};
+    for (int i = 0; i < 6; ++i) contact.channels[i].values[row] = values[i];
+  };
+
+  record(0);
+  for (long step = 1; step <= steps; ++step) {
+    integrator->Step();
+    record(step);
+  }
+  const IntegratorStats stats = integrator->stats();
+  summary.steps = stats.steps;
+  summary.newton_iterations = stats.newton_iterations;
+  summary.max_newton_iterations = stats.max_newton_iterations;
+
+  // Low-pass filtered rail accelerations (an accelerometer's band).
+  const double cutoff = case_.output.rail_accel_lowpass_hz;
+  if (cutoff > 0.0 && outputs > 16) {
+    const size_t count = rail.channels.size();
+    for (size_t i = 2; i < count; i += 3) {
+      Channel filtered{rail.channels[i].name + "_lp" + FormatNumber(cutoff) + "Hz", "m/s^2", {}};
+      filtered.values = LowPassZeroPhase(rail.channels[i].values, 1.0 / (dt * every), cutoff, 4,
+                                         "output.rail_accel_lowpass_hz");
+      rail.channels.push_back(std::move(filtered));
+    }
+  }
+
+  // Events.
+  summary.contact_loss = FindContactLoss(result.step_time, result.step_force);
+  if (case_.wheel.defect.type != DefectType::kNone) {
+    const double period =
+        2 * std::numbers::pi * case_.wheel.radius / (case_.vehicle.speed_kmh / 3.6);
+    std::vector<double> passages;
+    for (int n = -1; n < 100000; ++n) {
+      const double t = contact_->defect_passage_time(n);
+      if (t > case_.simulation.duration) break;
+      if (t >= 0.0) passages.push_back(t);
+    }
+    summary.impacts = FindFlatImpacts(result.step_time, result.step_force, passages, 0.25 * period);
+  } else {
+    summary.impacts = FindLandingImpacts(result.step_time, result.step_force);
+  }
+
+  result.groups = {std::move(rail), std::move(supports), std::move(vehicle), std::move(contact)};
+  if (result.groups[1].channels.empty()) result.groups.erase(result.groups.begin() + 1);
+  summary.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace wt
