@@ -40,8 +40,10 @@ WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int w
     const double s = count == 1 ? 0.0 : -half_width + 2 * half_width * k / (count - 1);
     Ray ray{};
     ray.psi = std::asin(s / radius_);
-    ray.weight =
-        count == 1 ? 1.0 : 2 * half_width / (count - 1) * ((k == 0 || k == count - 1) ? 0.5 : 1.0);
+    // Trapezoid weight along s for the bed; a point force for the single-point models.
+    ray.weight = model_ != ContactModel::kDistributed
+                     ? 1.0
+                     : 2 * half_width / (count - 1) * ((k == 0 || k == count - 1) ? 0.5 : 1.0);
     rays_.push_back(ray);
     offsets_.push_back(s);
   }

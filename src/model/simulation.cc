@@ -366,7 +366,15 @@ SimulationResult Simulation::Run() {
   }
 
   // Events.
-  summary.contact_loss = FindContactLoss(result.step_time, result.step_force);
+  // Contact loss; intervals separated by less than kChatter of contact are one flight (the
+  // force flickers near zero as the wheel leaves the flat's corner).
+  constexpr double kChatter = 1e-4;  // s
+  for (const ContactLossInterval& l : FindContactLoss(result.step_time, result.step_force)) {
+    if (!summary.contact_loss.empty() && l.start_s - summary.contact_loss.back().end_s < kChatter)
+      summary.contact_loss.back().end_s = l.end_s;
+    else
+      summary.contact_loss.push_back(l);
+  }
   if (case_.wheel.defect.type != DefectType::kNone) {
     const double period =
         2 * std::numbers::pi * case_.wheel.radius / (case_.vehicle.speed_kmh / 3.6);
