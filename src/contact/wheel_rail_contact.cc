@@ -40,6 +40,8 @@ WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int w
     const double s = count == 1 ? 0.0 : -half_width + 2 * half_width * k / (count - 1);
     Ray ray{};
     ray.psi = std::asin(s / radius_);
+    ray.sin_psi = std::sin(ray.psi);
+    ray.cos_psi = std::cos(ray.psi);
     // Trapezoid weight along s for the bed; a point force for the single-point models.
     ray.weight = model_ != ContactModel::kDistributed
                      ? 1.0
@@ -92,7 +94,7 @@ void WheelRailContact::BeginStep(double t) {
   for (Ray& ray : rays_) {
     double r, r_slope;
     profile_.Evaluate(case_.wheel.profile, theta_bottom + ray.psi, &r, &r_slope);
-    const double sin_psi = std::sin(ray.psi), cos_psi = std::cos(ray.psi);
+    const double sin_psi = ray.sin_psi, cos_psi = ray.cos_psi;
     ray.x = x_wheel + r * sin_psi;
     ray.x_rate = speed_ + r_slope * angular_rate * sin_psi;
     double height = 0.0, slope = 0.0;

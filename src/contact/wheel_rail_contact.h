@@ -64,7 +64,8 @@ class WheelRailContact final : public LocalNonlinearity {
 
  private:
   struct Ray {
-    double psi, weight;  // rad, m (trapezoid weight along s; 1 for a point)
+    double psi, sin_psi, cos_psi;  // rad
+    double weight;  // m, trapezoid weight along s (bed); 1 for a point force
     // Per step:
     double x, x_rate;      // m, m/s
     double gap, gap_rate;  // geometric part of delta and its time derivative
