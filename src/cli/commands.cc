@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "io/case_io.h"
 #include "io/errors.h"
+#include "io/interrupt.h"
 #include "io/run_output.h"
 #include "model/simulation.h"
 
@@ -59,16 +61,45 @@ std::vector<double> ParseRange(const std::string& text, std::string* key) {
   const double count = std::floor((to - from) / step + 1e-9) + 1;
   if (count > 100000) throw InputError("--range", text, "more than 100000 values");
   std::vector<double> values;
-  for (int i = 0; i < static_cast<int>(count); ++i) values.push_back(from + i * step);
+  for (int i = 0; i < static_cast<int>(count); ++i) {
+    // Rounded to 12 significant digits: 0.1 + 2 * 0.1 is 0.3, not 0.30000000000000004.
+    char buffer[32];
+    const double exact = from + i * step;
+    auto [end, ec] =
+        std::to_chars(buffer, buffer + sizeof(buffer), exact, std::chars_format::general, 12);
+    double rounded = exact;
+    std::from_chars(buffer, end, rounded);
+    values.push_back(rounded);
+  }
   return values;
 }
 
 namespace {
 
+// Result figures: 9 significant digits.
 std::string Format(double x) {
   std::string s;
   AppendNumber(&s, x);
   return s;
+}
+
+// A sweep value exactly as parsed back (shortest round-trip text).
+std::string ValueText(double x) {
+  char buffer[32];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  return std::string(buffer, end);
+}
+
+// The sweep key must name a case key (or an entry of [[track.sleeper_override]]).
+void RequireKnownKey(const std::string& key) {
+  const std::string base = key.substr(0, key.find('['));
+  const Schema<Case>& schema = CaseSchema();
+  if (schema.Find(base) || schema.IsTableArray(base)) return;
+  std::vector<std::string> keys;
+  for (const auto& field : schema.fields()) keys.push_back(field.key);
+  const std::string hint = ClosestKey(base, keys);
+  throw InputError("--range", key,
+                   "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
 }
 
 }  // namespace
@@ -76,38 +107,67 @@ std::string Format(double x) {
 int RunSweep(const SweepOptions& options) {
   std::string key;
   const std::vector<double> values = ParseRange(options.range, &key);
+  RequireKnownKey(key);
   const toml::table base = ReadTomlFile(options.case_file);
-  // Validate the key and the first value up front: a typo fails the whole sweep at once.
   auto make_case = [&](double value) {
     std::vector<std::string> overrides = options.overrides;
-    overrides.push_back(key + "=" + Format(value));
-    return CaseFromToml(base, options.case_file, overrides);
+    overrides.push_back(key + "=" + ValueText(value));
+    try {
+      return CaseFromToml(base, options.case_file, overrides);
+    } catch (const InputError& e) {
+      // A problem with the swept value itself is the range's, not a --set's.
+      const bool swept = e.where() == key || e.where().rfind(key + "[", 0) == 0 ||
+                         e.where().rfind(key + ".", 0) == 0;
+      if (e.source() == "--set" && swept) throw InputError("--range", e.where(), e.reason());
+      throw;
+    }
   };
-  const Case first = make_case(values.front());
-  const fs::path out =
-      options.out.empty() ? fs::path("runs") / (first.name + "-sweep") : fs::path(options.out);
-  StagedDirectory staged(out, options.overwrite);
 
   struct Row {
+    std::optional<Case> input;  // set when the value gives a valid case
     bool ok = false;
     std::string error;
     RunSummary summary;
   };
   std::vector<Row> rows(values.size());
+  // Every value's case is read and validated up front (cheap): a value that cannot run is a
+  // failed row, and a sweep where no value can run (a bad --set, say) fails at once.
+  std::optional<InputError> first_error;
+  size_t valid = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    try {
+      rows[i].input = make_case(values[i]);
+      ++valid;
+    } catch (const InputError& e) {
+      rows[i].error = e.what();
+      if (!first_error) first_error = e;
+    }
+  }
+  if (valid == 0) throw *first_error;
+  const Case* first = nullptr;
+  for (const Row& r : rows)
+    if (!first && r.input) first = &*r.input;
+  const fs::path out =
+      options.out.empty() ? fs::path("runs") / (first->name + "-sweep") : fs::path(options.out);
+  StagedDirectory staged(out, options.overwrite);
+
   std::atomic<size_t> next{0};
   std::mutex log_mutex;
   auto worker = [&]() {
     for (size_t i = next++; i < values.size(); i = next++) {
-      try {
-        const Case c = make_case(values[i]);
-        Simulation simulation(c);
-        rows[i].summary = simulation.Run().summary;
-        rows[i].ok = true;
-      } catch (const std::exception& e) {
-        rows[i].error = e.what();
+      if (InterruptRequested()) {
+        rows[i].error = "not run: the sweep was interrupted";
+      } else if (rows[i].input) {
+        try {
+          Simulation simulation(*rows[i].input);
+          rows[i].summary = simulation.Run().summary;
+          rows[i].ok = true;
+        } catch (const std::exception& e) {
+          rows[i].error = e.what();
+        }
       }
       std::lock_guard<std::mutex> lock(log_mutex);
-      std::cerr << "sweep: " << key << " = " << Format(values[i]) << ": "
+      std::cerr << "sweep: " << key << " = " << ValueText(values[i]) << ": "
                 << (rows[i].ok ? "ok" : "failed: " + rows[i].error) << "\n";
     }
   };
@@ -119,7 +179,7 @@ int RunSweep(const SweepOptions& options) {
   for (std::thread& t : pool) t.join();
 
   // Table: one row per value.
-  std::vector<std::string> mass_names = first.vehicle.names;
+  const std::vector<std::string> mass_names = first->vehicle.names;
   std::string csv = key +
                     ",status,peak_contact_force_N,peak_time_s,impact_force_ratio,"
                     "static_wheel_load_N,impacts,first_impact_time_s,first_impact_peak_N,"
@@ -129,7 +189,7 @@ int RunSweep(const SweepOptions& options) {
   toml::array json_rows;
   for (size_t i = 0; i < values.size(); ++i) {
     const Row& r = rows[i];
-    csv += Format(values[i]) + "," + (r.ok ? "ok" : "failed");
+    csv += ValueText(values[i]) + "," + (r.ok ? "ok" : "failed");
     toml::table json;
     json.insert("value", values[i]);
     json.insert("status", r.ok ? "ok" : "failed");
@@ -145,7 +205,7 @@ int RunSweep(const SweepOptions& options) {
         csv += "," + (std::isfinite(x) ? Format(x) : std::string());
       for (const MassPeak& m : s.accelerations) csv += "," + Format(m.max_abs_accel / 9.81);
       csv += "," + Format(s.wall_time) + ",\n";
-      json.insert("summary", SummaryTable(make_case(values[i]), s));
+      json.insert("summary", SummaryTable(*r.input, s));
     } else {
       for (int k = 0; k < 9 + static_cast<int>(mass_names.size()) + 1; ++k) csv += ",";
       std::string error = r.error;

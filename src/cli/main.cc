@@ -1,15 +1,30 @@
 // wheeltrack: vertical vehicle-track dynamics with a wheel flat.
 // Exit codes: 0 ok; 2 bad input (one line naming file, key and reason); 3 internal error;
-// 4 a simulation that could not complete (diverged, no convergence).
+// 4 a simulation that could not complete (diverged, no convergence); 130 interrupted (Ctrl-C).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "cli/commands.h"
 #include "io/case_io.h"
 #include "io/errors.h"
+#include "io/interrupt.h"
+
+namespace {
+
+// Error messages go out on one line, whatever the library put in them.
+std::string OneLine(std::string text) {
+  for (char& ch : text)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"wheeltrack: vehicle-track vertical dynamics with a wheel flat"};
+  CLI::App app{"wheeltrack: vehicle-track vertical dynamics with a wheel flat", "wheeltrack"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("wheeltrack ") + WHEELTRACK_VERSION);
 
@@ -27,19 +42,39 @@ int main(int argc, char** argv) {
   sw->add_option("--range", sweep.range, "KEY=FROM:TO:STEP")->required();
   sw->add_option("--set", sweep.overrides, "Override a setting: key=value (repeatable)");
   sw->add_option("--out", sweep.out, "Sweep folder (default runs/<case name>-sweep)");
-  sw->add_option("--threads", sweep.threads, "Worker threads (default: all cores)");
+  sw->add_option("--threads", sweep.threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(0, 4096));
   sw->add_flag("--overwrite", sweep.overwrite, "Replace an existing folder");
 
-  CLI::App* reference =
-      app.add_subcommand("config-reference", "Print the reference of every case key (Markdown)");
+  CLI::App* reference = app.add_subcommand(
+      "config-reference", "Print the reference of every case key (docs/config-reference.md)");
 
+  if (argc < 2) {
+    std::cerr << app.help();
+    return 2;
+  }
+  // CLI11 would only say "A subcommand is required" for a misspelt one.
+  if (const std::string first = argv[1]; !first.empty() && first[0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* command : app.get_subcommands({})) {
+      known = known || command->get_name() == first;
+      names += (names.empty() ? "" : ", ") + command->get_name();
+    }
+    if (!known) {
+      std::cerr << "wheeltrack: error: unknown command '" << OneLine(first)
+                << "' (commands: " << names << "; see wheeltrack --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "wheeltrack: error: " << e.what() << "\n";
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "wheeltrack: error: " << OneLine(e.what()) << " (see wheeltrack --help)\n";
     return 2;
   }
+  wt::InstallInterruptHandler();
   try {
     if (*sim) return wt::RunSimulate(simulate);
     if (*sw) return wt::RunSweep(sweep);
@@ -48,13 +83,19 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const wt::InputError& e) {
-    std::cerr << "wheeltrack: error: " << e.what() << "\n";
+    std::cerr << "wheeltrack: error: " << OneLine(e.what()) << "\n";
     return 2;
+  } catch (const wt::Interrupted&) {
+    std::cerr << "wheeltrack: interrupted; no output folder was written\n";
+    return 130;
   } catch (const wt::SimulationError& e) {
-    std::cerr << "wheeltrack: simulation failed: " << e.what() << "\n";
+    std::cerr << "wheeltrack: simulation failed: " << OneLine(e.what()) << "\n";
     return 4;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "wheeltrack: internal error: out of memory\n";
+    return 3;
   } catch (const std::exception& e) {
-    std::cerr << "wheeltrack: internal error: " << e.what() << "\n";
+    std::cerr << "wheeltrack: internal error: " << OneLine(e.what()) << "\n";
     return 3;
   }
   return 3;

@@ -65,13 +65,13 @@ class WheelRailContact final : public LocalNonlinearity {
  private:
   struct Ray {
     double psi, sin_psi, cos_psi;  // rad
-    double weight;  // m, trapezoid weight along s (bed); 1 for a point force
+    double weight;                 // m, trapezoid weight along s (bed); 1 for a point force
     // Per step:
     double x, x_rate;      // m, m/s
     double gap, gap_rate;  // geometric part of delta and its time derivative
     double stiffness;      // k of eq. (8) at x (point models) or k_q (bed)
     int local[4];          // local indices of the element DOFs (-1: constrained)
-    Eigen::Vector4d shape, shape_slope;
+    Eigen::Vector4d shape = Eigen::Vector4d::Zero(), shape_slope = Eigen::Vector4d::Zero();
     // Per evaluation:
     double delta, delta_rate, force, total;  // force: elastic; total: with the damper
   };

@@ -1,16 +1,30 @@
 #include "io/case_io.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <set>
 #include <sstream>
 
 #include "contact/hertz_law.h"
+#include "integration/second_order_system.h"
 #include "io/errors.h"
+#include "wheel/rail_irregularity.h"
+#include "wheel/wheel_profile.h"
 
 namespace wt {
 namespace {
+
+// Beam elements the contact zone may touch: each node has 2 unknowns, and they and the wheel's
+// must fit in the local contact solve.
+constexpr int kMaxContactElements = (LocalNonlinearity::kMaxDofs - 1) / 2 - 1;
 
 std::shared_ptr<const Schema<SupportOverride>> OverrideSchema() {
   auto s = std::make_shared<Schema<SupportOverride>>();
@@ -55,7 +69,9 @@ Schema<Case> MakeCaseSchema() {
       "format_version", Range::Closed(1, 1), "Case file format version (required).",
       [](C & c) -> auto& { return c.format_version; });
   s.Text(
-      "name", "Name of the case, shown in summaries and reports.",
+      "name",
+      "Name of the case, shown in summaries and reports and naming the default run folder "
+      "runs/<name>: letters, digits, '_', '-', '.' and spaces.",
       [](C & c) -> auto& { return c.name; });
 
   // Rail (eqs. 1-3).
@@ -98,7 +114,10 @@ Schema<Case> MakeCaseSchema() {
       "track.sleeper_spacing", "m", Range::Positive(), "Sleeper spacing L_p.",
       [](C & c) -> auto& { return c.track.sleeper_spacing; });
   s.Integer(
-      "track.elements_per_bay", Range::Closed(1, 1000), "Beam elements between two sleepers.",
+      "track.elements_per_bay", Range::Closed(1, 1000),
+      "Beam elements between two sleepers. The contact zone (2 contact.zone_half_width) may "
+      "touch at most " +
+          std::to_string(kMaxContactElements) + " elements.",
       [](C & c) -> auto& { return c.track.elements_per_bay; });
   s.Bool(
       "track.discrete_supports",
@@ -151,7 +170,9 @@ Schema<Case> MakeCaseSchema() {
 
   // Vehicle.
   s.TextList(
-      "vehicle.names", "Names of the masses, bottom (contact mass) up.",
+      "vehicle.names",
+      "Names of the masses, bottom (contact mass) up, unique; letters, digits, '_' and '-' "
+      "(they name CSV columns and summary keys).",
       [](C & c) -> auto& { return c.vehicle.names; });
   s.RealList(
       "vehicle.masses", "kg", Range::Positive(),
@@ -214,7 +235,8 @@ Schema<Case> MakeCaseSchema() {
       [](C & c) -> auto& { return c.wheel.defect.type; });
   s.Real(
       "wheel.defect.length", "m", Range::Positive(),
-      "Flat length L (chord length for 'chord', arc length for 'haversine').",
+      "Flat length L (chord length for 'chord', at most 2 R sin(pi/4); arc length for "
+      "'haversine', below pi R / 2).",
       [](C & c) -> auto& { return c.wheel.defect.length; });
   s.Real(
       "wheel.defect.depth", "m", Range::NonNegative(),
@@ -379,6 +401,9 @@ const Schema<Case>& CaseSchema() {
 }
 
 toml::table ReadTomlFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "is a folder, not a case file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file");
   std::stringstream buffer;
@@ -393,21 +418,73 @@ toml::table ReadTomlFile(const std::string& path) {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::string reason(e.description());
+    std::replace(reason.begin(), reason.end(), '\n', ' ');
     throw InputError(path + ":" + std::to_string(e.source().begin.line), "",
                      "TOML syntax error: " + reason);
   }
 }
 
+namespace {
+
+// The key of a --set path without its indices: "vehicle.masses[0]" -> "vehicle.masses".
+std::string PathBase(const std::string& path) { return path.substr(0, path.find('[')); }
+
+// `--set key[i]=v` on a list the case file leaves at its default: copies the default list into
+// the tree first, so that the element can be replaced.
+void InsertDefaultList(toml::table& doc, const std::string& path) {
+  if (path.find('[') == std::string::npos) return;
+  const std::string base = PathBase(path);
+  if (doc.at_path(base) || !CaseSchema().Find(base)) return;
+  const toml::table defaults = CaseSchema().Encode(Case{});
+  const toml::array* list = defaults.at_path(base).as_array();
+  if (list) schema_detail::InsertDotted(doc, base, toml::array(*list));
+}
+
+// Whether an error at `where` concerns the value given by --set `path` (the key itself, or an
+// element or entry inside it).
+bool ConcernsOverride(const std::string& where, const std::string& path) {
+  if (where.compare(0, path.size(), path) != 0) return false;
+  return where.size() == path.size() || where[path.size()] == '[' || where[path.size()] == '.';
+}
+
+// Points an error at what the user wrote: "--set" for a value given on the command line, the
+// line of the key in the case file for a cross-field check that only knew the key.
+InputError Locate(const InputError& error, const toml::table& doc, const std::string& source,
+                  const std::vector<std::string>& set_paths) {
+  if (error.where().empty()) return error;
+  for (const std::string& path : set_paths)
+    if (ConcernsOverride(error.where(), path))
+      return InputError("--set", error.where(), error.reason());
+  if (error.source() != source) return error;
+  const toml::node* node = doc.at_path(error.where()).node();
+  if (!node || node->source().begin.line == 0) return error;
+  return InputError(SourceOf(source, *node), error.where(), error.reason());
+}
+
+}  // namespace
+
 Case CaseFromToml(toml::table doc, const std::string& source,
                   const std::vector<std::string>& overrides) {
+  std::vector<std::string> set_paths;
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("--set", o, "expected KEY=VALUE");
-    SetByPath(doc, o.substr(0, eq), o.substr(eq + 1));
+    std::string path = o.substr(0, eq);
+    // Tolerate "key = value" spacing.
+    path.erase(0, path.find_first_not_of(' '));
+    while (!path.empty() && path.back() == ' ') path.pop_back();
+    if (path.empty()) throw InputError("--set", o, "expected KEY=VALUE");
+    InsertDefaultList(doc, path);
+    SetByPath(doc, path, o.substr(eq + 1));
+    set_paths.push_back(path);
   }
   Case c;
-  CaseSchema().Decode(doc, c, source, {"format_version"});
-  ValidateCase(c, source);
+  try {
+    CaseSchema().Decode(doc, c, source, {"format_version"});
+    ValidateCase(c, source);
+  } catch (const InputError& e) {
+    throw Locate(e, doc, source, set_paths);
+  }
   return c;
 }
 
@@ -435,7 +512,38 @@ double EstimateMemoryBytes(const Case& c) {
   return responses + matrices + records + snapshots;
 }
 
-void ValidateCase(const Case& c, const std::string& source) {
+namespace {
+
+// Physical memory of the machine (bytes), or 0 when unknown.
+double PhysicalMemoryBytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page_size > 0 ? static_cast<double>(pages) * page_size : 0.0;
+}
+
+std::string FormatGigabytes(double bytes) {
+  std::ostringstream text;
+  text.precision(3);
+  text << bytes / 1e9 << " GB";
+  return text.str();
+}
+
+// Names end up as CSV column names, JSON keys and (the case name) a folder name.
+void RequirePlainName(const std::string& name, const std::string& source, const std::string& key,
+                      bool allow_dots_and_spaces) {
+  if (name.empty()) throw InputError(source, key, "must not be empty");
+  for (const char ch : name) {
+    const bool plain = std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
+                       (allow_dots_and_spaces && (ch == '.' || ch == ' '));
+    if (!plain)
+      throw InputError(source, key,
+                       "'" + name + "' may only contain letters, digits, " +
+                           (allow_dots_and_spaces ? "'_', '-', '.' and spaces" : "'_' and '-'"));
+  }
+  if (name.front() == '.' || name.front() == ' ')
+    throw InputError(source, key, "'" + name + "' must not start with '.' or a space");
+}
+
+void ValidateSupports(const Case& c, const std::string& source) {
   const SupportParams& s = c.track.support;
   const size_t layers = s.ballast_mass.size();
   if (layers == 0)
@@ -471,13 +579,18 @@ void ValidateCase(const Case& c, const std::string& source) {
       RequireSize(*o.shear_stiffness, layers, source, key + ".shear_stiffness", "one per layer");
     if (o.shear_damping)
       RequireSize(*o.shear_damping, layers, source, key + ".shear_damping", "one per layer");
+    if (o.ballast_stiffness && o.ballast_stiffness->back() <= 0.0 && c.track.discrete_supports)
+      throw InputError(source, key + ".ballast_stiffness",
+                       "the last layer must rest on the ground with a stiffness > 0");
   }
   if (!c.track.discrete_supports && c.rail.foundation_stiffness <= 0.0 &&
       c.rail.end_condition == RailEnd::kFree)
     throw InputError(source, "rail.foundation_stiffness",
                      "with track.discrete_supports = false the rail needs a foundation "
                      "stiffness > 0 or supported ends");
+}
 
+void ValidateVehicle(const Case& c, const std::string& source) {
   const VehicleParams& v = c.vehicle;
   if (v.masses.empty()) throw InputError(source, "vehicle.masses", "at least one mass is needed");
   RequireSize(v.names, v.masses.size(), source, "vehicle.names", "one per mass");
@@ -485,10 +598,53 @@ void ValidateCase(const Case& c, const std::string& source) {
               "one between each pair of masses");
   RequireSize(v.damping, v.masses.size() - 1, source, "vehicle.damping",
               "one between each pair of masses");
+  for (size_t i = 0; i < v.names.size(); ++i)
+    RequirePlainName(v.names[i], source, "vehicle.names[" + std::to_string(i) + "]", false);
   std::set<std::string> names(v.names.begin(), v.names.end());
   if (names.size() != v.names.size())
     throw InputError(source, "vehicle.names", "names must be unique");
+}
 
+// Refuses a run that could not fit in memory before anything is allocated.
+void ValidateMemory(const Case& c, const std::string& source) {
+  const double steps = c.simulation.duration / c.simulation.time_step;
+  if (steps < 1.0)
+    throw InputError(source, "simulation.duration",
+                     "must be at least one time step (simulation.time_step = " +
+                         schema_detail::FormatReal(c.simulation.time_step) + " s)");
+  if (steps > 2e8)
+    throw InputError(source, "simulation.time_step",
+                     "more than 2e8 steps (" + schema_detail::FormatReal(std::ceil(steps)) +
+                         ") is not supported");
+  const double memory = EstimateMemoryBytes(c);
+  const double physical = PhysicalMemoryBytes();
+  const double limit = physical > 0.0 ? std::min(8e9, 0.75 * physical) : 8e9;
+  if (memory > limit) {
+    const long long nodes = (c.track.sleepers - 1LL) * c.track.elements_per_bay + 1;
+    std::ostringstream m;
+    m << "the run would need about " << FormatGigabytes(memory) << " of memory (limit "
+      << FormatGigabytes(limit) << "): " << nodes << " rail nodes (" << c.track.sleepers
+      << " sleepers x " << c.track.elements_per_bay
+      << " elements per bay); reduce track.sleepers, track.elements_per_bay, "
+         "simulation.duration or the output rate";
+    throw InputError(source, c.track.sleepers > 1000 ? "track.sleepers" : "track.elements_per_bay",
+                     m.str());
+  }
+}
+
+// Builds the wheel profile and the rail irregularity as the simulation will: their constructors
+// check the defect (an impossible flat, a bad table) and the irregularity parameters.
+void ValidateGeometry(const Case& c, const std::string& source) {
+  try {
+    const WheelProfile profile(c.wheel.radius, c.wheel.defect, c.wheel.harmonics);
+    const RailIrregularity irregularity(c.irregularity);
+  } catch (const InputError& e) {
+    throw InputError(source, e.where(), e.reason());
+  }
+}
+
+void ValidateContactZone(const Case& c, const std::string& source) {
+  const VehicleParams& v = c.vehicle;
   // Geometry of the run: the contact zone must stay on the modelled rail.
   const double rail_length = (c.track.sleepers - 1) * c.track.sleeper_spacing;
   const double speed = v.speed_kmh / 3.6;
@@ -498,46 +654,81 @@ void ValidateCase(const Case& c, const std::string& source) {
     std::ostringstream m;
     m << "the wheel's contact zone would leave the modelled rail (0 to " << rail_length
       << " m): it spans " << v.start_position - zone << " to " << end_position + zone
-      << " m during the run; move vehicle.start_position, shorten simulation.duration or add "
-         "sleepers";
-    throw InputError(source, "vehicle.start_position", m.str());
+      << " m during the run; move vehicle.start_position, lower vehicle.speed_kmh, shorten "
+         "simulation.duration or add sleepers";
+    const bool starts_off = v.start_position - zone < 0.0;
+    throw InputError(source, starts_off ? "vehicle.start_position" : "simulation.duration",
+                     m.str());
   }
   if (zone >= c.wheel.radius)
     throw InputError(source, "contact.zone_half_width", "must be smaller than the wheel radius");
-  if (c.contact.model != ContactModel::kPoint && c.wheel.defect.type != DefectType::kNone &&
-      c.wheel.defect.type != DefectType::kTable && zone < 0.5 * c.wheel.defect.length) {
+  if (c.contact.model == ContactModel::kPoint) return;
+  if (c.wheel.defect.type != DefectType::kNone && c.wheel.defect.type != DefectType::kTable &&
+      zone < 0.5 * c.wheel.defect.length) {
     throw InputError(source, "contact.zone_half_width",
                      "must cover half the flat length (" +
-                         std::to_string(0.5 * c.wheel.defect.length) +
+                         schema_detail::FormatReal(0.5 * c.wheel.defect.length) +
                          " m) so that both corners of the flat can touch the rail");
   }
+  // The rays of the zone touch at most floor(reach / h) + 2 beam elements (h the element
+  // length), each node with 2 unknowns, plus the wheel: all must fit in the local contact solve.
+  double largest_radius = c.wheel.radius;
+  if (c.wheel.defect.type == DefectType::kTable)
+    for (double deviation : c.wheel.defect.table_deviation)
+      largest_radius = std::max(largest_radius, c.wheel.radius + deviation);
+  const double reach = 2 * zone * largest_radius / c.wheel.radius;
+  const double element = c.track.sleeper_spacing / c.track.elements_per_bay;
+  const int elements = static_cast<int>(std::floor(reach / element)) + 2;
+  const int max_elements = kMaxContactElements;
+  if (elements > max_elements) {
+    const int max_per_bay =
+        static_cast<int>(std::floor((max_elements - 1) * c.track.sleeper_spacing / reach - 1e-9));
+    std::ostringstream m;
+    m << "the contact zone (" << reach << " m) spans up to " << elements << " beam elements of "
+      << element << " m, but the contact solve takes at most " << max_elements
+      << "; use track.elements_per_bay <= " << std::max(1, max_per_bay)
+      << " or a smaller contact.zone_half_width";
+    throw InputError(source, "track.elements_per_bay", m.str());
+  }
+}
 
-  // Output selections.
+void ValidateOutputs(const Case& c, const std::string& source) {
+  const double rail_length = (c.track.sleepers - 1) * c.track.sleeper_spacing;
   const int nodes = (c.track.sleepers - 1) * c.track.elements_per_bay + 1;
-  for (int n : c.output.rail_nodes)
+  for (size_t i = 0; i < c.output.rail_nodes.size(); ++i) {
+    const int n = c.output.rail_nodes[i];
     if (n > nodes)
-      throw InputError(source, "output.rail_nodes",
+      throw InputError(source, "output.rail_nodes[" + std::to_string(i) + "]",
                        "node " + std::to_string(n) + " does not exist (the rail has " +
                            std::to_string(nodes) + " nodes)");
-  for (double x : c.output.rail_positions)
+  }
+  for (size_t i = 0; i < c.output.rail_positions.size(); ++i) {
+    const double x = c.output.rail_positions[i];
     if (x > rail_length)
-      throw InputError(source, "output.rail_positions",
-                       "position " + std::to_string(x) + " m is beyond the rail end at " +
-                           std::to_string(rail_length) + " m");
-  for (int sl : c.output.sleepers)
-    if (sl > c.track.sleepers || !c.track.discrete_supports)
-      throw InputError(source, "output.sleepers",
-                       "sleeper " + std::to_string(sl) + " does not exist");
+      throw InputError(source, "output.rail_positions[" + std::to_string(i) + "]",
+                       "position " + schema_detail::FormatReal(x) +
+                           " m is beyond the rail end at " +
+                           schema_detail::FormatReal(rail_length) + " m");
+  }
+  for (size_t i = 0; i < c.output.sleepers.size(); ++i) {
+    const int sl = c.output.sleepers[i];
+    const std::string key = "output.sleepers[" + std::to_string(i) + "]";
+    if (!c.track.discrete_supports)
+      throw InputError(source, key,
+                       "there are no sleepers to record with track.discrete_supports = false");
+    if (sl > c.track.sleepers)
+      throw InputError(source, key,
+                       "sleeper " + std::to_string(sl) + " does not exist (the track has " +
+                           std::to_string(c.track.sleepers) + ")");
+  }
+}
 
-  // Time step: it must resolve the wheel bouncing on the contact spring (at 3x the static
-  // load) with at least 20 steps a period.
+// The time step must resolve the wheel bouncing on the contact spring (at 3x the static load)
+// with at least 20 steps a period.
+void ValidateTimeStep(const Case& c, const std::string& source) {
   const double dt = c.simulation.time_step;
-  const double steps = c.simulation.duration / dt;
-  if (steps > 2e8)
-    throw InputError(source, "simulation.time_step",
-                     "more than 2e8 steps (" + std::to_string(steps) + ") is not supported");
   double weight = 0.0;
-  for (double m : v.masses) weight += m * std::max(c.simulation.gravity, 1.0);
+  for (double m : c.vehicle.masses) weight += m * std::max(c.simulation.gravity, 1.0);
   const double k =
       c.contact.hertz_constant_mode == HertzConstantMode::kFixed
           ? c.contact.hertz_constant
@@ -546,43 +737,143 @@ void ValidateCase(const Case& c, const std::string& source) {
   const double n = c.contact.exponent;
   const double load = 3 * weight;
   const double tangent = n * k * std::pow(load / k, (n - 1) / n);
-  const double period = 2 * std::numbers::pi * std::sqrt(v.masses[0] / tangent);
+  const double period = 2 * std::numbers::pi * std::sqrt(c.vehicle.masses[0] / tangent);
   if (dt > period / 20) {
     std::ostringstream m;
     m << "time step " << dt << " s cannot resolve the contact: the contact mass on the Hertz "
       << "spring has a period of " << period << " s, so dt must be <= " << period / 20 << " s";
     throw InputError(source, "simulation.time_step", m.str());
   }
-  if (c.output.rail_accel_lowpass_hz >= 0.5 / (dt * c.output.every))
-    throw InputError(source, "output.rail_accel_lowpass_hz",
-                     "cut-off must be below the output Nyquist frequency " +
-                         std::to_string(0.5 / (dt * c.output.every)) + " Hz");
-  const double memory = EstimateMemoryBytes(c);
-  if (memory > 8e9) {
+  const double nyquist = 0.5 / (dt * c.output.every);
+  if (c.output.rail_accel_lowpass_hz >= nyquist) {
     std::ostringstream m;
-    m << "the run would need about " << memory / 1e9
-      << " GB of memory (limit 8 GB); reduce the element count, the duration or the output rate";
-    throw InputError(source, "track", m.str());
+    m << "cut-off must be below the output Nyquist frequency " << nyquist
+      << " Hz (1 / (2 simulation.time_step output.every))";
+    throw InputError(source, "output.rail_accel_lowpass_hz", m.str());
   }
 }
 
+}  // namespace
+
+void ValidateCase(const Case& c, const std::string& source) {
+  RequirePlainName(c.name, source, "name", true);
+  ValidateSupports(c, source);
+  ValidateVehicle(c, source);
+  ValidateMemory(c, source);
+  ValidateGeometry(c, source);
+  ValidateContactZone(c, source);
+  ValidateOutputs(c, source);
+  ValidateTimeStep(c, source);
+}
+
+namespace {
+
+std::string QuotedTomlString(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char ch : text) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      quoted += '\\';
+      quoted += ch;
+    } else if (byte < 0x20 || byte == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof(escape), "\\u%04x", byte);
+      quoted += escape;
+    } else {
+      quoted += ch;
+    }
+  }
+  return quoted + "\"";
+}
+
+// A value as TOML text; reals in their shortest form that reads back exactly ("5e-06",
+// "0.5435", "60.0"), where toml++ would write 17 digits ("5.0000000000000004e-06").
+std::string TomlValueText(const toml::node& node) {
+  if (const auto* integer = node.as_integer()) return std::to_string(integer->get());
+  if (const auto* real = node.as_floating_point()) {
+    char buffer[64];
+    auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), real->get());
+    std::string text(buffer, end);
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // "60" is an integer
+    return text;
+  }
+  if (const auto* boolean = node.as_boolean()) return boolean->get() ? "true" : "false";
+  if (const auto* string = node.as_string()) return QuotedTomlString(string->get());
+  if (const auto* array = node.as_array()) {
+    std::string text = "[";
+    for (size_t i = 0; i < array->size(); ++i) text += (i ? ", " : "") + TomlValueText((*array)[i]);
+    return text + "]";
+  }
+  if (const auto* table = node.as_table()) {
+    std::string text = "{ ";
+    bool first = true;
+    for (const auto& [key, value] : *table) {
+      text += (first ? "" : ", ") + std::string(key.str()) + " = " + TomlValueText(value);
+      first = false;
+    }
+    return text + " }";
+  }
+  WT_CHECK(false, "a date or time in an encoded case");
+}
+
+}  // namespace
+
 std::string CaseToToml(const Case& c) {
+  const Schema<Case>& schema = CaseSchema();
+  const toml::table encoded = schema.Encode(c);
+  // Keys in declaration order, grouped by section (top-level keys first, as TOML requires).
+  std::vector<std::pair<std::string, std::string>> sections{{"", ""}};  // name, "key = value" lines
+  for (const auto& field : schema.fields()) {
+    const toml::node* node = encoded.at_path(field.key).node();
+    if (!node) continue;  // an unset optional
+    const size_t dot = field.key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : field.key.substr(0, dot);
+    auto it = std::find_if(sections.begin(), sections.end(),
+                           [&](const auto& s) { return s.first == section; });
+    if (it == sections.end()) it = sections.insert(sections.end(), {section, ""});
+    it->second += field.key.substr(dot + 1) + " = " + TomlValueText(*node) + "\n";
+  }
   std::ostringstream out;
   out << "# Resolved case: every input after defaults and overrides (wheeltrack "
       << WHEELTRACK_VERSION << ").\n";
-  out << toml::toml_formatter(CaseSchema().Encode(c)) << "\n";
+  for (const auto& [section, lines] : sections) {
+    if (lines.empty()) continue;
+    if (!section.empty()) out << "\n[" << section << "]\n";
+    out << lines;
+  }
+  for (const auto& table_array : schema.table_arrays()) {
+    const toml::array* entries = encoded.at_path(table_array.key).as_array();
+    if (!entries) continue;
+    for (const toml::node& entry : *entries) {
+      out << "\n[[" << table_array.key << "]]\n";
+      for (const auto& [key, value] : *entry.as_table())
+        out << key.str() << " = " << TomlValueText(value) << "\n";
+    }
+  }
   return out.str();
 }
 
 std::string ConfigReference() {
   std::ostringstream out;
   out << "# Configuration reference\n\n"
+         "<!-- Generated: build/wheeltrack config-reference > docs/config-reference.md -->\n\n"
          "Generated by `wheeltrack config-reference` from the declarations in "
-         "`src/io/case_io.cc`; a test checks that this file matches them. All units SI "
-         "unless the key says otherwise. Keys are written in TOML with their sections, e.g. "
-         "`rail.youngs_modulus` is `youngs_modulus` under `[rail]`. Any key can be changed "
-         "from the command line with `--set key=value` (list elements as `key[i]=value`).\n\n";
-  out << CaseSchema().Reference(Case{});
+         "`src/io/case_io.cc`; a test checks that this file matches them. All units are SI "
+         "unless the unit column says otherwise. Keys are written in TOML with their sections, "
+         "e.g. `rail.youngs_modulus` is `youngs_modulus` under `[rail]`. A key left out takes "
+         "the default shown; only `format_version` is required.\n\n"
+         "Any key can be changed from the command line with `--set key=value` (repeatable); "
+         "the value is read as TOML, and a word that is not TOML is taken as a string:\n\n"
+         "- a number or choice: `--set vehicle.speed_kmh=80`, `--set contact.model=point`\n"
+         "- one list element (0-based): `--set track.support.ballast_stiffness[0]=1e6`\n"
+         "- a whole list: `--set vehicle.masses=[110,640,700,8743]`\n"
+         "- a key of an `[[array of tables]]` entry the file has: "
+         "`--set track.sleeper_override[0].pad_stiffness=50e6`\n\n"
+         "Besides each key's range, a case is checked as a whole before anything runs: list "
+         "lengths that must agree, sleepers and rail nodes that must exist, the wheel's contact "
+         "zone staying on the modelled rail, a time step that resolves the contact, a flat the "
+         "wheel can have, and the memory the run would need.\n\n";
+  out << CaseSchema().Reference(Case{}, true);
   return out.str();
 }
 

@@ -14,18 +14,50 @@
 namespace wt {
 namespace fs = std::filesystem;
 
-StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite)
-    : target_(fs::absolute(target)), overwrite_(overwrite) {
+namespace {
+
+// A run folder written by wheeltrack (or an empty folder): the only kind --overwrite replaces.
+bool IsReplaceable(const fs::path& folder) {
   std::error_code ec;
-  if (fs::exists(target_, ec) && !overwrite_)
-    throw InputError(target.string(), "--out",
-                     "the output folder already exists; choose another or pass --overwrite");
+  if (fs::is_empty(folder, ec)) return true;
+  for (const char* marker : {"summary.json", "sweep.json"})
+    if (fs::exists(folder / marker, ec)) return true;
+  return false;
+}
+
+}  // namespace
+
+StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite) : overwrite_(overwrite) {
+  std::error_code ec;
+  const std::string shown = target.string();
+  if (target.empty()) throw InputError("--out", "", "the output folder name is empty");
+  target_ = fs::absolute(target, ec).lexically_normal();
+  if (ec) throw InputError(shown, "--out", "cannot resolve the path: " + ec.message());
+  if (!target_.has_filename()) target_ = target_.parent_path();  // "runs/x/" -> "runs/x"
+  const std::string name = target_.filename().string();
+  if (name.empty() || name == "." || name == "..")
+    throw InputError(shown, "--out", "name a folder to create, not '" + shown + "'");
+  const fs::file_status status = fs::status(target_, ec);
+  if (fs::exists(status)) {
+    if (!overwrite_)
+      throw InputError(shown, "--out",
+                       "the output folder already exists; choose another or pass --overwrite");
+    if (!fs::is_directory(status))
+      throw InputError(shown, "--out", "exists and is not a folder; it is left untouched");
+    if (!IsReplaceable(target_))
+      throw InputError(shown, "--out",
+                       "--overwrite only replaces a wheeltrack run folder (with summary.json or "
+                       "sweep.json) or an empty folder; this one is left untouched");
+  }
   const fs::path parent = target_.parent_path();
   fs::create_directories(parent, ec);
   if (ec) throw InputError(parent.string(), "--out", "cannot create the folder: " + ec.message());
   std::random_device random;
-  staging_ = parent /
-             ("." + target_.filename().string() + ".partial-" + std::to_string(random() % 1000000));
+  std::string staging_name = ".";
+  staging_name += name;
+  staging_name += ".partial-";
+  staging_name += std::to_string(random() % 1000000);
+  staging_ = parent / staging_name;
   fs::create_directory(staging_, ec);
   if (ec) throw InputError(parent.string(), "--out", "the folder is not writable: " + ec.message());
 }
@@ -40,13 +72,19 @@ void StagedDirectory::Commit() {
   std::error_code ec;
   fs::path old;
   if (fs::exists(target_, ec)) {
-    old = target_.string() + ".old";
-    fs::remove_all(old, ec);
+    if (!overwrite_)
+      throw InputError(target_.string(), "--out",
+                       "the output folder appeared during the run; the results are discarded");
+    // Next to the staging folder, under a name no user folder has.
+    old = staging_.string() + ".old";
     fs::rename(target_, old, ec);
     if (ec) throw InputError(target_.string(), "--out", "cannot replace: " + ec.message());
   }
   fs::rename(staging_, target_, ec);
-  if (ec) throw InputError(target_.string(), "--out", "cannot create: " + ec.message());
+  if (ec) {
+    if (!old.empty()) fs::rename(old, target_, ec);  // put the previous run back
+    throw InputError(target_.string(), "--out", "cannot create: " + ec.message());
+  }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, ec);
 }
@@ -64,17 +102,17 @@ void WriteText(const fs::path& path, const std::string& text) {
   if (!out) throw InputError(path.string(), "", "cannot write the file");
 }
 
-void WriteCsv(const fs::path& path, std::span<const double> time,
-              std::span<const Channel> channels) {
+void WriteCsv(const fs::path& path, std::span<const double> first_values,
+              std::span<const Channel> channels, const std::string& first_column) {
   std::ofstream out(path, std::ios::binary);
-  std::string line = "time [s]";
+  std::string line = first_column;
   for (const Channel& c : channels) line += "," + c.name + " [" + c.unit + "]";
   line += "\n";
   out << line;
   std::string block;
   block.reserve(1 << 20);
-  for (size_t row = 0; row < time.size(); ++row) {
-    AppendNumber(&block, time[row]);
+  for (size_t row = 0; row < first_values.size(); ++row) {
+    AppendNumber(&block, first_values[row]);
     for (const Channel& c : channels) {
       block += ',';
       AppendNumber(&block, c.values[row]);
@@ -167,19 +205,8 @@ void WriteRunFolder(const fs::path& folder, const Case& c, const Simulation& sim
     p.Evaluate(ProfileKind::kExact, theta[i], &exact.values[i], &slope);
     p.Evaluate(ProfileKind::kFourier, theta[i], &fourier.values[i], &slope);
   }
-  {
-    std::ofstream out(folder / "wheel_profile.csv", std::ios::binary);
-    std::string text = "theta [rad],exact_radius [m],fourier_radius [m]\n";
-    for (int i = 0; i < samples; ++i) {
-      AppendNumber(&text, theta[i]);
-      text += ',';
-      AppendNumber(&text, exact.values[i]);
-      text += ',';
-      AppendNumber(&text, fourier.values[i]);
-      text += '\n';
-    }
-    out << text;
-  }
+  WriteCsv(folder / "wheel_profile.csv", theta, std::vector<Channel>{exact, fourier},
+           "theta [rad]");
 }
 
 std::string BriefReport(const Case& c, const RunSummary& s) {

@@ -35,8 +35,10 @@ class StagedDirectory {
 // Fixed-precision (9 significant digits) formatting for CSV and JSON numbers.
 void AppendNumber(std::string* out, double value);
 
-void WriteCsv(const std::filesystem::path& path, std::span<const double> time,
-              std::span<const Channel> channels);
+// One row per sample: the first column (`first_column`, e.g. "time [s]"), then each channel as
+// "name [unit]". Throws InputError when the file cannot be written.
+void WriteCsv(const std::filesystem::path& path, std::span<const double> first_values,
+              std::span<const Channel> channels, const std::string& first_column = "time [s]");
 void WriteText(const std::filesystem::path& path, const std::string& text);
 
 toml::table SummaryTable(const Case& c, const RunSummary& summary);

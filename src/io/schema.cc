@@ -16,6 +16,7 @@ bool Range::Contains(double v) const {
 std::string Range::Describe() const {
   const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
   if (!has_min && !has_max) return "finite";
+  if (min == max && !min_open && !max_open) return schema_detail::FormatReal(min);  // "must be 1"
   if (has_min && !has_max)
     return std::string(min_open ? "> " : ">= ") + schema_detail::FormatReal(min);
   if (!has_min) return std::string(max_open ? "< " : "<= ") + schema_detail::FormatReal(max);
@@ -51,6 +52,9 @@ std::string TypeName(const toml::node& node) {
 }
 
 std::string FormatReal(double value) {
+  // Whole numbers of moderate size in full ("100000", not "1e+05").
+  if (value == std::trunc(value) && std::abs(value) <= 1e6)
+    return std::to_string(static_cast<long long>(value));
   char buffer[64];
   auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
   return std::string(buffer, end);
@@ -168,8 +172,11 @@ void SetByPath(toml::table& doc, const std::string& path, const std::string& val
   try {
     parsed = toml::parse("v = " + value_text);
   } catch (const toml::parse_error&) {
+    const size_t first = value_text.find_first_not_of(" \t");
+    const size_t last = value_text.find_last_not_of(" \t");
     parsed = toml::table{};
-    parsed.insert("v", value_text);
+    parsed.insert("v", first == std::string::npos ? std::string()
+                                                  : value_text.substr(first, last - first + 1));
   }
   toml::node& value = *parsed.get("v");
   const std::vector<PathPart> parts = ParsePath(path, source);

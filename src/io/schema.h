@@ -94,10 +94,15 @@ class Schema {
               const std::vector<std::string>& required = {},
               const std::string& where_prefix = "") const;
   toml::table Encode(const Owner& owner) const;
-  // Markdown table: key | kind | unit | default | range | meaning.
-  std::string Reference(const Owner& defaults) const;
+  // Markdown table: key | kind | unit | default | range | meaning. With `by_section`, one table
+  // per top-level section ("## `[rail]`"), each followed by its arrays of tables.
+  std::string Reference(const Owner& defaults, bool by_section = false) const;
 
  private:
+  // A field with its descriptive members set; the caller adds decode, encode and to_text.
+  static Field DescribedField(std::string key, std::string kind, std::string unit, std::string doc,
+                              std::string range, bool optional = false);
+
   std::vector<Field> fields_;
   std::vector<TableArray> table_arrays_;
 };

@@ -27,9 +27,23 @@ toml::array ToArray(const std::vector<double>& values);
 }  // namespace schema_detail
 
 template <class Owner>
+typename Schema<Owner>::Field Schema<Owner>::DescribedField(std::string key, std::string kind,
+                                                            std::string unit, std::string doc,
+                                                            std::string range, bool optional) {
+  Field field;
+  field.key = std::move(key);
+  field.kind = std::move(kind);
+  field.unit = std::move(unit);
+  field.doc = std::move(doc);
+  field.range = std::move(range);
+  field.optional = optional;
+  return field;
+}
+
+template <class Owner>
 void Schema<Owner>::Real(std::string key, std::string unit, Range range, std::string doc,
                          std::function<double&(Owner&)> ref) {
-  Field f{key, "real", unit, doc, range.Describe()};
+  Field f = DescribedField(key, "real", unit, doc, range.Describe());
   f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
                           const std::string& where) {
     ref(o) = schema_detail::DecodeReal(n, range, file, where);
@@ -46,7 +60,7 @@ void Schema<Owner>::Real(std::string key, std::string unit, Range range, std::st
 template <class Owner>
 void Schema<Owner>::OptionalReal(std::string key, std::string unit, Range range, std::string doc,
                                  std::function<std::optional<double>&(Owner&)> ref) {
-  Field f{key, "real", unit, doc, range.Describe(), true};
+  Field f = DescribedField(key, "real", unit, doc, range.Describe(), true);
   f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
                           const std::string& where) {
     ref(o) = schema_detail::DecodeReal(n, range, file, where);
@@ -65,7 +79,7 @@ void Schema<Owner>::OptionalReal(std::string key, std::string unit, Range range,
 template <class Owner>
 void Schema<Owner>::Integer(std::string key, Range range, std::string doc,
                             std::function<int&(Owner&)> ref) {
-  Field f{key, "integer", "", doc, range.Describe()};
+  Field f = DescribedField(key, "integer", "", doc, range.Describe());
   f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
                           const std::string& where) {
     ref(o) = schema_detail::DecodeInteger(n, range, file, where);
@@ -79,7 +93,7 @@ void Schema<Owner>::Integer(std::string key, Range range, std::string doc,
 
 template <class Owner>
 void Schema<Owner>::Bool(std::string key, std::string doc, std::function<bool&(Owner&)> ref) {
-  Field f{key, "bool", "", doc, "true, false"};
+  Field f = DescribedField(key, "bool", "", doc, "true, false");
   f.decode = [ref](const toml::node& n, Owner& o, const std::string& file,
                    const std::string& where) {
     if (!n.is_boolean())
@@ -99,7 +113,7 @@ void Schema<Owner>::Bool(std::string key, std::string doc, std::function<bool&(O
 template <class Owner>
 void Schema<Owner>::Text(std::string key, std::string doc,
                          std::function<std::string&(Owner&)> ref) {
-  Field f{key, "string", "", doc, "any text"};
+  Field f = DescribedField(key, "string", "", doc, "any text");
   f.decode = [ref](const toml::node& n, Owner& o, const std::string& file,
                    const std::string& where) {
     if (!n.is_string())
@@ -120,7 +134,7 @@ void Schema<Owner>::Choice(std::string key, std::vector<std::pair<std::string, E
                            std::string doc, std::function<Enum&(Owner&)> ref) {
   std::string names;
   for (const auto& [name, value] : choices) names += (names.empty() ? "" : ", ") + name;
-  Field f{key, "choice", "", doc, names};
+  Field f = DescribedField(key, "choice", "", doc, names);
   f.decode = [ref, choices, names](const toml::node& n, Owner& o, const std::string& file,
                                    const std::string& where) {
     if (!n.is_string())
@@ -150,7 +164,7 @@ void Schema<Owner>::Choice(std::string key, std::vector<std::pair<std::string, E
 template <class Owner>
 void Schema<Owner>::RealList(std::string key, std::string unit, Range range, std::string doc,
                              std::function<std::vector<double>&(Owner&)> ref) {
-  Field f{key, "real list", unit, doc, "each " + range.Describe()};
+  Field f = DescribedField(key, "real list", unit, doc, "each " + range.Describe());
   f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
                           const std::string& where) {
     ref(o) = schema_detail::DecodeRealList(n, range, file, where);
@@ -168,7 +182,7 @@ template <class Owner>
 void Schema<Owner>::OptionalRealList(
     std::string key, std::string unit, Range range, std::string doc,
     std::function<std::optional<std::vector<double>>&(Owner&)> ref) {
-  Field f{key, "real list", unit, doc, "each " + range.Describe(), true};
+  Field f = DescribedField(key, "real list", unit, doc, "each " + range.Describe(), true);
   f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
                           const std::string& where) {
     ref(o) = schema_detail::DecodeRealList(n, range, file, where);
@@ -187,7 +201,7 @@ void Schema<Owner>::OptionalRealList(
 template <class Owner>
 void Schema<Owner>::IntegerList(std::string key, Range range, std::string doc,
                                 std::function<std::vector<int>&(Owner&)> ref) {
-  Field f{key, "integer list", "", doc, "each " + range.Describe()};
+  Field f = DescribedField(key, "integer list", "", doc, "each " + range.Describe());
   f.decode = [ref, range](const toml::node& n, Owner& o, const std::string& file,
                           const std::string& where) {
     const toml::array* array = n.as_array();
@@ -216,7 +230,7 @@ void Schema<Owner>::IntegerList(std::string key, Range range, std::string doc,
 template <class Owner>
 void Schema<Owner>::TextList(std::string key, std::string doc,
                              std::function<std::vector<std::string>&(Owner&)> ref) {
-  Field f{key, "string list", "", doc, "non-empty strings"};
+  Field f = DescribedField(key, "string list", "", doc, "non-empty strings");
   f.decode = [ref](const toml::node& n, Owner& o, const std::string& file,
                    const std::string& where) {
     const toml::array* array = n.as_array();
@@ -343,17 +357,50 @@ toml::table Schema<Owner>::Encode(const Owner& owner) const {
 }
 
 template <class Owner>
-std::string Schema<Owner>::Reference(const Owner& defaults) const {
+std::string Schema<Owner>::Reference(const Owner& defaults, bool by_section) const {
+  // A table cell: '|' would end it.
+  auto cell = [](const std::string& text) {
+    std::string escaped;
+    for (char ch : text) {
+      if (ch == '|') escaped += '\\';
+      escaped += ch;
+    }
+    return escaped;
+  };
+  auto section_of = [by_section](const std::string& key) {
+    return by_section ? key.substr(0, key.find('.') == std::string::npos ? 0 : key.find('.'))
+                      : std::string();
+  };
   std::ostringstream out;
-  out << "| key | kind | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+  auto table_arrays_of = [&](const std::string& section) {
+    for (const TableArray& t : table_arrays_) {
+      if (section_of(t.key) != section) continue;
+      out << "\n`[[" << t.key << "]]`: " << cell(t.doc) << " Each entry has these keys:\n\n"
+          << t.reference();
+    }
+  };
+  const char* header =
+      "| key | kind | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+  std::optional<std::string> section;
   for (const Field& f : fields_) {
-    out << "| `" << f.key << "` | " << f.kind << " | " << (f.unit.empty() ? "-" : f.unit) << " | `"
-        << f.to_text(defaults) << "` | " << f.range << " | " << f.doc << " |\n";
+    const std::string field_section = section_of(f.key);
+    if (!section || *section != field_section) {
+      if (section) {
+        table_arrays_of(*section);
+        out << "\n";
+      }
+      section = field_section;
+      if (by_section)
+        out << (field_section.empty() ? std::string("## Top-level keys")
+                                      : "## `[" + field_section + "]`")
+            << "\n\n";
+      out << header;
+    }
+    out << "| `" << f.key << "` | " << f.kind << " | " << (f.unit.empty() ? "-" : cell(f.unit))
+        << " | `" << cell(f.to_text(defaults)) << "` | " << cell(f.range) << " | " << cell(f.doc)
+        << " |\n";
   }
-  for (const TableArray& t : table_arrays_) {
-    out << "\n`[[" << t.key << "]]`: " << t.doc << " Each entry has these keys:\n\n"
-        << t.reference();
-  }
+  if (section) table_arrays_of(*section);
   return out.str();
 }
 

@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "integration/generalized_alpha.h"
+#include "io/case_io.h"
 #include "io/errors.h"
+#include "io/interrupt.h"
 #include "post/filters.h"
 
 namespace wt {
@@ -225,9 +227,28 @@ SimulationResult Simulation::Run() {
     p.dofs = track_->element_dofs(p.element);
     probes.push_back(p);
   };
+  // Output selections index into the model: check them even for a case built in code, which
+  // has not been through ValidateCase.
   for (int node : case_.output.rail_nodes)
-    add_probe("node" + std::to_string(node), track_->node_position(node - 1));
-  for (double x : case_.output.rail_positions) add_probe("x" + FormatNumber(x) + "m", x);
+    if (node < 1 || node > track_->rail_nodes())
+      throw InputError("case", "output.rail_nodes",
+                       "node " + std::to_string(node) + " does not exist");
+  for (double x : case_.output.rail_positions)
+    if (x < 0 || x > track_->rail_length())
+      throw InputError("case", "output.rail_positions", "position outside the rail");
+  for (int sl : case_.output.sleepers)
+    if (sl < 1 || sl > track_->sleepers())
+      throw InputError("case", "output.sleepers",
+                       "sleeper " + std::to_string(sl) + " does not exist" +
+                           (track_->discrete_supports() ? "" : " (no discrete supports)"));
+  for (int node : case_.output.rail_nodes)
+    add_probe(std::string("node").append(std::to_string(node)), track_->node_position(node - 1));
+  for (double x : case_.output.rail_positions) {
+    std::string label = "x";
+    label += FormatNumber(x);
+    label += "m";
+    add_probe(label, x);
+  }
 
   auto make_group = [&](const std::string& file) {
     ChannelGroup g;
@@ -347,6 +368,7 @@ SimulationResult Simulation::Run() {
   for (long step = 1; step <= steps; ++step) {
     integrator->Step();
     record(step);
+    if ((step & 1023) == 0) ThrowIfInterrupted();
   }
   const IntegratorStats stats = integrator->stats();
   summary.steps = stats.steps;
@@ -384,7 +406,18 @@ SimulationResult Simulation::Run() {
       if (t > case_.simulation.duration) break;
       if (t >= 0.0) passages.push_back(t);
     }
-    summary.impacts = FindFlatImpacts(result.step_time, result.step_force, passages, 0.25 * period);
+    const double window = 0.25 * period;
+    summary.impacts = FindFlatImpacts(result.step_time, result.step_force, passages, window);
+    // The landing ends the first (merged) flight that starts in the passage's window.
+    for (size_t i = 0; i < summary.impacts.size(); ++i) {
+      summary.impacts[i].landing_s = std::nan("");
+      for (const ContactLossInterval& l : summary.contact_loss) {
+        if (std::abs(l.start_s - passages[i]) <= window) {
+          if (l.end_s < case_.simulation.duration) summary.impacts[i].landing_s = l.end_s + dt;
+          break;
+        }
+      }
+    }
   } else {
     summary.impacts = FindLandingImpacts(result.step_time, result.step_force);
   }

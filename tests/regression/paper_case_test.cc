@@ -83,7 +83,9 @@ TEST_F(PaperCase60, ForceIsZeroExactlyWhenNoRayPenetrates) {
   const auto& force = contact.channels[0].values;
   const auto& penetration = contact.channels[1].values;
   for (size_t i = 0; i < force.size(); ++i) {
-    if (penetration[i] < 0) EXPECT_EQ(force[i], 0.0) << "row " << i;
+    if (penetration[i] < 0) {
+      EXPECT_EQ(force[i], 0.0) << "row " << i;
+    }
     EXPECT_GE(force[i], 0.0);
   }
 }

@@ -1,0 +1,263 @@
+// Helpers of the CLI tests: running the built wheeltrack binary, scratch folders, reading
+// files, and a small JSON reader for summary.json (the project has no JSON library).
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace wt::cli_test {
+
+namespace fs = std::filesystem;
+
+inline const fs::path kBinary = WHEELTRACK_BINARY;
+inline const fs::path kSourceDir = WHEELTRACK_SOURCE_DIR;
+inline const fs::path kPaperCase = kSourceDir / "data/cases/paper-60kmh.toml";
+inline const fs::path kBadInputDir = kSourceDir / "data/bad";
+
+// Overrides that shorten the paper case to a run of a fraction of a second.
+inline const std::vector<std::string> kShortRun = {"--set", "simulation.duration=0.01", "--set",
+                                                   "output.every=10"};
+
+struct RunResult {
+  int exit_code = -1;  // -1: killed by a signal
+  std::string out, err;
+};
+
+inline std::string ShellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char ch : text) {
+    if (ch == '\'')
+      quoted += "'\\''";
+    else
+      quoted += ch;
+  }
+  quoted += '\'';
+  return quoted;
+}
+
+inline std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+inline void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// A fresh empty folder under the system temporary folder, removed by the destructor.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& label) {
+    static std::atomic<int> counter{0};
+    std::string name = "wheeltrack-test-" + label + "-" + std::to_string(getpid()) + "-" +
+                       std::to_string(counter++);
+    for (char& ch : name)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
+    path_ = fs::temp_directory_path() / name;
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+  // Names of the entries directly inside, hidden ones included.
+  std::set<std::string> Entries() const {
+    std::set<std::string> names;
+    for (const auto& entry : fs::directory_iterator(path_))
+      names.insert(entry.path().filename().string());
+    return names;
+  }
+
+ private:
+  fs::path path_;
+};
+
+// Runs the wheeltrack binary with `args` in `work_dir`, capturing stdout and stderr.
+inline RunResult RunWheeltrack(const std::vector<std::string>& args, const fs::path& work_dir) {
+  const fs::path out_file = work_dir / ".stdout.txt", err_file = work_dir / ".stderr.txt";
+  std::string command = "cd ";
+  command += ShellQuote(work_dir.string());
+  command += " && timeout 300 ";
+  command += ShellQuote(kBinary.string());
+  for (const std::string& arg : args) {
+    command += ' ';
+    command += ShellQuote(arg);
+  }
+  command += " >";
+  command += ShellQuote(out_file.string());
+  command += " 2>";
+  command += ShellQuote(err_file.string());
+  const int status = std::system(command.c_str());
+  RunResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = ReadFile(out_file);
+  result.err = ReadFile(err_file);
+  fs::remove(out_file);
+  fs::remove(err_file);
+  return result;
+}
+
+// Number of lines of `text` (a final line without '\n' counts).
+inline int LineCount(const std::string& text) {
+  int lines = 0;
+  for (char ch : text) lines += ch == '\n';
+  return lines + (!text.empty() && text.back() != '\n');
+}
+
+// A parsed JSON value: enough of JSON for summary.json and sweep.json.
+struct Json {
+  enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = Kind::kNull;
+  bool boolean = false;
+  double number = 0.0;
+  std::string string;
+  std::vector<Json> array;
+  std::map<std::string, Json> object;
+
+  bool Has(const std::string& key) const { return object.count(key) > 0; }
+  const Json& operator[](const std::string& key) const {
+    const auto it = object.find(key);
+    if (it == object.end()) throw std::runtime_error("no key '" + key + "'");
+    return it->second;
+  }
+
+  static Json Parse(const std::string& text) {
+    size_t at = 0;
+    Json value = ParseValue(text, at);
+    SkipSpace(text, at);
+    if (at != text.size()) throw std::runtime_error("trailing text in JSON");
+    return value;
+  }
+
+ private:
+  static void SkipSpace(const std::string& text, size_t& at) {
+    while (at < text.size() && std::isspace(static_cast<unsigned char>(text[at]))) ++at;
+  }
+  static void Expect(const std::string& text, size_t& at, char ch) {
+    SkipSpace(text, at);
+    if (at >= text.size() || text[at] != ch)
+      throw std::runtime_error(std::string("expected '") + ch + "' in JSON at " +
+                               std::to_string(at));
+    ++at;
+  }
+  static std::string ParseString(const std::string& text, size_t& at) {
+    Expect(text, at, '"');
+    std::string value;
+    while (at < text.size() && text[at] != '"') {
+      if (text[at] == '\\' && at + 1 < text.size()) {
+        const char escaped = text[++at];
+        value += escaped == 'n' ? '\n' : escaped == 't' ? '\t' : escaped;
+      } else {
+        value += text[at];
+      }
+      ++at;
+    }
+    Expect(text, at, '"');
+    return value;
+  }
+  static Json ParseValue(const std::string& text, size_t& at) {
+    SkipSpace(text, at);
+    if (at >= text.size()) throw std::runtime_error("unexpected end of JSON");
+    Json value;
+    const char ch = text[at];
+    if (ch == '{') {
+      value.kind = Kind::kObject;
+      ++at;
+      SkipSpace(text, at);
+      if (text[at] == '}') return ++at, value;
+      while (true) {
+        const std::string key = ParseString(text, at);
+        Expect(text, at, ':');
+        value.object[key] = ParseValue(text, at);
+        SkipSpace(text, at);
+        if (text[at] == ',') {
+          ++at;
+          continue;
+        }
+        Expect(text, at, '}');
+        return value;
+      }
+    }
+    if (ch == '[') {
+      value.kind = Kind::kArray;
+      ++at;
+      SkipSpace(text, at);
+      if (text[at] == ']') return ++at, value;
+      while (true) {
+        value.array.push_back(ParseValue(text, at));
+        SkipSpace(text, at);
+        if (text[at] == ',') {
+          ++at;
+          continue;
+        }
+        Expect(text, at, ']');
+        return value;
+      }
+    }
+    if (ch == '"') {
+      value.kind = Kind::kString;
+      value.string = ParseString(text, at);
+      return value;
+    }
+    for (const auto& [word, kind, boolean] :
+         {std::tuple{"true", Kind::kBool, true}, std::tuple{"false", Kind::kBool, false},
+          std::tuple{"null", Kind::kNull, false}}) {
+      if (text.compare(at, std::string(word).size(), word) == 0) {
+        at += std::string(word).size();
+        value.kind = kind;
+        value.boolean = boolean;
+        return value;
+      }
+    }
+    size_t end = at;
+    while (end < text.size() && std::string("+-0123456789.eE").find(text[end]) != std::string::npos)
+      ++end;
+    if (end == at) throw std::runtime_error("bad JSON value at " + std::to_string(at));
+    value.kind = Kind::kNumber;
+    value.number = std::stod(text.substr(at, end - at));
+    at = end;
+    return value;
+  }
+};
+
+// Splits a CSV line at commas (the project's CSVs have no quoted fields).
+inline std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.push_back("");
+  return fields;
+}
+
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::istringstream in(text);
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace wt::cli_test
