@@ -34,8 +34,19 @@ target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplu
 target_compile_definitions(wheeltrack_core PUBLIC WHEELTRACK_VERSION="${PROJECT_VERSION}"
                            WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# Calibration: optimiser adapters (Ceres, NLopt) over the core's residual function. Only this
+# library includes Ceres and NLopt.
+find_package(Ceres 2.1 REQUIRED)
+# NLopt ships two CMake configs (C and C++ builds); the C++ one has StoGO and AGS.
+find_package(NLopt 2.7 REQUIRED CONFIG NAMES NLopt
+             PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+file(GLOB_RECURSE WHEELTRACK_CALIBRATION_SOURCES CONFIGURE_DEPENDS calibration/*.cc)
+add_library(wheeltrack_calibration STATIC ${WHEELTRACK_CALIBRATION_SOURCES})
+target_include_directories(wheeltrack_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/calibration)
+target_link_libraries(wheeltrack_calibration PUBLIC wheeltrack_core Ceres::ceres NLopt::nlopt_cxx)
+
 add_executable(wheeltrack src/cli/main.cc)
-target_link_libraries(wheeltrack PRIVATE wheeltrack_core)
+target_link_libraries(wheeltrack PRIVATE wheeltrack_core wheeltrack_calibration)
 
 if(WHEELTRACK_BUILD_TESTS)
   enable_testing()
@@ -44,7 +55,8 @@ if(WHEELTRACK_BUILD_TESTS)
   file(GLOB_RECURSE WHEELTRACK_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
   add_executable(wheeltrack_tests ${WHEELTRACK_TEST_SOURCES})
   target_include_directories(wheeltrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  target_link_libraries(wheeltrack_tests PRIVATE wheeltrack_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(wheeltrack_tests PRIVATE wheeltrack_core wheeltrack_calibration GTest::gtest
+                                               GTest::gtest_main)
   target_compile_definitions(wheeltrack_tests PRIVATE
                              WHEELTRACK_BINARY="$<TARGET_FILE:wheeltrack>")
   add_dependencies(wheeltrack_tests wheeltrack)

@@ -6,6 +6,7 @@
 #include <new>
 #include <string>
 
+#include "calibrate.h"
 #include "cli/commands.h"
 #include "io/case_io.h"
 #include "io/errors.h"
@@ -46,6 +47,29 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   sw->add_flag("--overwrite", sweep.overwrite, "Replace an existing folder");
 
+  wt::calib::CalibrateOptions calibrate;
+  CLI::App* cal = app.add_subcommand("calibrate", "Fit parameters to traces and targets");
+  cal->add_option("spec", calibrate.spec_file, "Calibration spec (TOML)")->required();
+  cal->add_option("--set", calibrate.overrides, "Override a spec key: key=value (repeatable)");
+  cal->add_option("--out", calibrate.out, "Result folder (default runs/<spec name>)");
+  cal->add_flag("--overwrite", calibrate.overwrite, "Replace an existing result folder");
+
+  wt::calib::SynthOptions synth;
+  CLI::App* syn = app.add_subcommand("synth", "Write synthetic measurements from known truth");
+  syn->add_option("case", synth.case_file, "Case file (TOML)")->required();
+  syn->add_option("--set", synth.overrides, "Override a setting: key=value (repeatable)");
+  syn->add_option("--channel", synth.channels,
+                  "NAME=OUTPUT[:LOCATION], e.g. s8=rail_accel:node=71, w=mass_accel:contact_mass")
+      ->required();
+  syn->add_option("--rate", synth.rate_hz, "Sampling rate (Hz)")->required();
+  syn->add_option("--noise", synth.noise, "Noise standard deviation (channel unit)");
+  syn->add_option("--noise-fraction", synth.noise_fraction,
+                  "Noise standard deviation as a fraction of the channel's RMS");
+  syn->add_option("--offset", synth.offset_s, "Time offset (s): model time = measured + offset");
+  syn->add_option("--seed", synth.seed, "Noise seed");
+  syn->add_option("--out", synth.out, "CSV file to write")->required();
+  syn->add_flag("--overwrite", synth.overwrite, "Replace an existing file");
+
   CLI::App* reference = app.add_subcommand(
       "config-reference", "Print the reference of every case key (docs/config-reference.md)");
 
@@ -78,6 +102,8 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return wt::RunSimulate(simulate);
     if (*sw) return wt::RunSweep(sweep);
+    if (*cal) return wt::calib::RunCalibrateCommand(calibrate);
+    if (*syn) return wt::calib::RunSynthCommand(synth);
     if (*reference) {
       std::cout << wt::ConfigReference();
       return 0;

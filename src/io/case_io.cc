@@ -463,6 +463,12 @@ InputError Locate(const InputError& error, const toml::table& doc, const std::st
 
 }  // namespace
 
+void SetCaseValue(toml::table& doc, const std::string& path, const std::string& value_text,
+                  const std::string& source) {
+  InsertDefaultList(doc, path);
+  SetByPath(doc, path, value_text, source);
+}
+
 Case CaseFromToml(toml::table doc, const std::string& source,
                   const std::vector<std::string>& overrides) {
   std::vector<std::string> set_paths;

@@ -18,6 +18,11 @@ const Schema<Case>& CaseSchema();
 toml::table ReadTomlFile(const std::string& path);
 
 // Applies "key=value" overrides (--set) to the tree, then decodes and validates it.
+// Sets one case key in a tree, as --set does (a list element of a list the file leaves at its
+// default gets the default list first).
+void SetCaseValue(toml::table& doc, const std::string& path, const std::string& value_text,
+                  const std::string& source = "--set");
+
 Case CaseFromToml(toml::table doc, const std::string& source,
                   const std::vector<std::string>& overrides = {});
 Case LoadCase(const std::string& path, const std::vector<std::string>& overrides = {});

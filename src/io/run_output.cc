@@ -20,7 +20,7 @@ namespace {
 bool IsReplaceable(const fs::path& folder) {
   std::error_code ec;
   if (fs::is_empty(folder, ec)) return true;
-  for (const char* marker : {"summary.json", "sweep.json"})
+  for (const char* marker : {"summary.json", "sweep.json", "calibration.json"})
     if (fs::exists(folder / marker, ec)) return true;
   return false;
 }
@@ -45,9 +45,10 @@ StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite) : overw
     if (!fs::is_directory(status))
       throw InputError(shown, "--out", "exists and is not a folder; it is left untouched");
     if (!IsReplaceable(target_))
-      throw InputError(shown, "--out",
-                       "--overwrite only replaces a wheeltrack run folder (with summary.json or "
-                       "sweep.json) or an empty folder; this one is left untouched");
+      throw InputError(
+          shown, "--out",
+          "--overwrite only replaces a wheeltrack run folder (with summary.json or "
+          "sweep.json or calibration.json) or an empty folder; this one is left untouched");
   }
   const fs::path parent = target_.parent_path();
   fs::create_directories(parent, ec);

@@ -1,0 +1,48 @@
+// The calibrate and synth commands: optimiser dispatch, multi-start, the run folder.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/analysis.h"
+#include "core/outcome.h"
+#include "core/problem.h"
+
+namespace wt::calib {
+
+struct CalibrationRun {
+  SolverOutcome best;
+  std::vector<SolverOutcome> starts;  // one per start of the design
+  FitAnalysis analysis;
+  double wall_s = 0.0;
+};
+
+// Runs the spec's optimiser from the initial point and, with optimizer.starts > 1, from a
+// Latin-hypercube design of further starts (seeded), keeping the best.
+CalibrationRun RunCalibration(const CalibrationProblem& problem);
+
+std::string MethodName(Method method);
+
+struct CalibrateOptions {
+  std::string spec_file;
+  std::vector<std::string> overrides;  // --set on the spec
+  std::string out;
+  bool overwrite = false;
+};
+int RunCalibrateCommand(const CalibrateOptions& options);
+
+struct SynthOptions {
+  std::string case_file;
+  std::vector<std::string> overrides;
+  std::vector<std::string> channels;  // NAME=OUTPUT[:LOCATION], e.g. s8=rail_accel:node=71
+  double rate_hz = 25600;
+  double noise = 0.0;           // absolute noise sd (channel unit)
+  double noise_fraction = 0.0;  // noise sd as a fraction of the channel's RMS
+  double offset_s = 0.0;        // measured time = model time - offset
+  unsigned seed = 1;
+  std::string out;  // CSV file
+  bool overwrite = false;
+};
+int RunSynthCommand(const SynthOptions& options);
+
+}  // namespace wt::calib

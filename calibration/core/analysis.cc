@@ -1,0 +1,123 @@
+#include "core/analysis.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace wt::calib {
+namespace {
+
+constexpr double kPoorRelativeError = 0.25;  // SE above 25 % of the value: poorly determined
+constexpr double kHighCorrelation = 0.98;    // |rho| above this: the pair is not separable
+constexpr double kIllConditioned = 1e8;      // of the range-scaled Jacobian
+constexpr double kAutocorrelated = 0.5;      // lag-1 autocorrelation of the residuals
+
+std::string Format(double x) {
+  std::ostringstream s;
+  s.precision(3);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+FitAnalysis AnalyzeFit(const CalibrationProblem& problem, const std::vector<double>& u) {
+  FitAnalysis a;
+  const int n = problem.num_parameters(), m = problem.num_residuals();
+  std::vector<double> r(m), jacobian(static_cast<size_t>(m) * n);
+  std::string error;
+  for (int j = 0; j < n; ++j) {
+    const ParameterInfo& p = problem.parameters()[j];
+    ParameterEstimate e;
+    e.name = p.name;
+    e.log = p.log;
+    e.initial = problem.ToPhysical(j, p.initial);
+    e.lower = problem.ToPhysical(j, p.lower);
+    e.upper = problem.ToPhysical(j, p.upper);
+    e.value = problem.ToPhysical(j, u[j]);
+    const double range = p.upper - p.lower;
+    e.at_bound = u[j] - p.lower < 1e-6 * range || p.upper - u[j] < 1e-6 * range;
+    a.parameters.push_back(e);
+  }
+  if (!problem.Residuals(u, r, &error, "analysis") || !problem.Jacobian(u, r, jacobian, &error)) {
+    a.warnings.push_back("the Jacobian at the best point could not be computed: " + error);
+    return a;
+  }
+  a.jacobian_ok = true;
+  const Eigen::Map<const Eigen::MatrixXd> J(jacobian.data(), m, n);
+  const Eigen::Map<const Eigen::VectorXd> res(r.data(), m);
+  const double cost = 0.5 * res.squaredNorm();
+  a.s2 = m > n ? 2 * cost / (m - n) : NAN;
+
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+  const Eigen::VectorXd sigma = svd.singularValues();
+  const double tolerance = sigma(0) * 1e-12 * std::max(m, n);
+  Eigen::VectorXd inverse_sq = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < n; ++k)
+    inverse_sq(k) =
+        sigma(k) > tolerance ? 1.0 / (sigma(k) * sigma(k)) : 1.0 / (tolerance * tolerance);
+  const Eigen::MatrixXd covariance =
+      a.s2 * svd.matrixV() * inverse_sq.asDiagonal() * svd.matrixV().transpose();
+
+  // Conditioning with columns scaled by the parameter ranges (unit-free).
+  Eigen::MatrixXd scaled = J;
+  for (int j = 0; j < n; ++j)
+    scaled.col(j) *= problem.parameters()[j].upper - problem.parameters()[j].lower;
+  Eigen::JacobiSVD<Eigen::MatrixXd> scaled_svd(scaled);
+  const Eigen::VectorXd ss = scaled_svd.singularValues();
+  a.condition_number = ss(n - 1) > 0 ? ss(0) / ss(n - 1) : INFINITY;
+
+  a.correlation = Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j)
+        a.correlation(i, j) = covariance(i, j) / std::sqrt(covariance(i, i) * covariance(j, j));
+
+  for (int j = 0; j < n; ++j) {
+    ParameterEstimate& e = a.parameters[j];
+    const double se_u = std::sqrt(std::max(covariance(j, j), 0.0));
+    e.standard_error = e.log ? e.value * se_u : se_u;
+    e.relative_error = e.standard_error / std::abs(e.value);
+    // RMS residual change per 1 % change of the value.
+    const double du = e.log ? 0.01 : 0.01 * std::abs(e.value);
+    e.sensitivity = J.col(j).norm() * du / std::sqrt(static_cast<double>(m));
+    const bool nuisance = problem.parameters()[j].kind != ParameterInfo::Kind::kModel;
+    const double relative = nuisance ? e.standard_error / (e.upper - e.lower) : e.relative_error;
+    if (!(relative <= kPoorRelativeError)) {
+      e.well_determined = false;
+      a.warnings.push_back(e.name + " is poorly determined: standard error " +
+                           Format(e.standard_error) + " (" + Format(100 * relative) +
+                           (nuisance ? " % of its range)" : " % of its value)") +
+                           "; the data do not pin it down");
+    }
+    if (e.at_bound) a.warnings.push_back(e.name + " ended at a bound: its error is not reliable");
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (std::abs(a.correlation(i, j)) > kHighCorrelation)
+        a.warnings.push_back(a.parameters[i].name + " and " + a.parameters[j].name +
+                             " are correlated (" + Format(a.correlation(i, j)) +
+                             "): the data constrain a combination of them, not each one");
+  if (a.condition_number > kIllConditioned)
+    a.warnings.push_back("the problem is ill-conditioned (condition number " +
+                         Format(a.condition_number) + ")");
+
+  // Lag-1 autocorrelation of the trace residuals (within each channel).
+  const int traces = problem.num_trace_residuals();
+  if (traces > 2) {
+    double num = 0, den = 0;
+    for (int i = 0; i < traces; ++i) {
+      den += r[i] * r[i];
+      if (i + 1 < traces) num += r[i] * r[i + 1];
+    }
+    a.residual_lag1_autocorrelation = den > 0 ? num / den : 0;
+    if (a.residual_lag1_autocorrelation > kAutocorrelated) {
+      const double rho = a.residual_lag1_autocorrelation;
+      a.warnings.push_back("the trace residuals are autocorrelated (lag-1 " + Format(rho) +
+                           "): the standard errors are optimistic, by about a factor " +
+                           Format(std::sqrt((1 + rho) / (1 - rho))));
+    }
+  }
+  return a;
+}
+
+}  // namespace wt::calib

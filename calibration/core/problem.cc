@@ -1,0 +1,402 @@
+#include "core/problem.h"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <thread>
+
+#include "core/sensors.h"
+#include "io/case_io.h"
+#include "io/errors.h"
+#include "io/interrupt.h"
+#include "post/filters.h"
+
+namespace wt::calib {
+namespace {
+
+constexpr double kStandardGravity = 9.81;  // m/s^2, the "g" of traces and targets
+constexpr size_t kCacheSize = 16;          // model runs kept (Jacobian columns, offsets)
+
+std::string Exact(double x) {
+  char buffer[64];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  return std::string(buffer, end);
+}
+
+}  // namespace
+
+CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(spec)) {
+  base_doc_ = ReadTomlFile(spec_.base_case);
+  for (const std::string& o : spec_.set) {
+    const size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(spec_.source, "set", "'" + o + "': expected KEY=VALUE");
+    SetCaseValue(base_doc_, o.substr(0, eq), o.substr(eq + 1), spec_.source + ": set");
+  }
+  base_case_ = CaseFromToml(base_doc_, spec_.base_case);
+
+  // Free model parameters: the key must exist and take a real value.
+  for (size_t i = 0; i < spec_.parameters.size(); ++i) {
+    const FreeParameter& p = spec_.parameters[i];
+    const std::string where = "parameter[" + std::to_string(i) + "].key";
+    toml::table probe = base_doc_;
+    try {
+      SetCaseValue(probe, p.key, Exact(p.initial), spec_.source);
+      CaseFromToml(probe, spec_.base_case);
+    } catch (const InputError& e) {
+      throw InputError(spec_.source, where, "'" + p.key + "' cannot be set: " + e.reason());
+    }
+    ParameterInfo info;
+    info.kind = ParameterInfo::Kind::kModel;
+    info.name = p.key;
+    info.log = p.scale == Scale::kLog || (p.scale == Scale::kAuto && IsLogByDefault(p.key));
+    info.lower = info.log ? std::log(p.lower) : p.lower;
+    info.upper = info.log ? std::log(p.upper) : p.upper;
+    info.initial = info.log ? std::log(p.initial) : p.initial;
+    model_parameter_index_.push_back(static_cast<int>(parameters_.size()));
+    parameters_.push_back(info);
+  }
+
+  // Traces and channels.
+  const double duration = base_case_.simulation.duration;
+  const double model_rate = 1.0 / base_case_.simulation.time_step;
+  for (const TraceSpec& t : spec_.traces) {
+    traces_.push_back(ReadTraceCsv(t.file));
+  }
+  for (size_t ti = 0; ti < spec_.traces.size(); ++ti) {
+    const Trace& trace = traces_[ti];
+    for (const ChannelMap& map : spec_.traces[ti].channels) {
+      const TraceChannel* column = trace.Find(map.column);
+      if (!column)
+        throw InputError(trace.file, map.column, "the trace has no channel '" + map.column + "'");
+      const std::string expected = UnitOf(map.output);
+      double unit_factor = 1.0;
+      if (column->unit == "g" && expected == "m/s^2") {
+        unit_factor = kStandardGravity;
+      } else if (column->unit != expected) {
+        throw InputError(trace.file, map.column,
+                         "unit '" + column->unit +
+                             "' does not match the mapped output, which is in " + expected +
+                             (expected == "m/s^2" ? " (or g)" : ""));
+      }
+      ChannelData c;
+      c.map = &map;
+      c.unit = column->unit;
+      c.time = trace.time;
+      c.values = column->values;
+      for (double& v : c.values) v *= unit_factor;
+      const double span = trace.time.back() - trace.time.front();
+      if (span < 0.9 * duration - 1e-12)
+        throw InputError(trace.file, map.column,
+                         "the trace covers " + Exact(span) +
+                             " s, shorter than the simulated window " + Exact(duration) + " s");
+      const double rate = (trace.time.size() - 1) / span;
+      c.cutoff_hz = map.lowpass_hz > 0 ? map.lowpass_hz : 0.4 * rate;
+      if (c.cutoff_hz >= 0.5 * model_rate)
+        throw InputError(spec_.source, "trace.channel.lowpass_hz",
+                         "cut-off above the model's Nyquist frequency");
+      c.scale = map.noise_sd > 0 ? 1.0 / (map.noise_sd * unit_factor) : map.weight / unit_factor;
+      if (map.offset.fit) {
+        ParameterInfo info{ParameterInfo::Kind::kOffset,
+                           map.column + ".offset",
+                           false,
+                           map.offset.lower,
+                           map.offset.upper,
+                           map.offset.initial,
+                           static_cast<int>(channels_.size())};
+        c.offset_index = static_cast<int>(parameters_.size());
+        parameters_.push_back(info);
+      }
+      if (map.gain.fit) {
+        ParameterInfo info{ParameterInfo::Kind::kGain,
+                           map.column + ".gain",
+                           false,
+                           map.gain.lower,
+                           map.gain.upper,
+                           map.gain.initial,
+                           static_cast<int>(channels_.size())};
+        c.gain_index = static_cast<int>(parameters_.size());
+        parameters_.push_back(info);
+      }
+      // Validate the mapping against the case.
+      if (map.output == OutputKind::kMassAccel || map.output == OutputKind::kMassDisplacement) {
+        const auto& names = base_case_.vehicle.names;
+        if (std::find(names.begin(), names.end(), map.mass) == names.end())
+          throw InputError(spec_.source, "trace.channel.mass",
+                           "no vehicle mass named '" + map.mass + "'");
+      }
+      if ((map.output == OutputKind::kRailAccel || map.output == OutputKind::kRailDisplacement) &&
+          map.node == 0 && map.position < 0)
+        throw InputError(spec_.source, "trace.channel." + map.column,
+                         "a rail output needs a node or a position");
+      if (map.output == OutputKind::kSleeperDisplacement &&
+          (map.sleeper < 1 || map.sleeper > base_case_.track.sleepers))
+        throw InputError(spec_.source, "trace.channel.sleeper", "no such sleeper");
+      num_trace_residuals_ += static_cast<int>(c.time.size());
+      channels_.push_back(std::move(c));
+    }
+  }
+  for (const Target& t : spec_.targets) {
+    if (t.kind == TargetKind::kMaxAccelG) {
+      const auto& names = base_case_.vehicle.names;
+      if (std::find(names.begin(), names.end(), t.mass) == names.end())
+        throw InputError(spec_.source, "target.mass", "no vehicle mass named '" + t.mass + "'");
+    }
+  }
+  int priors = 0;
+  for (const FreeParameter& p : spec_.parameters) priors += p.prior_mean.has_value();
+  num_residuals_ = num_trace_residuals_ + static_cast<int>(spec_.targets.size()) + priors;
+  threads_ = spec_.optimizer.threads > 0 ? spec_.optimizer.threads
+                                         : std::max(1u, std::thread::hardware_concurrency());
+  if (num_residuals_ < num_parameters())
+    throw InputError(spec_.source, "parameter",
+                     std::to_string(num_parameters()) + " free parameters but only " +
+                         std::to_string(num_residuals_) + " residuals");
+}
+
+std::vector<double> CalibrationProblem::InitialPoint() const {
+  std::vector<double> u;
+  for (const ParameterInfo& p : parameters_) u.push_back(p.initial);
+  return u;
+}
+
+double CalibrationProblem::ToPhysical(int i, double u) const {
+  return parameters_[i].log ? std::exp(u) : u;
+}
+
+double CalibrationProblem::ToScaled(int i, double x) const {
+  return parameters_[i].log ? std::log(x) : x;
+}
+
+std::vector<double> CalibrationProblem::ModelValues(std::span<const double> u) const {
+  std::vector<double> values;
+  for (int index : model_parameter_index_) values.push_back(ToPhysical(index, u[index]));
+  return values;
+}
+
+toml::table CalibrationProblem::CaseTableAt(std::span<const double> u) const {
+  toml::table doc = base_doc_;
+  const std::vector<double> values = ModelValues(u);
+  for (size_t i = 0; i < values.size(); ++i)
+    SetCaseValue(doc, spec_.parameters[i].key, Exact(values[i]), spec_.source);
+  return doc;
+}
+
+Case CalibrationProblem::CaseAt(std::span<const double> u) const {
+  return CaseFromToml(CaseTableAt(u), spec_.base_case);
+}
+
+std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunModel(
+    const std::vector<double>& model_values) const {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache_.find(model_values);
+    if (it != cache_.end()) return it->second;
+  }
+  auto out = std::make_shared<ModelOutputs>();
+  try {
+    toml::table doc = base_doc_;
+    for (size_t i = 0; i < model_values.size(); ++i)
+      SetCaseValue(doc, spec_.parameters[i].key, Exact(model_values[i]), spec_.source);
+    Case c = CaseFromToml(doc, spec_.base_case);
+    std::vector<SensorRequest> requests;
+    for (const ChannelData& ch : channels_) requests.push_back({*ch.map, ch.cutoff_hz});
+    SensorSeries series = SimulateSensors(c, requests);
+    out->summary = std::move(series.summary);
+    out->time = std::move(series.time);
+    out->channel = std::move(series.channel);
+    out->ok = true;
+  } catch (const Interrupted&) {
+    out->ok = false;
+    out->error = "interrupted";
+    return out;  // not cached: the same point may be evaluated again
+  } catch (const std::exception& e) {
+    out->ok = false;
+    out->error = e.what();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (cache_.size() >= kCacheSize && !cache_order_.empty()) {
+    cache_.erase(cache_order_.front());
+    cache_order_.erase(cache_order_.begin());
+  }
+  if (cache_.emplace(model_values, out).second) cache_order_.push_back(model_values);
+  return out;
+}
+
+void CalibrationProblem::Record(std::span<const double> u, double cost, const std::string& status,
+                                double wall, const char* purpose) const {
+  EvaluationRecord r;
+  for (int i = 0; i < num_parameters(); ++i) r.physical.push_back(ToPhysical(i, u[i]));
+  r.cost = cost;
+  r.status = status;
+  r.wall_s = wall;
+  r.purpose = purpose;
+  std::lock_guard<std::mutex> lock(mutex_);
+  r.index = static_cast<long>(log_.size());
+  if (status != "ok") ++failures_;
+  log_.push_back(std::move(r));
+}
+
+bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> residuals,
+                                   std::string* error, const char* purpose) const {
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  for (int i = 0; i < num_parameters(); ++i) {
+    if (!std::isfinite(u[i]) || u[i] < parameters_[i].lower - 1e-12 ||
+        u[i] > parameters_[i].upper + 1e-12) {
+      const std::string message = parameters_[i].name + " is outside its bounds";
+      if (error) *error = message;
+      Record(u, NAN, message, elapsed(), purpose);
+      return false;
+    }
+  }
+  const std::shared_ptr<const ModelOutputs> model = RunModel(ModelValues(u));
+  if (!model->ok) {
+    if (error) *error = model->error;
+    Record(u, NAN, model->error, elapsed(), purpose);
+    return false;
+  }
+  int row = 0;
+  std::vector<double> shifted;
+  for (size_t k = 0; k < channels_.size(); ++k) {
+    const ChannelData& c = channels_[k];
+    const double offset = c.offset_index >= 0 ? u[c.offset_index] : c.map->offset.initial;
+    const double gain = c.gain_index >= 0 ? u[c.gain_index] : c.map->gain.initial;
+    shifted.resize(c.time.size());
+    for (size_t i = 0; i < c.time.size(); ++i) shifted[i] = c.time[i] + offset;
+    const std::vector<double> simulated = ResampleLinear(model->time, model->channel[k], shifted);
+    for (size_t i = 0; i < c.time.size(); ++i)
+      residuals[row++] = (gain * simulated[i] - c.values[i]) * c.scale;
+  }
+  const RunSummary& s = model->summary;
+  for (const Target& t : spec_.targets) {
+    double value = NAN;
+    std::string missing;
+    switch (t.kind) {
+      case TargetKind::kMaxAccelG:
+        for (const MassPeak& m : s.accelerations)
+          if (m.name == t.mass) value = m.max_abs_accel / kStandardGravity;
+        break;
+      case TargetKind::kImpactTime:
+        if (t.index < static_cast<int>(s.impacts.size()))
+          value = s.impacts[t.index].time_s;
+        else
+          missing = "the run has no impact number " + std::to_string(t.index);
+        break;
+      case TargetKind::kPeakForce:
+        value = s.peak_force;
+        break;
+      case TargetKind::kContactLossDuration:
+        if (t.index < static_cast<int>(s.contact_loss.size()))
+          value = s.contact_loss[t.index].end_s - s.contact_loss[t.index].start_s;
+        else
+          value = 0.0;  // no flight: duration zero
+        break;
+    }
+    if (!std::isfinite(value)) {
+      const std::string message = missing.empty() ? "a target could not be evaluated" : missing;
+      if (error) *error = message;
+      Record(u, NAN, message, elapsed(), purpose);
+      return false;
+    }
+    residuals[row++] = (value - t.value) / t.sd;
+  }
+  for (size_t i = 0; i < spec_.parameters.size(); ++i) {
+    const FreeParameter& p = spec_.parameters[i];
+    if (!p.prior_mean) continue;
+    const double x = ToPhysical(model_parameter_index_[i], u[model_parameter_index_[i]]);
+    residuals[row++] = (x - *p.prior_mean) / *p.prior_sd;
+  }
+  double cost = 0.0;
+  for (double r : residuals) cost += 0.5 * r * r;
+  Record(u, cost, "ok", elapsed(), purpose);
+  return true;
+}
+
+bool CalibrationProblem::Jacobian(std::span<const double> u, std::span<const double> r0,
+                                  std::span<double> jacobian, std::string* error) const {
+  const int n = num_parameters(), m = num_residuals();
+  // Steps: a fraction of each parameter's range (in optimiser coordinates), inwards at the
+  // upper bound. With the default 1e-4 this is far above the simulator's noise (~1e-10).
+  std::vector<double> step(n);
+  for (int j = 0; j < n; ++j) {
+    const ParameterInfo& p = parameters_[j];
+    step[j] = spec_.optimizer.fd_relative_step * (p.upper - p.lower);
+    if (u[j] + step[j] > p.upper) step[j] = -step[j];
+  }
+  // Model columns in parallel (each is a full simulation); nuisance columns reuse u's run.
+  std::vector<std::string> errors(n);
+  std::vector<char> ok(n, 1);
+  std::atomic<int> next{0};
+  auto column = [&](int j) {
+    std::vector<double> perturbed(u.begin(), u.end());
+    perturbed[j] += step[j];
+    std::span<double> col(jacobian.data() + static_cast<size_t>(j) * m, m);
+    if (!Residuals(perturbed, col, &errors[j], "jacobian")) {
+      ok[j] = 0;
+      return;
+    }
+    for (int i = 0; i < m; ++i) col[i] = (col[i] - r0[i]) / step[j];
+  };
+  auto worker = [&] {
+    for (int j = next++; j < n; j = next++) column(j);
+  };
+  const int pool_size = std::min(threads_, n);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < pool_size; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  for (int j = 0; j < n; ++j) {
+    if (!ok[j]) {
+      if (error) *error = parameters_[j].name + " column: " + errors[j];
+      return false;
+    }
+  }
+  return true;
+}
+
+std::vector<FittedChannel> CalibrationProblem::FittedTraces(std::span<const double> u) const {
+  std::vector<FittedChannel> result;
+  const std::shared_ptr<const ModelOutputs> model = RunModel(ModelValues(u));
+  if (!model->ok) return result;
+  for (size_t k = 0; k < channels_.size(); ++k) {
+    const ChannelData& c = channels_[k];
+    const double offset = c.offset_index >= 0 ? u[c.offset_index] : c.map->offset.initial;
+    const double gain = c.gain_index >= 0 ? u[c.gain_index] : c.map->gain.initial;
+    FittedChannel f;
+    f.column = c.map->column;
+    f.unit = UnitOf(c.map->output);
+    f.time = c.time;
+    f.measured = c.values;
+    std::vector<double> shifted(c.time.size());
+    for (size_t i = 0; i < c.time.size(); ++i) shifted[i] = c.time[i] + offset;
+    f.simulated = ResampleLinear(model->time, model->channel[k], shifted);
+    for (size_t i = 0; i < c.time.size(); ++i) {
+      f.simulated[i] *= gain;
+      f.residual.push_back((f.simulated[i] - f.measured[i]) * c.scale);
+    }
+    result.push_back(std::move(f));
+  }
+  return result;
+}
+
+RunSummary CalibrationProblem::SummaryAt(std::span<const double> u) const {
+  return RunModel(ModelValues(u))->summary;
+}
+
+std::vector<EvaluationRecord> CalibrationProblem::evaluations() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return log_;
+}
+
+long CalibrationProblem::failures() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return failures_;
+}
+
+}  // namespace wt::calib

@@ -1,0 +1,128 @@
+// The simulator as a residual function r(u) for calibration, with no optimiser in sight.
+//
+// Optimiser coordinates u: one entry per free parameter, in spec order (u = log x for
+// log-scaled ones, u = x otherwise), then, per trace channel in spec order, its time offset
+// (s) and its gain (-) when they are fitted. Bounds apply to u.
+//
+// Residual layout (all dimensionless, in units of the standard deviation):
+//   1. for each trace channel in spec order, for each of its samples i:
+//        (gain * y_model(t_i + offset) - y_i) / noise_sd        (or * weight)
+//      where y_model is the model output low-pass filtered at lowpass_hz and resampled
+//      linearly at the measured times shifted by the offset;
+//   2. for each target: (model value - value) / sd;
+//   3. for each free parameter with a prior: (x - prior_mean) / prior_sd.
+#pragma once
+
+#include <toml++/toml.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/spec.h"
+#include "io/case.h"
+#include "io/trace_csv.h"
+#include "model/simulation.h"
+
+namespace wt::calib {
+
+struct ParameterInfo {
+  enum class Kind { kModel, kOffset, kGain };
+  Kind kind = Kind::kModel;
+  std::string name;  // case key, or "<column>.offset" / "<column>.gain"
+  bool log = false;
+  double lower = 0, upper = 0, initial = 0;  // optimiser coordinates
+  int channel = -1;                          // for nuisance parameters
+};
+
+struct EvaluationRecord {
+  long index = 0;
+  std::vector<double> physical;  // parameter values in physical units
+  double cost = 0.0;             // 0.5 |r|^2, NaN if failed
+  std::string status;            // "ok" or the failure
+  double wall_s = 0.0;
+  std::string purpose;  // "residual" or "jacobian"
+};
+
+// One channel's measured and simulated samples, for the fitted-traces output.
+struct FittedChannel {
+  std::string column, unit;
+  std::vector<double> time, measured, simulated, residual;
+};
+
+class CalibrationProblem {
+ public:
+  // Loads the base case and the traces; throws InputError for bad input (missing channel,
+  // wrong units, a trace shorter than the simulated window, an unknown parameter key).
+  explicit CalibrationProblem(CalibrationSpec spec);
+
+  int num_parameters() const { return static_cast<int>(parameters_.size()); }
+  int num_residuals() const { return num_residuals_; }
+  int num_trace_residuals() const { return num_trace_residuals_; }
+  const std::vector<ParameterInfo>& parameters() const { return parameters_; }
+  const CalibrationSpec& spec() const { return spec_; }
+  std::vector<double> InitialPoint() const;
+  double ToPhysical(int i, double u) const;
+  double ToScaled(int i, double x) const;
+  int threads() const { return threads_; }
+
+  // r(u). Returns false and fills *error if the simulation fails (never throws for that).
+  // Thread-safe.
+  bool Residuals(std::span<const double> u, std::span<double> residuals, std::string* error,
+                 const char* purpose = "residual") const;
+  // Forward-difference Jacobian (column-major, m x n) around u with residuals r0, the model
+  // columns in parallel threads; steps go inwards at a bound.
+  bool Jacobian(std::span<const double> u, std::span<const double> r0, std::span<double> jacobian,
+                std::string* error) const;
+
+  // The base case with the model parameters of u applied (ready for simulate).
+  Case CaseAt(std::span<const double> u) const;
+  toml::table CaseTableAt(std::span<const double> u) const;
+  std::vector<FittedChannel> FittedTraces(std::span<const double> u) const;
+  RunSummary SummaryAt(std::span<const double> u) const;
+
+  std::vector<EvaluationRecord> evaluations() const;
+  long failures() const;
+
+ private:
+  struct ModelOutputs {
+    bool ok = false;
+    std::string error;
+    RunSummary summary;
+    std::vector<double> time;                  // s, full rate
+    std::vector<std::vector<double>> channel;  // filtered model output per trace channel
+  };
+  std::shared_ptr<const ModelOutputs> RunModel(const std::vector<double>& model_values) const;
+  std::vector<double> ModelValues(std::span<const double> u) const;
+  void Record(std::span<const double> u, double cost, const std::string& status, double wall,
+              const char* purpose) const;
+
+  CalibrationSpec spec_;
+  toml::table base_doc_;
+  std::vector<ParameterInfo> parameters_;
+  std::vector<int> model_parameter_index_;  // spec parameter -> u index
+  struct ChannelData {
+    const ChannelMap* map;
+    std::vector<double> time, values;  // measured (SI)
+    double scale;                      // 1/sd or weight
+    int offset_index = -1, gain_index = -1;
+    double cutoff_hz = 0.0;
+    std::string unit;
+  };
+  std::vector<Trace> traces_;
+  std::vector<ChannelData> channels_;
+  int num_residuals_ = 0, num_trace_residuals_ = 0;
+  int threads_ = 1;
+  Case base_case_;
+
+  mutable std::mutex mutex_;
+  mutable std::map<std::vector<double>, std::shared_ptr<const ModelOutputs>> cache_;
+  mutable std::vector<std::vector<double>> cache_order_;
+  mutable std::vector<EvaluationRecord> log_;
+  mutable long failures_ = 0;
+};
+
+}  // namespace wt::calib

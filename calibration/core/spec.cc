@@ -1,0 +1,289 @@
+#include "core/spec.h"
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "io/case_io.h"
+#include "io/errors.h"
+
+namespace wt::calib {
+namespace {
+
+std::shared_ptr<const Schema<FreeParameter>> ParameterSchema() {
+  auto s = std::make_shared<Schema<FreeParameter>>();
+  using P = FreeParameter;
+  s->Text(
+      "key", "Case key to fit (any real-valued key; list elements as key[i]).",
+      [](P & p) -> auto& { return p.key; });
+  s->Real(
+      "initial", "key's unit", Range::Any(), "Start value.",
+      [](P & p) -> auto& { return p.initial; });
+  s->Real(
+      "lower", "key's unit", Range::Any(), "Lower bound.", [](P & p) -> auto& { return p.lower; });
+  s->Real(
+      "upper", "key's unit", Range::Any(), "Upper bound.", [](P & p) -> auto& { return p.upper; });
+  s->Choice<Scale>(
+      "scale", {{"auto", Scale::kAuto}, {"linear", Scale::kLinear}, {"log", Scale::kLog}},
+      "Optimiser coordinate: auto = log for stiffness and damping keys.",
+      [](P & p) -> auto& { return p.scale; });
+  s->OptionalReal(
+      "prior_mean", "key's unit", Range::Any(), "Mean of a Gaussian prior.",
+      [](P & p) -> auto& { return p.prior_mean; });
+  s->OptionalReal(
+      "prior_sd", "key's unit", Range::Positive(), "Standard deviation of a Gaussian prior.",
+      [](P & p) -> auto& { return p.prior_sd; });
+  return s;
+}
+
+template <class Owner>
+void AddNuisance(Schema<Owner>& s, const std::string& name, const std::string& unit,
+                 std::function<Nuisance&(Owner&)> ref) {
+  s.Real(
+      name + ".initial", unit, Range::Any(),
+      "Start value of the " + name + ".", [ref](Owner & o) -> auto& { return ref(o).initial; });
+  s.Real(
+      name + ".lower", unit, Range::Any(),
+      "Lower bound of the " + name + ".", [ref](Owner & o) -> auto& { return ref(o).lower; });
+  s.Real(
+      name + ".upper", unit, Range::Any(),
+      "Upper bound of the " + name + ".", [ref](Owner & o) -> auto& { return ref(o).upper; });
+  s.Bool(
+      name + ".fit",
+      "Fit the " + name + " (false: hold it at its initial value).", [ref](Owner & o) -> auto& {
+        return ref(o).fit;
+      });
+}
+
+std::shared_ptr<const Schema<ChannelMap>> ChannelSchema() {
+  auto s = std::make_shared<Schema<ChannelMap>>();
+  using C = ChannelMap;
+  s->Text(
+      "column", "Column name in the CSV header (without the unit).",
+      [](C & c) -> auto& { return c.column; });
+  s->Choice<OutputKind>(
+      "output",
+      {{"rail_accel", OutputKind::kRailAccel},
+       {"rail_displacement", OutputKind::kRailDisplacement},
+       {"sleeper_displacement", OutputKind::kSleeperDisplacement},
+       {"mass_accel", OutputKind::kMassAccel},
+       {"mass_displacement", OutputKind::kMassDisplacement},
+       {"contact_force", OutputKind::kContactForce}},
+      "Model output the channel measures.", [](C & c) -> auto& { return c.output; });
+  s->Integer(
+      "node", Range::AtLeast(0), "Rail node (1-based) of a rail output (0: use position).",
+      [](C & c) -> auto& { return c.node; });
+  s->Real(
+      "position", "m", Range::Any(), "Rail position of a rail output (when node = 0).",
+      [](C & c) -> auto& { return c.position; });
+  s->Integer(
+      "sleeper", Range::AtLeast(0), "Sleeper (1-based) of a sleeper output.",
+      [](C & c) -> auto& { return c.sleeper; });
+  s->Text(
+      "mass", "Vehicle mass name of a mass output.", [](C & c) -> auto& { return c.mass; });
+  s->Real(
+      "lowpass_hz", "Hz", Range::NonNegative(),
+      "Anti-alias low-pass of the model output before resampling; 0 = 0.4 x the sampling "
+      "rate.",
+      [](C & c) -> auto& { return c.lowpass_hz; });
+  s->Real(
+      "noise_sd", "channel unit", Range::NonNegative(),
+      "Noise standard deviation; residuals are divided by it (0: use weight).",
+      [](C & c) -> auto& { return c.noise_sd; });
+  s->Real(
+      "weight", "1/channel unit", Range::Positive(), "Residual weight when noise_sd = 0.",
+      [](C & c) -> auto& { return c.weight; });
+  AddNuisance<C>(*s, "offset", "s", [](C& c) -> Nuisance& { return c.offset; });
+  AddNuisance<C>(*s, "gain", "-", [](C& c) -> Nuisance& { return c.gain; });
+  return s;
+}
+
+std::shared_ptr<const Schema<TraceSpec>> TraceSchema() {
+  auto s = std::make_shared<Schema<TraceSpec>>();
+  s->Text(
+      "file", "CSV file (time column first; header 'name [unit]'), relative to the spec.",
+      [](TraceSpec & t) -> auto& { return t.file; });
+  s->Tables<ChannelMap>(
+      "channel", "Channels of this file and the outputs they measure.", ChannelSchema(),
+      [](TraceSpec & t) -> auto& { return t.channels; });
+  return s;
+}
+
+std::shared_ptr<const Schema<Target>> TargetSchema() {
+  auto s = std::make_shared<Schema<Target>>();
+  s->Choice<TargetKind>(
+      "kind",
+      {{"max_accel_g", TargetKind::kMaxAccelG},
+       {"impact_time", TargetKind::kImpactTime},
+       {"peak_force", TargetKind::kPeakForce},
+       {"contact_loss_duration", TargetKind::kContactLossDuration}},
+      "Scalar figure of the run.", [](Target & t) -> auto& { return t.kind; });
+  s->Text(
+      "mass", "Vehicle mass name (max_accel_g).", [](Target & t) -> auto& { return t.mass; });
+  s->Integer(
+      "index", Range::AtLeast(0),
+      "Impact or contact-loss number, 0-based (impact_time, contact_loss_duration).",
+      [](Target & t) -> auto& { return t.index; });
+  s->Real(
+      "value", "g, s or N", Range::Any(), "Target value.",
+      [](Target & t) -> auto& { return t.value; });
+  s->Real(
+      "sd", "g, s or N", Range::Positive(), "Its standard deviation.",
+      [](Target & t) -> auto& { return t.sd; });
+  return s;
+}
+
+Schema<CalibrationSpec> MakeSchema() {
+  Schema<CalibrationSpec> s;
+  using S = CalibrationSpec;
+  s.Integer(
+      "format_version", Range::Closed(1, 1), "Spec format version (required).",
+      [](S & c) -> auto& { return c.format_version; });
+  s.Text(
+      "name", "Name of the calibration.", [](S & c) -> auto& { return c.name; });
+  s.Text(
+      "base_case", "Case file to start from, relative to the spec (required).",
+      [](S & c) -> auto& { return c.base_case; });
+  s.TextList(
+      "set", "Extra case overrides, KEY=VALUE, applied before the free parameters.",
+      [](S & c) -> auto& { return c.set; });
+  s.Tables<FreeParameter>(
+      "parameter", "A free parameter.", ParameterSchema(),
+      [](S & c) -> auto& { return c.parameters; });
+  s.Tables<TraceSpec>(
+      "trace", "A measured trace file.", TraceSchema(), [](S & c) -> auto& { return c.traces; });
+  s.Tables<Target>(
+      "target", "A scalar target.", TargetSchema(), [](S & c) -> auto& { return c.targets; });
+  using O = OptimizerSettings;
+  s.Choice<Method>(
+      "optimizer.method",
+      {{"ceres_lm", Method::kCeresLevenbergMarquardt},
+       {"ceres_dogleg", Method::kCeresDogleg},
+       {"bobyqa", Method::kBobyqa},
+       {"cobyla", Method::kCobyla},
+       {"sbplx", Method::kSbplx},
+       {"neldermead", Method::kNelderMead},
+       {"direct_l", Method::kDirectL},
+       {"crs2", Method::kCrs2},
+       {"isres", Method::kIsres},
+       {"mlsl", Method::kMlsl}},
+      "Optimiser: Ceres (least squares with our Jacobian) or NLopt.",
+      [](S & c) -> auto& { return c.optimizer.method; });
+  s.Integer(
+      "optimizer.max_evaluations", Range::Closed(1, 1000000),
+      "Limit on simulations (Jacobian columns included).",
+      [](S & c) -> auto& { return c.optimizer.max_evaluations; });
+  s.Integer(
+      "optimizer.max_iterations", Range::Closed(1, 100000), "Ceres iteration limit.",
+      [](S & c) -> auto& { return c.optimizer.max_iterations; });
+  s.Integer(
+      "optimizer.starts", Range::Closed(1, 1000),
+      "Starts from a space-filling design (1 = the initial values only).",
+      [](S & c) -> auto& { return c.optimizer.starts; });
+  s.Integer(
+      "optimizer.seed", Range::AtLeast(0), "Seed of the design and of NLopt.",
+      [](S & c) -> auto& { return c.optimizer.seed; });
+  s.Choice<RobustLoss>(
+      "optimizer.robust_loss",
+      {{"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}},
+      "Robust loss on the trace residuals (Ceres).",
+      [](S & c) -> auto& { return c.optimizer.robust_loss; });
+  s.Real(
+      "optimizer.robust_scale", "sd", Range::Positive(), "Scale of the robust loss.",
+      [](S & c) -> auto& { return c.optimizer.robust_scale; });
+  s.Integer(
+      "optimizer.threads", Range::Closed(0, 4096),
+      "Threads for Jacobian columns and starts (0 = all cores).",
+      [](S & c) -> auto& { return c.optimizer.threads; });
+  s.Real(
+      "optimizer.relative_tolerance", "-", Range::Positive(),
+      "Stop when the cost changes by less than this fraction.",
+      [](S & c) -> auto& { return c.optimizer.relative_tolerance; });
+  s.Real(
+      "optimizer.fd_relative_step", "-", Range{1e-9, 0.1, false, false},
+      "Finite-difference step, relative to the scaled parameter.",
+      [](S & c) -> auto& { return c.optimizer.fd_relative_step; });
+  (void)sizeof(O);
+  return s;
+}
+
+}  // namespace
+
+bool IsLogByDefault(const std::string& key) {
+  return key.find("stiffness") != std::string::npos || key.find("damping") != std::string::npos;
+}
+
+const Schema<CalibrationSpec>& CalibrationSpecSchema() {
+  static const Schema<CalibrationSpec> schema = MakeSchema();
+  return schema;
+}
+
+CalibrationSpec LoadCalibrationSpec(const std::string& path,
+                                    const std::vector<std::string>& overrides) {
+  toml::table doc = ReadTomlFile(path);
+  for (const std::string& o : overrides) {
+    const size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--set", o, "expected KEY=VALUE");
+    SetByPath(doc, o.substr(0, eq), o.substr(eq + 1));
+  }
+  CalibrationSpec spec;
+  CalibrationSpecSchema().Decode(doc, spec, path, {"format_version", "base_case"});
+  spec.source = path;
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  auto resolve = [&](const std::string& file) {
+    const std::filesystem::path p(file);
+    return (p.is_absolute() ? p : folder / p).lexically_normal().string();
+  };
+  spec.base_case = resolve(spec.base_case);
+  for (TraceSpec& t : spec.traces) {
+    if (t.file.empty()) throw InputError(path, "trace.file", "a trace needs a file");
+    t.file = resolve(t.file);
+    if (t.channels.empty())
+      throw InputError(path, "trace.channel", t.file + ": map at least one channel");
+  }
+  if (spec.parameters.empty() && spec.traces.empty())
+    throw InputError(path, "parameter", "nothing to fit: no [[parameter]] and no offsets");
+  if (spec.traces.empty() && spec.targets.empty())
+    throw InputError(path, "target", "nothing to fit to: give a [[trace]] or a [[target]]");
+  std::set<std::string> keys;
+  for (size_t i = 0; i < spec.parameters.size(); ++i) {
+    const FreeParameter& p = spec.parameters[i];
+    const std::string where = "parameter[" + std::to_string(i) + "]";
+    if (p.key.empty()) throw InputError(path, where + ".key", "a free parameter needs a key");
+    if (!keys.insert(p.key).second)
+      throw InputError(path, where + ".key", "'" + p.key + "' is listed as free twice");
+    if (!(p.lower < p.upper))
+      throw InputError(path, where + ".lower",
+                       "lower bound must be below the upper bound for " + p.key);
+    if (p.initial < p.lower || p.initial > p.upper)
+      throw InputError(path, where + ".initial",
+                       "initial value of " + p.key + " is outside its bounds");
+    const bool log = p.scale == Scale::kLog || (p.scale == Scale::kAuto && IsLogByDefault(p.key));
+    if (log && p.lower <= 0)
+      throw InputError(path, where + ".lower",
+                       "a log-scaled parameter needs a positive lower bound (" + p.key + ")");
+    if (p.prior_mean.has_value() != p.prior_sd.has_value())
+      throw InputError(path, where + ".prior_sd", "a prior needs both prior_mean and prior_sd");
+  }
+  for (const TraceSpec& t : spec.traces) {
+    for (const ChannelMap& c : t.channels) {
+      for (const Nuisance* n : {&c.offset, &c.gain}) {
+        if (!(n->lower <= n->initial && n->initial <= n->upper))
+          throw InputError(path, "trace.channel." + c.column,
+                           "a sensor nuisance initial value is outside its bounds");
+        if (n->fit && !(n->lower < n->upper))
+          throw InputError(path, "trace.channel." + c.column,
+                           "lower bound must be below the upper bound");
+      }
+    }
+  }
+  return spec;
+}
+
+std::string CalibrationReference() {
+  std::ostringstream out;
+  out << CalibrationSpecSchema().Reference(CalibrationSpec{});
+  return out.str();
+}
+
+}  // namespace wt::calib

@@ -1,0 +1,113 @@
+// The calibration spec (a TOML file like the case files): the base case, the free parameters,
+// the measured traces with their sensor models, the scalar targets and the optimiser.
+// Every key is declared once in CalibrationSpecSchema() (spec.cc).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/schema.h"
+
+namespace wt::calib {
+
+enum class Scale { kAuto, kLinear, kLog };
+
+struct FreeParameter {
+  std::string key;  // a case key, e.g. "track.support.pad_stiffness" or "...ballast_stiffness[0]"
+  double initial = 0.0, lower = 0.0, upper = 0.0;  // physical units of the key
+  Scale scale = Scale::kAuto;  // auto: log for stiffness and damping keys, else linear
+  std::optional<double> prior_mean, prior_sd;
+};
+
+// A nuisance parameter of a sensor (time offset, gain).
+struct Nuisance {
+  double initial = 0.0, lower = 0.0, upper = 0.0;
+  bool fit = false;
+};
+
+enum class OutputKind {
+  kRailAccel,
+  kRailDisplacement,
+  kSleeperDisplacement,
+  kMassAccel,
+  kMassDisplacement,
+  kContactForce
+};
+
+struct ChannelMap {
+  std::string column;  // header name in the CSV
+  OutputKind output = OutputKind::kRailAccel;
+  int node = 0;             // rail node (1-based), for rail outputs (or position >= 0)
+  double position = -1.0;   // m, rail position instead of a node
+  int sleeper = 0;          // 1-based, for sleeper outputs
+  std::string mass;         // vehicle mass name, for mass outputs
+  double lowpass_hz = 0.0;  // anti-alias cut-off; 0 = 0.4 x the sampling rate
+  double noise_sd = 0.0;    // in the channel's unit; 0 = use weight
+  double weight = 1.0;      // used when noise_sd = 0
+  Nuisance offset{0.0, -0.005, 0.005, false};  // s: model time = measured time + offset
+  Nuisance gain{1.0, 0.5, 2.0, false};
+};
+
+struct TraceSpec {
+  std::string file;  // CSV, relative to the spec
+  std::vector<ChannelMap> channels;
+};
+
+enum class TargetKind { kMaxAccelG, kImpactTime, kPeakForce, kContactLossDuration };
+
+struct Target {
+  TargetKind kind = TargetKind::kMaxAccelG;
+  std::string mass;  // for max_accel_g
+  int index = 0;     // impact or contact-loss number (0-based) for impact_time / loss duration
+  double value = 0.0, sd = 1.0;
+};
+
+enum class Method {
+  kCeresLevenbergMarquardt,
+  kCeresDogleg,
+  kBobyqa,
+  kCobyla,
+  kSbplx,
+  kNelderMead,
+  kDirectL,
+  kCrs2,
+  kIsres,
+  kMlsl
+};
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+struct OptimizerSettings {
+  Method method = Method::kCeresLevenbergMarquardt;
+  int max_evaluations = 300;
+  int max_iterations = 50;
+  int starts = 1;  // multi-start from a space-filling design
+  int seed = 1;
+  RobustLoss robust_loss = RobustLoss::kNone;
+  double robust_scale = 1.0;         // residuals are in units of sd
+  int threads = 0;                   // finite-difference columns in parallel; 0 = all cores
+  double relative_tolerance = 1e-6;  // on the cost (finite-difference noise is ~1e-8)
+  double fd_relative_step = 1e-4;    // of the (scaled) parameter; see docs/calibration.md
+};
+
+struct CalibrationSpec {
+  int format_version = 1;
+  std::string name = "calibration";
+  std::string base_case;         // resolved to an absolute path by LoadCalibrationSpec
+  std::vector<std::string> set;  // extra case overrides, KEY=VALUE
+  std::vector<FreeParameter> parameters;
+  std::vector<TraceSpec> traces;
+  std::vector<Target> targets;
+  OptimizerSettings optimizer;
+  std::string source;  // the spec file
+};
+
+const Schema<CalibrationSpec>& CalibrationSpecSchema();
+// Reads and validates a spec; paths become absolute (relative to the spec's folder).
+CalibrationSpec LoadCalibrationSpec(const std::string& path,
+                                    const std::vector<std::string>& overrides = {});
+std::string CalibrationReference();  // Markdown listing of the spec keys
+
+bool IsLogByDefault(const std::string& key);
+
+}  // namespace wt::calib
