@@ -36,19 +36,27 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
       throw InputError(spec_.source, "set", "'" + o + "': expected KEY=VALUE");
     SetCaseValue(base_doc_, o.substr(0, eq), o.substr(eq + 1), spec_.source + ": set");
   }
-  base_case_ = CaseFromToml(base_doc_, spec_.base_case);
-
-  // Free model parameters: the key must exist and take a real value.
+  // Free model parameters: each key must exist and take a real value; the base case is
+  // validated with all of them at their initial values.
+  toml::table initial_doc = base_doc_;
   for (size_t i = 0; i < spec_.parameters.size(); ++i) {
     const FreeParameter& p = spec_.parameters[i];
     const std::string where = "parameter[" + std::to_string(i) + "].key";
-    toml::table probe = base_doc_;
+    const std::string base_key = p.key.substr(0, p.key.find('['));
+    const auto* field = CaseSchema().Find(base_key);
+    if (!field || (field->kind != "real" && field->kind != "real list"))
+      throw InputError(spec_.source, where,
+                       "'" + p.key + "' is not a real-valued case key" +
+                           (field ? " (it is a " + field->kind + ")" : ""));
     try {
-      SetCaseValue(probe, p.key, Exact(p.initial), spec_.source);
-      CaseFromToml(probe, spec_.base_case);
+      SetCaseValue(initial_doc, p.key, Exact(p.initial), spec_.source);
     } catch (const InputError& e) {
       throw InputError(spec_.source, where, "'" + p.key + "' cannot be set: " + e.reason());
     }
+  }
+  base_case_ = CaseFromToml(initial_doc, spec_.base_case);
+  for (size_t i = 0; i < spec_.parameters.size(); ++i) {
+    const FreeParameter& p = spec_.parameters[i];
     ParameterInfo info;
     info.kind = ParameterInfo::Kind::kModel;
     info.name = p.key;

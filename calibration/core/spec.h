@@ -87,7 +87,7 @@ struct OptimizerSettings {
   double robust_scale = 1.0;         // residuals are in units of sd
   int threads = 0;                   // finite-difference columns in parallel; 0 = all cores
   double relative_tolerance = 1e-6;  // on the cost (finite-difference noise is ~1e-8)
-  double fd_relative_step = 1e-4;    // of the (scaled) parameter; see docs/calibration.md
+  double fd_relative_step = 1e-4;    // of the range in optimiser coordinates; docs/calibration.md
 };
 
 struct CalibrationSpec {
@@ -106,7 +106,9 @@ const Schema<CalibrationSpec>& CalibrationSpecSchema();
 // Reads and validates a spec; paths become absolute (relative to the spec's folder).
 CalibrationSpec LoadCalibrationSpec(const std::string& path,
                                     const std::vector<std::string>& overrides = {});
-std::string CalibrationReference();  // Markdown listing of the spec keys
+std::string CalibrationReference();  // Markdown table of the spec keys
+// docs/calibration-reference.md: a title, an introduction and the table.
+std::string CalibrationReferenceDocument();
 
 bool IsLogByDefault(const std::string& key);
 

@@ -72,6 +72,9 @@ int main(int argc, char** argv) {
 
   CLI::App* reference = app.add_subcommand(
       "config-reference", "Print the reference of every case key (docs/config-reference.md)");
+  bool spec_reference = false;
+  reference->add_flag("--calibration", spec_reference,
+                      "Print the calibration spec keys instead (docs/calibration-reference.md)");
 
   if (argc < 2) {
     std::cerr << app.help();
@@ -105,7 +108,8 @@ int main(int argc, char** argv) {
     if (*cal) return wt::calib::RunCalibrateCommand(calibrate);
     if (*syn) return wt::calib::RunSynthCommand(synth);
     if (*reference) {
-      std::cout << wt::ConfigReference();
+      std::cout << (spec_reference ? wt::calib::CalibrationReferenceDocument()
+                                   : wt::ConfigReference());
       return 0;
     }
   } catch (const wt::InputError& e) {
