@@ -21,31 +21,7 @@
 namespace wt::calib {
 namespace fs = std::filesystem;
 
-std::string MethodName(Method method) {
-  switch (method) {
-    case Method::kCeresLevenbergMarquardt:
-      return "ceres_lm";
-    case Method::kCeresDogleg:
-      return "ceres_dogleg";
-    case Method::kBobyqa:
-      return "bobyqa";
-    case Method::kCobyla:
-      return "cobyla";
-    case Method::kSbplx:
-      return "sbplx";
-    case Method::kNelderMead:
-      return "neldermead";
-    case Method::kDirectL:
-      return "direct_l";
-    case Method::kCrs2:
-      return "crs2";
-    case Method::kIsres:
-      return "isres";
-    case Method::kMlsl:
-      return "mlsl";
-  }
-  return "?";
-}
+std::string MethodName(Method method) { return NloptMethodName(method); }
 
 namespace {
 
