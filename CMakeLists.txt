@@ -34,6 +34,23 @@ target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplu
 target_compile_definitions(wheeltrack_core PUBLIC WHEELTRACK_VERSION="${PROJECT_VERSION}"
                            WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# The report's template (report/) and uPlot (third_party/uplot/), embedded into the binary as
+# byte arrays (src/report/assets.h) so that `wheeltrack report` needs no file at run time.
+set(WHEELTRACK_REPORT_ASSETS
+    report/template.html report/report.js report/report.css report/embed_assets.cmake
+    third_party/uplot/uPlot.iife.min.js third_party/uplot/uPlot.min.css
+    third_party/uplot/LICENSE third_party/uplot/VERSION)
+list(TRANSFORM WHEELTRACK_REPORT_ASSETS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set(WHEELTRACK_REPORT_ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cc)
+add_custom_command(
+  OUTPUT ${WHEELTRACK_REPORT_ASSETS_CC}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUTPUT=${WHEELTRACK_REPORT_ASSETS_CC} -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_assets.cmake
+  DEPENDS ${WHEELTRACK_REPORT_ASSETS}
+  COMMENT "Embedding the report template and uPlot"
+  VERBATIM)
+target_sources(wheeltrack_core PRIVATE ${WHEELTRACK_REPORT_ASSETS_CC})
+
 # Calibration: optimiser adapters (Ceres, NLopt) over the core's residual function. Only this
 # library includes Ceres and NLopt.
 find_package(Ceres 2.1 REQUIRED)
@@ -68,4 +85,41 @@ if(WHEELTRACK_BUILD_BENCHMARKS)
   file(GLOB WHEELTRACK_BENCH_SOURCES CONFIGURE_DEPENDS tests/bench/*.cc)
   add_executable(wheeltrack_bench ${WHEELTRACK_BENCH_SOURCES})
   target_link_libraries(wheeltrack_bench PRIVATE wheeltrack_core benchmark::benchmark)
+endif()
+
+# libFuzzer targets (tests/fuzz/), Clang only:
+#   CXX=clang++ cmake -S . -B build-fuzz -DWHEELTRACK_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+#     -DWHEELTRACK_BUILD_TESTS=OFF -DWHEELTRACK_BUILD_BENCHMARKS=OFF
+#   cmake --build build-fuzz -j --target fuzz_case_loader fuzz_trace_csv
+#   tests/fuzz/run-fuzzers.sh build-fuzz 60
+option(WHEELTRACK_FUZZ "Build the libFuzzer targets fuzz_case_loader and fuzz_trace_csv (Clang)"
+       OFF)
+if(WHEELTRACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WHEELTRACK_FUZZ needs Clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with CXX=clang++")
+  endif()
+  # The core sources once more, instrumented for coverage and with ASan and UBSan (a UBSan
+  # report aborts, so that libFuzzer saves the input). toml++ is used header-only here, so that
+  # its parser is instrumented too; the ignorelist skips its one known UB (see the file).
+  add_library(wheeltrack_fuzz_core STATIC ${WHEELTRACK_CORE_SOURCES} tests/fuzz/fuzz_support.cc)
+  target_compile_options(wheeltrack_fuzz_core PUBLIC
+      -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+      -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/ubsan_ignorelist.txt
+      -fno-omit-frame-pointer -g)
+  target_include_directories(wheeltrack_fuzz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+                                                         ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz)
+  target_include_directories(wheeltrack_fuzz_core SYSTEM PUBLIC
+      $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_definitions(wheeltrack_fuzz_core PUBLIC TOML_HEADER_ONLY=1
+                             WHEELTRACK_VERSION="${PROJECT_VERSION}"
+                             WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(wheeltrack_fuzz_core PUBLIC Eigen3::Eigen CLI11::CLI11 Threads::Threads)
+  foreach(fuzz_target case_loader trace_csv)
+    add_executable(fuzz_${fuzz_target} tests/fuzz/${fuzz_target}_fuzz.cc)
+    target_link_libraries(fuzz_${fuzz_target} PRIVATE wheeltrack_fuzz_core)
+    # --wrap=_Exit: a WT_CHECK failure becomes a crash libFuzzer records (fuzz_support.h).
+    target_link_options(fuzz_${fuzz_target} PRIVATE -fsanitize=fuzzer,address,undefined
+                        -Wl,--wrap=_Exit)
+  endforeach()
 endif()

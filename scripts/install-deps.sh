@@ -10,6 +10,7 @@ packages=(
   libbenchmark-dev       # Google Benchmark
   libceres-dev           # Ceres Solver 2.1 (calibration/)
   libnlopt-cxx-dev       # NLopt 2.7, C++ build (calibration/)
+  clang libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with Clang (build-fuzz/) and runs each for SECONDS (default 60).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+CXX=clang++ cmake -S . -B build-fuzz -DWHEELTRACK_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DWHEELTRACK_BUILD_TESTS=OFF -DWHEELTRACK_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_case_loader fuzz_trace_csv
+tests/fuzz/run-fuzzers.sh build-fuzz "$seconds"

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Builds with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/) and runs the unit
+# tests and the bad-input suites under them. The long runs (full paper case, twin
+# calibrations) are left out to keep the time small; they run in the normal build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DWHEELTRACK_SANITIZE=ON \
+  -DWHEELTRACK_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-asan -j"$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
+  -E '^(PaperCase60|Impacts|Twin|CalibrationPaperTargets|VerificationMovingLoad)'
