@@ -4,7 +4,8 @@
 # calibrations) are left out to keep the time small; they run in the normal build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DWHEELTRACK_SANITIZE=ON \
+# -O1 without debug info: the instrumented build compiles about twice as fast as -O2 -g.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1" -DWHEELTRACK_SANITIZE=ON \
   -DWHEELTRACK_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
