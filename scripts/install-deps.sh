@@ -11,6 +11,7 @@ packages=(
   libceres-dev           # Ceres Solver 2.1 (calibration/)
   libnlopt-cxx-dev       # NLopt 2.7, C++ build (calibration/)
   clang libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh)
+  chromium               # headless browser of the report test (tests/report/)
 )
 missing=()
 for p in "${packages[@]}"; do

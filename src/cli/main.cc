@@ -2,15 +2,18 @@
 // Exit codes: 0 ok; 2 bad input (one line naming file, key and reason); 3 internal error;
 // 4 a simulation that could not complete (diverged, no convergence); 130 interrupted (Ctrl-C).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "calibrate.h"
 #include "cli/commands.h"
 #include "io/case_io.h"
 #include "io/errors.h"
 #include "io/interrupt.h"
+#include "report/report.h"
 
 namespace {
 
@@ -20,6 +23,36 @@ std::string OneLine(std::string text) {
     if (ch == '\n' || ch == '\r') ch = ' ';
   while (!text.empty() && text.back() == ' ') text.pop_back();
   return text;
+}
+
+// The folder a command writes when --out is not given, named as the command names it:
+// runs/<name><suffix>, with the name from the file after the --set overrides ("name=...").
+// Used by --report, which needs the folder after the command. An unreadable file gives ""
+// (the command itself then fails on it).
+std::string DefaultFolder(const std::string& file, const std::vector<std::string>& overrides,
+                          const std::string& fallback_name, const std::string& suffix) {
+  try {
+    toml::table doc = wt::ReadTomlFile(file);
+    for (const std::string& o : overrides) {
+      const size_t eq = o.find('=');
+      if (eq != std::string::npos && o.substr(0, eq) == "name")
+        wt::SetByPath(doc, "name", o.substr(eq + 1));
+    }
+    const std::string name = doc["name"].value<std::string>().value_or(fallback_name);
+    return (std::filesystem::path("runs") / (name + suffix)).string();
+  } catch (const wt::InputError&) {
+    return "";
+  }
+}
+
+// Writes RUN_DIR/report.html (or `out`) and says where, unless quiet.
+void Report(const std::string& folder, const std::string& out, bool quiet) {
+  const std::filesystem::path written = wt::report::WriteReport(folder, out);
+  if (!quiet) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(written, ec);
+    std::cout << "report: " << written.string() << " (" << (bytes + 512) / 1024 << " KiB)\n";
+  }
 }
 
 }  // namespace
@@ -36,6 +69,8 @@ int main(int argc, char** argv) {
   sim->add_option("--out", simulate.out, "Run folder (default runs/<case name>)");
   sim->add_flag("--overwrite", simulate.overwrite, "Replace an existing run folder");
   sim->add_flag("--quiet", simulate.quiet, "Print nothing on success");
+  bool simulate_report = false;
+  sim->add_flag("--report", simulate_report, "Also write the HTML report, RUN_DIR/report.html");
 
   wt::SweepOptions sweep;
   CLI::App* sw = app.add_subcommand("sweep", "Run a parameter sweep in parallel threads");
@@ -46,6 +81,8 @@ int main(int argc, char** argv) {
   sw->add_option("--threads", sweep.threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(0, 4096));
   sw->add_flag("--overwrite", sweep.overwrite, "Replace an existing folder");
+  bool sweep_report = false;
+  sw->add_flag("--report", sweep_report, "Also write the HTML report, DIR/report.html");
 
   wt::calib::CalibrateOptions calibrate;
   CLI::App* cal = app.add_subcommand("calibrate", "Fit parameters to traces and targets");
@@ -53,6 +90,8 @@ int main(int argc, char** argv) {
   cal->add_option("--set", calibrate.overrides, "Override a spec key: key=value (repeatable)");
   cal->add_option("--out", calibrate.out, "Result folder (default runs/<spec name>)");
   cal->add_flag("--overwrite", calibrate.overwrite, "Replace an existing result folder");
+  bool calibrate_report = false;
+  cal->add_flag("--report", calibrate_report, "Also write the HTML report, DIR/report.html");
 
   wt::calib::SynthOptions synth;
   CLI::App* syn = app.add_subcommand("synth", "Write synthetic measurements from known truth");
@@ -69,6 +108,14 @@ int main(int argc, char** argv) {
   syn->add_option("--seed", synth.seed, "Noise seed");
   syn->add_option("--out", synth.out, "CSV file to write")->required();
   syn->add_flag("--overwrite", synth.overwrite, "Replace an existing file");
+
+  std::string report_folder, report_file;
+  CLI::App* rep = app.add_subcommand(
+      "report", "Write a self-contained HTML report of a simulate, sweep or calibrate folder");
+  rep->add_option("run_dir", report_folder,
+                  "The folder (with summary.json, sweep.json or calibration.json)")
+      ->required();
+  rep->add_option("-o,--output", report_file, "HTML file to write (default RUN_DIR/report.html)");
 
   CLI::App* reference = app.add_subcommand(
       "config-reference", "Print the reference of every case key (docs/config-reference.md)");
@@ -103,9 +150,33 @@ int main(int argc, char** argv) {
   }
   wt::InstallInterruptHandler();
   try {
-    if (*sim) return wt::RunSimulate(simulate);
-    if (*sw) return wt::RunSweep(sweep);
-    if (*cal) return wt::calib::RunCalibrateCommand(calibrate);
+    if (*sim) {
+      if (simulate_report && simulate.out.empty())
+        simulate.out = DefaultFolder(simulate.case_file, simulate.overrides, "case", "");
+      const int status = wt::RunSimulate(simulate);
+      if (status == 0 && simulate_report) Report(simulate.out, "", simulate.quiet);
+      return status;
+    }
+    if (*sw) {
+      if (sweep_report && sweep.out.empty())
+        sweep.out = DefaultFolder(sweep.case_file, sweep.overrides, "case", "-sweep");
+      const int status = wt::RunSweep(sweep);
+      // 4: every value failed; the folder is written all the same.
+      if ((status == 0 || status == 4) && sweep_report) Report(sweep.out, "", false);
+      return status;
+    }
+    if (*cal) {
+      if (calibrate_report && calibrate.out.empty())
+        calibrate.out = DefaultFolder(calibrate.spec_file, calibrate.overrides, "calibration", "");
+      const int status = wt::calib::RunCalibrateCommand(calibrate);
+      // 4: the fit did not converge; the folder is written all the same.
+      if ((status == 0 || status == 4) && calibrate_report) Report(calibrate.out, "", false);
+      return status;
+    }
+    if (*rep) {
+      Report(report_folder, report_file, false);
+      return 0;
+    }
     if (*syn) return wt::calib::RunSynthCommand(synth);
     if (*reference) {
       std::cout << (spec_reference ? wt::calib::CalibrationReferenceDocument()
