@@ -150,6 +150,40 @@ toml::table ResultTable(const CalibrationProblem& problem, const CalibrationRun&
   if (!problem.spec().targets.empty() && !run.best.u.empty()) {
     const RunSummary s = problem.SummaryAt(run.best.u);
     t.insert("fitted_summary", SummaryTable(problem.CaseAt(run.best.u), s));
+    // Each target with the model's value at the fit.
+    toml::array targets;
+    const std::vector<std::string> kinds = {"max_accel_g", "impact_time", "peak_force",
+                                            "contact_loss_duration"};
+    for (const Target& target : problem.spec().targets) {
+      double fitted = NAN;
+      switch (target.kind) {
+        case TargetKind::kMaxAccelG:
+          for (const MassPeak& m : s.accelerations)
+            if (m.name == target.mass) fitted = m.max_abs_accel / 9.81;
+          break;
+        case TargetKind::kImpactTime:
+          if (target.index < static_cast<int>(s.impacts.size()))
+            fitted = s.impacts[target.index].time_s;
+          break;
+        case TargetKind::kPeakForce:
+          fitted = s.peak_force;
+          break;
+        case TargetKind::kContactLossDuration:
+          fitted = target.index < static_cast<int>(s.contact_loss.size())
+                       ? s.contact_loss[target.index].end_s - s.contact_loss[target.index].start_s
+                       : 0.0;
+          break;
+      }
+      toml::table entry{{"kind", kinds[static_cast<int>(target.kind)]},
+                        {"value", target.value},
+                        {"sd", target.sd}};
+      if (!target.mass.empty()) entry.insert("mass", target.mass);
+      if (target.kind == TargetKind::kImpactTime || target.kind == TargetKind::kContactLossDuration)
+        entry.insert("index", target.index);
+      if (std::isfinite(fitted)) entry.insert("fitted", fitted);
+      targets.push_back(entry);
+    }
+    t.insert("targets", targets);
   }
   return t;
 }
