@@ -93,7 +93,8 @@ toml::table ResultTable(const CalibrationProblem& problem, const CalibrationRun&
   t.insert("name", problem.spec().name);
   t.insert("method", MethodName(problem.spec().optimizer.method));
   t.insert("termination", run.best.termination);
-  t.insert("success", run.best.success);
+  t.insert("success", run.best.success && run.analysis.converged);
+  t.insert("converged", run.analysis.converged);
   t.insert("cost", std::isfinite(run.best.cost) ? run.best.cost : -1.0);
   t.insert("residuals", problem.num_residuals());
   t.insert("iterations", run.best.iterations);
@@ -245,7 +246,7 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
          << "/ (calibration.json, evaluations.csv, fitted_*.csv, case.fitted.toml)\n";
   std::cout << report.str();
   if (InterruptRequested()) return 130;
-  return run.best.success ? 0 : 4;
+  return run.best.success && run.analysis.converged ? 0 : 4;
 }
 
 namespace {

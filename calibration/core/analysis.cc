@@ -10,6 +10,7 @@ constexpr double kPoorRelativeError = 0.25;  // SE above 25 % of the value: poor
 constexpr double kHighCorrelation = 0.98;    // |rho| above this: the pair is not separable
 constexpr double kIllConditioned = 1e8;      // of the range-scaled Jacobian
 constexpr double kAutocorrelated = 0.5;      // lag-1 autocorrelation of the residuals
+constexpr double kUnconvergedStep = 0.5;     // Gauss-Newton step above 0.5 SE: not converged
 
 std::string Format(double x) {
   std::ostringstream s;
@@ -90,6 +91,27 @@ FitAnalysis AnalyzeFit(const CalibrationProblem& problem, const std::vector<doub
                            "; the data do not pin it down");
     }
     if (e.at_bound) a.warnings.push_back(e.name + " ended at a bound: its error is not reliable");
+  }
+  // Convergence check: the Gauss-Newton step from the best point, -(J'J)^-1 J'r, should be
+  // small against the standard errors; a derivative-free method can stop on its cost
+  // tolerance well before that.
+  {
+    const Eigen::VectorXd step =
+        -(svd.matrixV() * inverse_sq.asDiagonal() * svd.matrixV().transpose()) *
+        (J.transpose() * res);
+    for (int j = 0; j < n; ++j) {
+      const double se_u = std::sqrt(std::max(covariance(j, j), 0.0));
+      const ParameterInfo& p = problem.parameters()[j];
+      const bool room = u[j] + step(j) > p.lower && u[j] + step(j) < p.upper;
+      if (se_u > 0 && room && std::abs(step(j)) > kUnconvergedStep * se_u) {
+        a.converged = false;
+        a.warnings.push_back(
+            "the fit has not converged: a Gauss-Newton step from the best point "
+            "would move " +
+            a.parameters[j].name + " by " + Format(std::abs(step(j)) / se_u) +
+            " standard errors; restart from case.fitted.toml or use ceres_lm");
+      }
+    }
   }
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)

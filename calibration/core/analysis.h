@@ -35,6 +35,7 @@ struct FitAnalysis {
   double residual_lag1_autocorrelation = NAN;  // of the trace residuals
   std::vector<std::string> warnings;
   bool jacobian_ok = false;
+  bool converged = true;  // the Gauss-Newton step from the fit is below 0.5 SE everywhere
 };
 
 // Evaluates r and J at u (2 + n simulations, the Jacobian's in parallel).

@@ -1,0 +1,261 @@
+// `wheeltrack calibrate` through the real binary.
+//
+// Bad input: each spec in data/bad/calibration/ must exit with status 2, print exactly one line
+// "wheeltrack: error: ..." naming the problem, print nothing on stdout, and leave the --out
+// parent as it was (no result folder, no hidden staging folder). Every case fails while the spec
+// and the traces are read, before a simulation starts. The specs share data/bad/calibration/
+// valid_trace.csv (a 0.035 s, 2 kHz trace with an acceleration, a force and a g column) unless
+// the trace itself is the problem.
+//
+// Good path: `wheeltrack synth` then `wheeltrack calibrate` on a one-parameter problem (the
+// flat depth), and the result folder's files (a few seconds).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli/cli_test_support.h"
+#include "io/case_io.h"
+
+namespace wt::cli_test {
+namespace {
+
+const fs::path kBadCalibrationDir = kBadInputDir / "calibration";
+const fs::path kTwinCase = kSourceDir / "data/cases/twin-short.toml";
+
+struct BadSpec {
+  std::string name;
+  std::string spec;                   // file in data/bad/calibration
+  std::vector<std::string> expected;  // substrings of the one error line
+};
+
+void PrintTo(const BadSpec& bad, std::ostream* out) { *out << bad.name; }
+
+const std::vector<BadSpec>& BadSpecs() {
+  static const std::vector<BadSpec> cases = {
+      // The traces.
+      {"trace_time_unsorted",
+       "trace_time_unsorted.toml",
+       {"time_unsorted.csv:13", "time", "is before the time", "strictly increasing"}},
+      {"trace_time_duplicate",
+       "trace_time_duplicate.toml",
+       {"time_duplicate.csv:13", "time", "repeats the time", "strictly increasing"}},
+      {"trace_nan", "trace_nan.toml", {"nan_value.csv:22", "s8", "NaN"}},
+      {"trace_missing_channel",
+       "trace_missing_channel.toml",
+       {"valid_trace.csv", "s9", "the trace has no channel 's9'"}},
+      {"trace_unit_mismatch",
+       "trace_unit_mismatch.toml",
+       {"valid_trace.csv", "force", "unit 'N' does not match the mapped output", "m/s^2"}},
+      {"trace_shorter_than_window",
+       "trace_shorter_than_window.toml",
+       {"short_trace.csv", "s8", "covers 0.02 s", "shorter than the simulated window 0.035 s"}},
+      // The free parameters.
+      {"initial_outside_bounds",
+       "initial_outside_bounds.toml",
+       {"initial_outside_bounds.toml", "parameter[0].initial", "wheel.defect.depth",
+        "outside its bounds"}},
+      {"unknown_parameter_key",
+       "unknown_parameter_key.toml",
+       {"unknown_parameter_key.toml", "parameter[0].key", "track.support.pad_stifness"}},
+      {"parameter_listed_twice",
+       "parameter_listed_twice.toml",
+       {"parameter_listed_twice.toml", "parameter[1].key", "wheel.defect.depth",
+        "listed as free twice"}},
+      {"lower_above_upper",
+       "lower_above_upper.toml",
+       {"lower_above_upper.toml", "parameter[0].lower", "wheel.defect.depth",
+        "lower bound must be below the upper bound"}},
+      // The spec itself.
+      {"missing_base_case",
+       "missing_base_case.toml",
+       {"missing_base_case.toml", "base_case", "required key is missing"}},
+      {"unknown_spec_key",
+       "unknown_spec_key.toml",
+       {"unknown_spec_key.toml:23", "optimizer.max_evaluation", "unknown key",
+        "did you mean 'optimizer.max_evaluations'"}},
+      {"unknown_mass",
+       "unknown_mass.toml",
+       {"unknown_mass.toml", "trace.channel.mass", "no vehicle mass named 'wheel_set'"}},
+  };
+  return cases;
+}
+
+class CliCalibrateBadInputTest : public ::testing::TestWithParam<BadSpec> {};
+
+TEST_P(CliCalibrateBadInputTest, ExitsWithStatus2AndOneLineAndWritesNothing) {
+  const BadSpec& bad = GetParam();
+  ScratchDir scratch("calibrate-bad-" + bad.name);
+  WriteFile(scratch.path() / "notes.txt", "someone's notes\n");
+  const std::set<std::string> before = scratch.Entries();
+
+  const RunResult result = RunWheeltrack({"calibrate", (kBadCalibrationDir / bad.spec).string(),
+                                          "--out", (scratch.path() / "result").string()},
+                                         scratch.path());
+
+  EXPECT_EQ(result.exit_code, 2) << "stderr: " << result.err;
+  EXPECT_EQ(LineCount(result.err), 1) << "stderr must be one line:\n" << result.err;
+  EXPECT_EQ(result.err.rfind("wheeltrack: error: ", 0), 0u) << result.err;
+  for (const std::string& part : bad.expected)
+    EXPECT_NE(result.err.find(part), std::string::npos)
+        << "stderr does not name '" << part << "': " << result.err;
+  EXPECT_EQ(result.out, "") << "nothing on stdout for bad input";
+  EXPECT_EQ(scratch.Entries(), before) << "the --out parent must be left as it was";
+}
+
+INSTANTIATE_TEST_SUITE_P(CliCalibrateBadInputs, CliCalibrateBadInputTest,
+                         ::testing::ValuesIn(BadSpecs()),
+                         [](const ::testing::TestParamInfo<BadSpec>& info) {
+                           return info.param.name;
+                         });
+
+// Every spec in data/bad/calibration is a case above, and every trace there is read by a spec.
+TEST(CliCalibrateBadInputFiles, EveryFileIsExercised) {
+  std::set<std::string> specs, referenced;
+  for (const BadSpec& bad : BadSpecs()) specs.insert(bad.spec);
+  for (const auto& entry : fs::directory_iterator(kBadCalibrationDir)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".toml") {
+      EXPECT_TRUE(specs.count(name)) << "data/bad/calibration/" << name << " is not a case";
+      const std::string text = ReadFile(entry.path());
+      const std::regex file("file = \"([^\"]+)\"");
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), file);
+           it != std::sregex_iterator(); ++it)
+        referenced.insert((*it)[1]);
+    }
+  }
+  for (const auto& entry : fs::directory_iterator(kBadCalibrationDir)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".csv") {
+      EXPECT_TRUE(referenced.count(name)) << "data/bad/calibration/" << name << " is not used";
+    }
+  }
+  for (const std::string& spec : specs) EXPECT_TRUE(fs::exists(kBadCalibrationDir / spec)) << spec;
+}
+
+// --- Good path ------------------------------------------------------------------------------
+
+constexpr double kTrueDepth = 0.001;  // m, twin-short's flat depth
+
+// One free parameter (the flat depth, from 30 % off), the offset not fitted, noise_sd = the
+// synth noise.
+std::string TinySpec() {
+  std::string spec = R"(format_version = 1
+name = "tiny"
+base_case = "{case}"
+
+[[parameter]]
+key = "wheel.defect.depth"
+initial = 0.0013
+lower = 0.0003
+upper = 0.003
+
+[[trace]]
+file = "trace.csv"
+[[trace.channel]]
+column = "s8"
+output = "rail_accel"
+node = 71
+noise_sd = 10.0
+
+[optimizer]
+method = "ceres_lm"
+max_iterations = 5
+threads = 2
+)";
+  spec.replace(spec.find("{case}"), 6, kTwinCase.string());
+  return spec;
+}
+
+TEST(CliCalibrateGoodPath, SynthThenCalibrateWritesTheResultFolder) {
+  ScratchDir scratch("calibrate-good");
+  // Noise sd 10 m/s^2 (~4 % of the signal's RMS), the spec's noise_sd; no offset.
+  const RunResult synth = RunWheeltrack(
+      {"synth", kTwinCase.string(), "--channel", "s8=rail_accel:node=71", "--rate", "25600",
+       "--noise", "10", "--seed", "3", "--out", (scratch.path() / "trace.csv").string()},
+      scratch.path());
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  WriteFile(scratch.path() / "spec.toml", TinySpec());
+
+  const fs::path out = scratch.path() / "out";
+  const RunResult run =
+      RunWheeltrack({"calibrate", "spec.toml", "--out", out.string()}, scratch.path());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("wheel.defect.depth = "), std::string::npos) << run.out;
+  // Exactly the four result files, and no staging folder next to the result.
+  std::set<std::string> files;
+  for (const auto& entry : fs::directory_iterator(out))
+    files.insert(entry.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"calibration.json", "evaluations.csv", "fitted_s8.csv",
+                                          "case.fitted.toml"}));
+  EXPECT_EQ(scratch.Entries(), (std::set<std::string>{"trace.csv", "spec.toml", "out"}));
+
+  // calibration.json
+  const Json json = Json::Parse(ReadFile(out / "calibration.json"));
+  ASSERT_EQ(json["parameters"].array.size(), 1u);
+  const Json& depth = json["parameters"].array[0];
+  EXPECT_EQ(depth["name"].string, "wheel.defect.depth");
+  const double value = depth["value"].number, se = depth["standard_error"].number;
+  std::printf("[CliCalibrateGoodPath] depth %.7g m (truth %g), SE %.3g, %g evaluations, %s\n",
+              value, kTrueDepth, se, json["evaluations"].number,
+              json["termination"].string.c_str());
+  // Five LM iterations from 30 % off reach the minimum of this one-parameter problem (it stops on
+  // the function tolerance after ~4); its SE is ~1.2e-6 m (0.12 %), so 1 % of the truth is a
+  // loose bound on a converged fit, and 4 SE the statistical one.
+  EXPECT_NEAR(value, kTrueDepth, 0.01 * kTrueDepth);
+  EXPECT_GT(se, 0.0);
+  EXPECT_LT(se, 0.01 * kTrueDepth);
+  EXPECT_LE(std::abs(value - kTrueDepth), 4 * se);
+  EXPECT_TRUE(depth["well_determined"].boolean);
+  ASSERT_EQ(json["correlation"].array.size(), 1u);
+  ASSERT_EQ(json["correlation"].array[0].array.size(), 1u);
+  EXPECT_EQ(json["correlation"].array[0].array[0].number, 1.0);
+  EXPECT_GE(json["condition_number"].number, 1.0);
+  const std::vector<Json>& history = json["cost_history"].array;
+  ASSERT_GE(history.size(), 2u);
+  for (size_t i = 1; i < history.size(); ++i)
+    EXPECT_LE(history[i].number, history[i - 1].number) << "cost_history[" << i << "]";
+  EXPECT_LT(history.back().number, 0.1 * history.front().number);
+  EXPECT_FALSE(json["termination"].string.empty());
+  EXPECT_TRUE(json["success"].boolean);
+  EXPECT_EQ(json["failures"].number, 0);
+  EXPECT_EQ(json["warnings"].kind, Json::Kind::kArray);
+  EXPECT_TRUE(json["warnings"].array.empty());
+  EXPECT_NEAR(json["s2"].number, 1.0, 0.15);  // noise_sd is the true sd; m - n = 875
+
+  // evaluations.csv: a header and one row per evaluation.
+  const std::vector<std::string> rows = Lines(ReadFile(out / "evaluations.csv"));
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_EQ(rows[0], "index,purpose,wheel.defect.depth,cost,status,wall_time_s");
+  EXPECT_EQ(static_cast<double>(rows.size() - 1), json["evaluations"].number);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> fields = SplitCsvLine(rows[i]);
+    ASSERT_EQ(fields.size(), 6u) << rows[i];
+    EXPECT_EQ(fields[0], std::to_string(i - 1));
+    EXPECT_TRUE(fields[1] == "residual" || fields[1] == "jacobian" || fields[1] == "analysis")
+        << rows[i];
+    EXPECT_EQ(fields[4], "ok") << rows[i];
+  }
+
+  // fitted_s8.csv: the measured samples, the model at the fit and the scaled residual.
+  const std::vector<std::string> fitted = Lines(ReadFile(out / "fitted_s8.csv"));
+  ASSERT_FALSE(fitted.empty());
+  EXPECT_EQ(fitted[0], "time [s],measured [m/s^2],simulated [m/s^2],residual [sd]");
+  EXPECT_EQ(fitted.size(), Lines(ReadFile(scratch.path() / "trace.csv")).size());
+
+  // case.fitted.toml: a case with the fitted depth, which `wheeltrack simulate` runs.
+  const Case fitted_case = LoadCase((out / "case.fitted.toml").string());
+  EXPECT_NEAR(fitted_case.wheel.defect.depth, value, 1e-8 * value);
+  const RunResult simulate = RunWheeltrack({"simulate", (out / "case.fitted.toml").string(),
+                                            "--out", (scratch.path() / "sim").string(), "--quiet"},
+                                           scratch.path());
+  EXPECT_EQ(simulate.exit_code, 0) << simulate.err;
+  EXPECT_TRUE(fs::exists(scratch.path() / "sim" / "summary.json"));
+}
+
+}  // namespace
+}  // namespace wt::cli_test
