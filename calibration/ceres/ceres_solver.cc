@@ -153,6 +153,7 @@ SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const 
   options.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &ceres_problem, &summary);
+  interrupted = interrupted || InterruptRequested();  // also before the first iteration ended
 
   SolverOutcome outcome;
   outcome.u = u;
