@@ -6,4 +6,4 @@ scripts/install-deps.sh
 scripts/build.sh
 out=runs/paper-60kmh
 rm -rf "$out"
-build/wheeltrack simulate data/cases/paper-60kmh.toml --out "$out"
+build/wheeltrack simulate data/cases/paper-60kmh.toml --out "$out" --report
