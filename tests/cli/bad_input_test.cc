@@ -291,14 +291,7 @@ TEST_P(CliBadInputTest, ExitsWithStatus2AndOneLineAndWritesNothing) {
   }
   const RunResult result = RunWheeltrack(args, scratch.path());
 
-  EXPECT_EQ(result.exit_code, 2) << "stderr: " << result.err;
-  EXPECT_EQ(LineCount(result.err), 1) << "stderr must be one line:\n" << result.err;
-  EXPECT_EQ(result.err.rfind("wheeltrack: error: ", 0), 0u) << result.err;
-  for (const std::string& part : bad.expected)
-    EXPECT_NE(result.err.find(part), std::string::npos)
-        << "stderr does not name '" << part << "': " << result.err;
-  EXPECT_EQ(result.out, "") << "nothing on stdout for bad input";
-  EXPECT_EQ(scratch.Entries(), before) << "the --out parent must be left as it was";
+  ExpectCleanInputError(result, bad.expected, scratch, before);
   EXPECT_EQ(ReadFile(scratch.path() / kForeignFile), kForeignText);
   EXPECT_FALSE(fs::exists("/proc/wheeltrack-test-run"));
 }

@@ -97,14 +97,7 @@ TEST_P(CliCalibrateBadInputTest, ExitsWithStatus2AndOneLineAndWritesNothing) {
                                           "--out", (scratch.path() / "result").string()},
                                          scratch.path());
 
-  EXPECT_EQ(result.exit_code, 2) << "stderr: " << result.err;
-  EXPECT_EQ(LineCount(result.err), 1) << "stderr must be one line:\n" << result.err;
-  EXPECT_EQ(result.err.rfind("wheeltrack: error: ", 0), 0u) << result.err;
-  for (const std::string& part : bad.expected)
-    EXPECT_NE(result.err.find(part), std::string::npos)
-        << "stderr does not name '" << part << "': " << result.err;
-  EXPECT_EQ(result.out, "") << "nothing on stdout for bad input";
-  EXPECT_EQ(scratch.Entries(), before) << "the --out parent must be left as it was";
+  ExpectCleanInputError(result, bad.expected, scratch, before);
 }
 
 INSTANTIATE_TEST_SUITE_P(CliCalibrateBadInputs, CliCalibrateBadInputTest,

@@ -1,9 +1,9 @@
 // Ctrl-C during a calibration: the run stops cleanly, exits 130, and writes its best point
 // and its evaluation log (issue 6, "Nothing lost").
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
-#include <sys/wait.h>
 
 #include "cli/cli_test_support.h"
 
@@ -12,11 +12,11 @@ namespace {
 
 TEST(CliCalibrateInterrupt, SigintWritesTheBestPointAndTheLog) {
   ScratchDir dir("interrupt");
-  const RunResult synth = RunWheeltrack(
-      {"synth", (kSourceDir / "data/cases/twin-short.toml").string(), "--channel",
-       "s8=rail_accel:node=71", "--rate", "25600", "--noise-fraction", "0.05", "--offset",
-       "0.0008", "--seed", "1", "--out", "trace.csv"},
-      dir.path());
+  const RunResult synth =
+      RunWheeltrack({"synth", (kSourceDir / "data/cases/twin-short.toml").string(), "--channel",
+                     "s8=rail_accel:node=71", "--rate", "25600", "--noise-fraction", "0.05",
+                     "--offset", "0.0008", "--seed", "1", "--out", "trace.csv"},
+                    dir.path());
   ASSERT_EQ(synth.exit_code, 0) << synth.err;
   WriteFile(dir.path() / "spec.toml",
             "format_version = 1\nname = \"interrupted\"\nbase_case = \"" +
@@ -31,10 +31,9 @@ TEST(CliCalibrateInterrupt, SigintWritesTheBestPointAndTheLog) {
                 "offset = { initial = 0.0, lower = -0.002, upper = 0.002, fit = true }\n"
                 "[optimizer]\nmethod = \"ceres_lm\"\nthreads = 2\n");
   // SIGINT after 3 s, well inside the ~15 s the fit takes; --preserve-status returns our code.
-  const std::string command = "cd " + ShellQuote(dir.path().string()) +
-                              " && timeout --preserve-status -s INT 3 " +
-                              ShellQuote(kBinary.string()) +
-                              " calibrate spec.toml --out fit >out.txt 2>err.txt";
+  const std::string command =
+      "cd " + ShellQuote(dir.path().string()) + " && timeout --preserve-status -s INT 3 " +
+      ShellQuote(kBinary.string()) + " calibrate spec.toml --out fit >out.txt 2>err.txt";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130) << ReadFile(dir.path() / "err.txt");

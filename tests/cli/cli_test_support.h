@@ -260,4 +260,18 @@ inline std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+// The contract for bad input: exit status 2, one line "wheeltrack: error: ..." naming each of
+// `expected`, nothing on stdout, and the --out parent `scratch` left with the entries `before`.
+inline void ExpectCleanInputError(const RunResult& result, const std::vector<std::string>& expected,
+                                  const ScratchDir& scratch, const std::set<std::string>& before) {
+  EXPECT_EQ(result.exit_code, 2) << "stderr: " << result.err;
+  EXPECT_EQ(LineCount(result.err), 1) << "stderr must be one line:\n" << result.err;
+  EXPECT_EQ(result.err.rfind("wheeltrack: error: ", 0), 0u) << result.err;
+  for (const std::string& part : expected)
+    EXPECT_NE(result.err.find(part), std::string::npos)
+        << "stderr does not name '" << part << "': " << result.err;
+  EXPECT_EQ(result.out, "") << "nothing on stdout for bad input";
+  EXPECT_EQ(scratch.Entries(), before) << "the --out parent must be left as it was";
+}
+
 }  // namespace wt::cli_test
