@@ -28,6 +28,9 @@ find_package(Threads REQUIRED)
 file(GLOB_RECURSE WHEELTRACK_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
 list(FILTER WHEELTRACK_CORE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cc$")
 add_library(wheeltrack_core STATIC ${WHEELTRACK_CORE_SOURCES})
+# The modal solver's per-mode loops: vectorised reductions (omp simd, no OpenMP runtime).
+set_source_files_properties(src/integration/modal_kernels.cc PROPERTIES COMPILE_OPTIONS
+                            "-fopenmp-simd")
 target_include_directories(wheeltrack_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
                                              Threads::Threads)

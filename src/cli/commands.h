@@ -25,6 +25,15 @@ struct SweepOptions {
 };
 int RunSweep(const SweepOptions& options);
 
+struct BenchOptions {
+  std::string case_file;
+  std::vector<std::string> overrides;
+  int repeat = 5;  // timed runs of the fast solver (median)
+  bool quiet = false;
+};
+// Prints one JSON object: the modal solver against the direct one (docs/performance.md).
+int RunBench(const BenchOptions& options);
+
 // The values of FROM:TO:STEP (inclusive of TO within round-off). Throws InputError.
 std::vector<double> ParseRange(const std::string& text, std::string* key);
 

@@ -85,6 +85,14 @@ int main(int argc, char** argv) {
   sw->add_flag("--report", sweep_report, "Also write the HTML report, DIR/report.html");
 
   wt::calib::CalibrateOptions calibrate;
+  wt::BenchOptions bench;
+  CLI::App* ben = app.add_subcommand(
+      "bench", "Time the modal solver against the direct one and print one JSON object");
+  ben->add_option("case", bench.case_file, "Case file (TOML)")->required();
+  ben->add_option("--set", bench.overrides, "Override a setting: key=value (repeatable)");
+  ben->add_option("--repeat", bench.repeat, "Timed runs of the modal solver (median)")
+      ->check(CLI::Range(1, 1000));
+  ben->add_flag("--quiet", bench.quiet, "No progress lines on stderr");
   CLI::App* cal = app.add_subcommand("calibrate", "Fit parameters to traces and targets");
   cal->add_option("spec", calibrate.spec_file, "Calibration spec (TOML)")->required();
   cal->add_option("--set", calibrate.overrides, "Override a spec key: key=value (repeatable)");
@@ -173,6 +181,7 @@ int main(int argc, char** argv) {
       if ((status == 0 || status == 4) && calibrate_report) Report(calibrate.out, "", false);
       return status;
     }
+    if (*ben) return wt::RunBench(bench);
     if (*rep) {
       Report(report_folder, report_file, false);
       return 0;

@@ -166,6 +166,8 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
     double d_delta, d_rate;
     ray.force = ray.weight *
                 law_.Force(ray.stiffness, power_, ray.delta, ray.delta_rate, &d_delta, &d_rate);
+    ray.d_delta = ray.weight * d_delta;
+    ray.d_rate = static_ ? 0.0 : ray.weight * d_rate;
     elastic_total += ray.force;
     weighted_rate += ray.force * ray.delta_rate;
   }
@@ -181,7 +183,9 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
   double extent_min = 1e300, extent_max = -1e300, moment = 0.0;
 
   // Local load vector b_k of a ray: +N on the rail DOFs, -1 on the wheel; delta = -b.u + gap.
-  LocalVector b(m), d(m), weighted_b(m), weighted_d(m);
+  // Each b_k and d_k (d rate / du = -d) has at most five non-zeros: the Jacobians are assembled
+  // entry by entry, not as m x m outer products.
+  LocalVector weighted_b(m), weighted_d(m);
   weighted_b.setZero(m);
   weighted_d.setZero(m);
   for (size_t k = 0; k < rays_.size(); ++k) {
@@ -190,26 +194,33 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
     const double share = ray.force / elastic_total;
     const double total = scale * (ray.force + share * damper);
     ray.total = total;
-    b.setZero(m);
-    d.setZero(m);
-    b(wheel_local_) = -1.0;
+    int index[5];
+    double b[5], d[5];
+    int count = 0;
     for (int i = 0; i < 4; ++i) {
       if (ray.local[i] < 0) continue;
-      b(ray.local[i]) += ray.shape[i];
-      d(ray.local[i]) += ray.x_rate * ray.shape_slope[i];
+      index[count] = ray.local[i];
+      b[count] = ray.shape[i];
+      d[count] = ray.x_rate * ray.shape_slope[i];
+      ++count;
     }
-    if (force) *force += total * b;
+    index[count] = wheel_local_;
+    b[count] = -1.0;
+    d[count] = 0.0;
+    ++count;
+    if (force)
+      for (int r = 0; r < count; ++r) (*force)(index[r]) += total * b[r];
     if (scale > 0.0) {
-      double d_delta, d_rate;
-      law_.Force(ray.stiffness, power_, ray.delta, ray.delta_rate, &d_delta, &d_rate);
-      d_delta *= ray.weight;
-      d_rate *= ray.weight;
-      if (static_) d_rate = 0.0;
       // d delta / du = -b, d rate / du = -d, d rate / dv = -b.
-      if (dforce_du) dforce_du->noalias() -= b * (d_delta * b + d_rate * d).transpose();
-      if (dforce_dv) dforce_dv->noalias() -= (d_rate * b) * b.transpose();
-      weighted_b += share * b;
-      weighted_d += share * d;
+      const double d_delta = ray.d_delta, d_rate = ray.d_rate;
+      for (int r = 0; r < count; ++r) {
+        for (int c = 0; c < count; ++c) {
+          if (dforce_du) (*dforce_du)(index[r], index[c]) -= b[r] * (d_delta * b[c] + d_rate * d[c]);
+          if (dforce_dv) (*dforce_dv)(index[r], index[c]) -= d_rate * b[r] * b[c];
+        }
+        weighted_b(index[r]) += share * b[r];
+        weighted_d(index[r]) += share * d[r];
+      }
     }
     current_.force += total;
     extent_min = std::min(extent_min, ray.x);

@@ -74,6 +74,7 @@ class WheelRailContact final : public LocalNonlinearity {
     Eigen::Vector4d shape = Eigen::Vector4d::Zero(), shape_slope = Eigen::Vector4d::Zero();
     // Per evaluation:
     double delta, delta_rate, force, total;  // force: elastic; total: with the damper
+    double d_delta, d_rate;                  // of the elastic force (weighted)
   };
 
   const Case& case_;

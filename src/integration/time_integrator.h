@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <span>
 #include <string>
 
 namespace wt {
@@ -17,6 +18,14 @@ class TimeIntegrator {
  public:
   virtual ~TimeIntegrator() = default;
   // Sets the state at time t0 (normally a static equilibrium: a0 = 0).
+  // The DOFs the caller reads after each step: displacement only, or displacement, velocity and
+  // acceleration (motion). An integrator may leave the other entries of the state vectors stale
+  // (the modal solver does); the local nonlinearity's DOFs are always current in displacement
+  // and velocity. Call before Initialize.
+  virtual void Observe(std::span<const int> displacement_dofs, std::span<const int> motion_dofs) {
+    (void)displacement_dofs;
+    (void)motion_dofs;
+  }
   virtual void Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
                           const Eigen::VectorXd& a0) = 0;
   // Advances one step; throws SimulationError if the local Newton iteration fails or the state

@@ -339,6 +339,22 @@ Schema<Case> MakeCaseSchema() {
       "Newmark average acceleration (reference, no numerical damping), "
       "generalized-alpha (Chung-Hulbert) or HHT-alpha.",
       [](C & c) -> auto& { return c.integration.scheme; });
+  s.Choice<SolverKind>(
+      "integration.solver", {{"direct", SolverKind::kDirect}, {"modal", SolverKind::kModal}},
+      "direct: sparse LDL^T of the whole system each step (the reference). modal: the track in "
+      "complex modal coordinates up to integration.modal_cutoff_hz plus its static residual "
+      "flexibility, the vehicle physical; needs integration.scheme = newmark "
+      "(docs/performance.md).",
+      [](C & c) -> auto& { return c.integration.solver; });
+  s.Real(
+      "integration.modal_cutoff_hz", "Hz", Range::Closed(100.0, 1e6),
+      "Modal solver: the track modes kept, |lambda| / 2 pi up to this frequency.",
+      [](C & c) -> auto& { return c.integration.modal_cutoff_hz; });
+  s.Real(
+      "integration.modal_basis_factor", "-", Range::Closed(1.0, 10.0),
+      "Modal solver: the undamped modes up to this multiple of the cutoff span the Ritz basis "
+      "of the complex modes.",
+      [](C & c) -> auto& { return c.integration.modal_basis_factor; });
   s.Real(
       "integration.rho_infinity", "-", Range::Closed(0.0, 1.0),
       "Generalized-alpha spectral radius at infinite frequency (1 = no damping).",
@@ -770,6 +786,10 @@ void ValidateCase(const Case& c, const std::string& source) {
   ValidateContactZone(c, source);
   ValidateOutputs(c, source);
   ValidateTimeStep(c, source);
+  if (c.integration.solver == SolverKind::kModal && c.integration.scheme != SchemeKind::kNewmark)
+    throw InputError(source, "integration.solver",
+                     "the modal solver integrates Newmark's average acceleration only; set "
+                     "integration.scheme = \"newmark\"");
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "integration/generalized_alpha.h"
+#include "integration/modal_trapezoidal.h"
 #include "io/case_io.h"
 #include "io/errors.h"
 #include "io/interrupt.h"
@@ -186,6 +187,29 @@ std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderS
   return std::make_unique<GeneralizedAlpha>(system, nonlinearity, options);
 }
 
+void Simulation::PrepareSolver() {
+  if (case_.integration.solver != SolverKind::kModal || modes_) return;
+  const int nt = track_->dof_count();
+  ComplexModesOptions options;
+  options.cutoff_hz = case_.integration.modal_cutoff_hz;
+  options.basis_factor = case_.integration.modal_basis_factor;
+  modes_ = std::make_shared<const ComplexModes>(system_.mass.topLeftCorner(nt, nt),
+                                                system_.damping.topLeftCorner(nt, nt),
+                                                system_.stiffness.topLeftCorner(nt, nt), options);
+}
+
+std::unique_ptr<TimeIntegrator> Simulation::MakeIntegrator() {
+  if (case_.integration.solver == SolverKind::kDirect)
+    return wt::MakeIntegrator(case_, system_, contact_.get());
+  PrepareSolver();
+  ModalTrapezoidalOptions options;
+  options.time_step = case_.simulation.time_step;
+  options.newton_tolerance = case_.contact.newton_tolerance;
+  options.max_newton_iterations = case_.contact.max_iterations;
+  return std::make_unique<ModalTrapezoidal>(system_, track_->dof_count(), modes_, contact_.get(),
+                                            options);
+}
+
 namespace {
 
 std::string FormatNumber(double x) {
@@ -304,7 +328,13 @@ SimulationResult Simulation::Run() {
   summary.accelerations.resize(vehicle_->size());
   for (int i = 0; i < vehicle_->size(); ++i) summary.accelerations[i].name = vehicle_->name(i);
 
-  std::unique_ptr<TimeIntegrator> integrator = MakeIntegrator(case_, system_, contact_.get());
+  std::unique_ptr<TimeIntegrator> integrator = MakeIntegrator();
+  std::vector<int> observed;
+  for (const RailProbe& p : probes)
+    for (int i = 0; i < 4; ++i)
+      if (p.dofs[i] >= 0 && p.shape[i] != 0.0) observed.push_back(p.dofs[i]);
+  for (int i = 0; i < vehicle_->size(); ++i) observed.push_back(vehicle_->dof(i));
+  integrator->Observe(support_dofs, observed);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(dofs());
   integrator->Initialize(0.0, summary.static_state.displacement, zero, zero);
   summary.integrator = integrator->name();
@@ -343,7 +373,7 @@ SimulationResult Simulation::Run() {
     for (const RailProbe& p : probes) {
       double w = 0, wv = 0, wa = 0;
       for (int i = 0; i < 4; ++i) {
-        if (p.dofs[i] < 0) continue;
+        if (p.dofs[i] < 0 || p.shape[i] == 0.0) continue;
         w += p.shape[i] * u(p.dofs[i]);
         wv += p.shape[i] * v(p.dofs[i]);
         wa += p.shape[i] * a(p.dofs[i]);

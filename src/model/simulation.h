@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contact/wheel_rail_contact.h"
+#include "integration/complex_modes.h"
 #include "integration/second_order_system.h"
 #include "integration/time_integrator.h"
 #include "io/case.h"
@@ -83,6 +84,12 @@ class Simulation {
   const SecondOrderSystem& system() const { return system_; }
 
   StaticState SolveStatic();
+  // The one-off setup of the selected solver for this parameter set (the complex modes of the
+  // track for integration.solver = modal; nothing for direct). Run() calls it if needed.
+  void PrepareSolver();
+  const ComplexModes* modes() const { return modes_.get(); }
+  // The integrator selected by the case, for this model.
+  std::unique_ptr<TimeIntegrator> MakeIntegrator();
   SimulationResult Run();
 
   // Rail deflection (m) at x from a full state vector (Hermite interpolation, eq. 1).
@@ -96,9 +103,10 @@ class Simulation {
   std::unique_ptr<RailIrregularity> irregularity_;
   std::unique_ptr<WheelRailContact> contact_;
   SecondOrderSystem system_;
+  std::shared_ptr<const ComplexModes> modes_;
 };
 
-// The integrator selected by the case (integration.scheme).
+// The direct integrator selected by the case (integration.scheme).
 std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderSystem& system,
                                                LocalNonlinearity* nonlinearity);
 

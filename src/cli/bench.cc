@@ -1,0 +1,120 @@
+// wheeltrack bench CASE: the fast (modal) solver against the direct reference, in one process.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "cli/commands.h"
+#include "io/case_io.h"
+#include "io/errors.h"
+#include "model/simulation.h"
+#include "model/solver_comparison.h"
+
+namespace wt {
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// One calibration-style evaluation: a new parameter set, its setup and its run.
+double Evaluate(const Case& c) {
+  const auto start = std::chrono::steady_clock::now();
+  Simulation simulation(c);
+  simulation.Run();
+  return Seconds(start);
+}
+
+}  // namespace
+
+int RunBench(const BenchOptions& options) {
+  if (options.repeat < 1) throw InputError("--repeat", "", "must be at least 1");
+  Case base = LoadCase(options.case_file, options.overrides);
+  if (base.output.rail_nodes.empty() && base.output.rail_positions.empty())
+    throw InputError(options.case_file, "output.rail_nodes",
+                     "the benchmark compares rail accelerations: give at least one rail node");
+  base.output.rail_accel_lowpass_hz = 5000.0;
+  Case direct = base, fast = base;
+  direct.integration.solver = SolverKind::kDirect;
+  fast.integration.solver = SolverKind::kModal;
+  ValidateCase(fast, options.case_file);
+  const bool log = !options.quiet;
+
+  if (log) std::cerr << "bench: direct reference run...\n";
+  auto start = std::chrono::steady_clock::now();
+  Simulation direct_simulation(direct);
+  const SimulationResult reference = direct_simulation.Run();
+  const double direct_s = Seconds(start);
+
+  if (log) std::cerr << "bench: modal setup and " << options.repeat << " runs...\n";
+  start = std::chrono::steady_clock::now();
+  Simulation fast_simulation(fast);
+  fast_simulation.PrepareSolver();
+  const double setup_s = Seconds(start);
+  std::vector<double> run_times;
+  SimulationResult result;
+  for (int i = 0; i < options.repeat; ++i) {
+    start = std::chrono::steady_clock::now();
+    result = fast_simulation.Run();
+    run_times.push_back(Seconds(start));
+  }
+  const double fast_s = Median(run_times);
+  const SolverDeviation deviation = CompareRuns(reference, result);
+
+  // After a track parameter changes: a new model, its modes and a run.
+  if (log) std::cerr << "bench: " << options.repeat << " runs after a parameter change...\n";
+  std::vector<double> changed_times;
+  std::vector<Case> changed_cases;
+  for (int i = 0; i < std::max(options.repeat, 4); ++i) {
+    Case c = fast;
+    c.track.support.pad_stiffness *= 1.0 + 1e-3 * (i + 1);
+    changed_cases.push_back(c);
+  }
+  for (int i = 0; i < options.repeat; ++i) changed_times.push_back(Evaluate(changed_cases[i]));
+  const double changed_s = Median(changed_times);
+
+  // Throughput: four independent evaluations, one after another and then in two threads.
+  if (log) std::cerr << "bench: throughput in two threads...\n";
+  start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4; ++i) Evaluate(changed_cases[i]);
+  const double serial_s = Seconds(start);
+  start = std::chrono::steady_clock::now();
+  {
+    std::vector<std::thread> workers;
+    for (int w = 0; w < 2; ++w)
+      workers.emplace_back([&, w] {
+        for (int i = w; i < 4; i += 2) Evaluate(changed_cases[i]);
+      });
+    for (std::thread& t : workers) t.join();
+  }
+  const double parallel_s = Seconds(start);
+
+  std::ostringstream json;
+  json << std::setprecision(6);
+  json << "{\"case\": \"" << base.name << "\", \"steps\": " << result.summary.steps
+       << ", \"dofs\": " << result.summary.dofs
+       << ", \"modes\": " << (fast_simulation.modes() ? fast_simulation.modes()->size() : 0)
+       << ", \"modal_cutoff_hz\": " << fast.integration.modal_cutoff_hz
+       << ", \"direct_s\": " << direct_s << ", \"fast_s\": " << fast_s
+       << ", \"fast_setup_s\": " << setup_s << ", \"fast_changed_s\": " << changed_s
+       << ", \"ratio\": " << direct_s / fast_s << ", \"max_rel_dev\": {\"contact_force\": "
+       << deviation.contact_force << ", \"penetration\": " << deviation.penetration
+       << ", \"vehicle_accel\": " << deviation.vehicle_accel
+       << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k
+       << "}, \"threads_speedup\": " << serial_s / parallel_s << ", \"repeat\": " << options.repeat
+       << "}";
+  std::cout << json.str() << "\n";
+  return 0;
+}
+
+}  // namespace wt

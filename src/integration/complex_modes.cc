@@ -1,0 +1,130 @@
+#include "integration/complex_modes.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <numbers>
+
+#include "io/errors.h"
+
+namespace wt {
+
+bool ComplexModesOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (!(cutoff_hz > 0) || !std::isfinite(cutoff_hz)) return fail("cutoff_hz must be > 0");
+  if (!(basis_factor >= 1) || !std::isfinite(basis_factor))
+    return fail("basis_factor must be >= 1");
+  return true;
+}
+
+ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
+                           const Eigen::SparseMatrix<double>& damping,
+                           const Eigen::SparseMatrix<double>& stiffness,
+                           const ComplexModesOptions& options) {
+  std::string error;
+  WT_CHECK(options.IsValid(&error), error);
+  const int n = static_cast<int>(mass.rows());
+  WT_CHECK(n > 0 && mass.cols() == n && damping.rows() == n && stiffness.rows() == n,
+           "complex modes need square matrices of one size");
+  stiffness_factor_.compute(stiffness);
+  if (stiffness_factor_.info() != Eigen::Success)
+    throw SimulationError("the track stiffness matrix is singular: the track is not supported");
+  static_responses_.resize(n);
+  have_static_response_.assign(n, 0);
+
+  // Undamped modes (K phi = w^2 M phi, phi^T M phi = 1) up to the basis frequency.
+  const Eigen::MatrixXd k_dense(stiffness), m_dense(mass);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> undamped(k_dense, m_dense);
+  WT_CHECK(undamped.info() == Eigen::Success, "the undamped eigenproblem failed");
+  const double cutoff = 2 * std::numbers::pi * options.cutoff_hz;
+  const double basis_limit = options.basis_factor * cutoff;
+  int m = 0;
+  while (m < n && undamped.eigenvalues()(m) <= basis_limit * basis_limit) ++m;
+  basis_size_ = m;
+  if (m == 0) {
+    shapes_.resize(n, 0);
+    return;
+  }
+  const Eigen::MatrixXd basis = undamped.eigenvectors().leftCols(m);
+  const Eigen::MatrixXd reduced_damping = basis.transpose() * (damping * basis);
+
+  // Reduced first-order problem y' = S y, y = [q; q'].
+  Eigen::MatrixXd state = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+  state.topRightCorner(m, m).setIdentity();
+  state.bottomLeftCorner(m, m).diagonal() = -undamped.eigenvalues().head(m);
+  state.bottomRightCorner(m, m) = -reduced_damping;
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(state, true);
+  WT_CHECK(solver.info() == Eigen::Success, "the damped eigenproblem failed");
+
+  std::vector<int> kept;
+  for (int j = 0; j < 2 * m; ++j) {
+    const Complex lambda = solver.eigenvalues()(j);
+    if (std::abs(lambda) > cutoff) continue;
+    if (lambda.imag() < -1e-10 * std::abs(lambda)) continue;  // the conjugate is kept
+    kept.push_back(j);
+  }
+  const int count = static_cast<int>(kept.size());
+  eigenvalues_.resize(count);
+  weights_.resize(count);
+  Eigen::MatrixXcd reduced_shapes(m, count);
+  for (int c = 0; c < count; ++c) {
+    const int j = kept[c];
+    Complex lambda = solver.eigenvalues()(j);
+    Eigen::VectorXcd q = solver.eigenvectors().col(j).head(m);
+    const bool real = std::abs(lambda.imag()) <= 1e-10 * std::abs(lambda);
+    if (real) {
+      lambda = lambda.real();
+      // A real eigenvector up to a complex phase: rotate it onto the real axis.
+      Eigen::Index big;
+      q.cwiseAbs().maxCoeff(&big);
+      q *= std::abs(q(big)) / q(big);
+      q = q.real().cast<Complex>();
+    }
+    const Complex norm = q.transpose() * (2.0 * lambda * q + reduced_damping * q);
+    WT_CHECK(std::abs(norm) > 0, "a complex mode has zero norm");
+    q /= std::sqrt(norm);
+    eigenvalues_(c) = lambda;
+    weights_(c) = real ? 1.0 : 2.0;
+    reduced_shapes.col(c) = q;
+  }
+  shapes_ = basis.cast<Complex>() * reduced_shapes;
+}
+
+double ComplexModes::highest_frequency_hz() const {
+  return size() == 0 ? 0.0 : eigenvalues_.cwiseAbs().maxCoeff() / (2 * std::numbers::pi);
+}
+
+Eigen::VectorXd ComplexModes::SolveStatic(const Eigen::VectorXd& load) const {
+  WT_CHECK(load.size() == dofs(), "static load of the wrong size");
+  return stiffness_factor_.solve(load);
+}
+
+const Eigen::VectorXd& ComplexModes::StaticResponse(int dof) const {
+  WT_CHECK(dof >= 0 && dof < dofs(), "static response of a DOF out of range");
+  if (!have_static_response_[dof]) {
+    Eigen::VectorXd unit = Eigen::VectorXd::Zero(dofs());
+    unit(dof) = 1.0;
+    static_responses_[dof] = stiffness_factor_.solve(unit);
+    have_static_response_[dof] = 1;
+  }
+  return static_responses_[dof];
+}
+
+Eigen::MatrixXd ComplexModes::ResidualFlexibility(const std::vector<int>& rows,
+                                                  const std::vector<int>& cols) const {
+  Eigen::MatrixXd r(rows.size(), cols.size());
+  for (size_t b = 0; b < cols.size(); ++b) {
+    const Eigen::VectorXd& column = StaticResponse(cols[b]);
+    for (size_t a = 0; a < rows.size(); ++a) {
+      Complex kept = 0.0;
+      for (int j = 0; j < size(); ++j)
+        kept += weights_(j) * shapes_(rows[a], j) * shapes_(cols[b], j) / (-eigenvalues_(j));
+      r(a, b) = column(rows[a]) - kept.real();
+    }
+  }
+  return r;
+}
+
+}  // namespace wt

@@ -1,0 +1,433 @@
+#include "integration/modal_trapezoidal.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "integration/modal_kernels.h"
+#include "io/errors.h"
+
+namespace wt {
+
+bool ModalTrapezoidalOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (!(time_step > 0) || !std::isfinite(time_step)) return fail("time_step must be > 0");
+  if (!(newton_tolerance > 0)) return fail("newton_tolerance must be > 0");
+  if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
+  return true;
+}
+
+ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_dofs,
+                                   std::shared_ptr<const ComplexModes> modes,
+                                   LocalNonlinearity* nonlinearity,
+                                   const ModalTrapezoidalOptions& options)
+    : system_(system),
+      modal_dofs_(modal_dofs),
+      modes_(std::move(modes)),
+      nonlinearity_(nonlinearity),
+      options_(options) {
+  std::string error;
+  WT_CHECK(options_.IsValid(&error), error);
+  const int n = system_.size();
+  WT_CHECK(modes_ && modes_->dofs() == modal_dofs_ && modal_dofs_ <= n,
+           "the modes do not match the modal block");
+  // The blocks may couple only through the nonlinearity.
+  for (const SparseMatrix* matrix : {&system_.mass, &system_.damping, &system_.stiffness})
+    for (int col = 0; col < matrix->outerSize(); ++col)
+      for (SparseMatrix::InnerIterator it(*matrix, col); it; ++it)
+        WT_CHECK(it.value() == 0.0 || (it.row() < modal_dofs_) == (it.col() < modal_dofs_),
+                 "the modal and physical blocks are coupled by the linear system");
+
+  const double h = options_.time_step;
+  mode_count_ = modes_->size();
+  for (auto* v : {&decay_re_, &decay_im_, &input_re_, &input_im_, &lambda_re_, &lambda_im_,
+                  &weight_, &state_re_, &state_im_, &eta_re_, &eta_im_, &rate_re_, &rate_im_})
+    v->assign(mode_count_, 0.0);
+  for (int j = 0; j < mode_count_; ++j) {
+    const std::complex<double> lambda = modes_->eigenvalues()(j);
+    const std::complex<double> denominator = 1.0 - 0.5 * h * lambda;
+    const std::complex<double> decay = (1.0 + 0.5 * h * lambda) / denominator;
+    const std::complex<double> input = modes_->weights()(j) * 0.5 * h / denominator;
+    decay_re_[j] = decay.real();
+    decay_im_[j] = decay.imag();
+    input_re_[j] = input.real();
+    input_im_[j] = input.imag();
+    lambda_re_[j] = lambda.real();
+    lambda_im_[j] = lambda.imag();
+    weight_[j] = modes_->weights()(j);
+  }
+  static_offset_ = modes_->SolveStatic(system_.constant_load.head(modal_dofs_));
+
+  // Physical block.
+  const int np = n - modal_dofs_;
+  physical_index_.assign(n, -1);
+  for (int i = 0; i < np; ++i) {
+    physical_.push_back(modal_dofs_ + i);
+    physical_index_[modal_dofs_ + i] = i;
+  }
+  physical_mass_ = Eigen::MatrixXd(system_.mass).bottomRightCorner(np, np);
+  physical_damping_ = Eigen::MatrixXd(system_.damping).bottomRightCorner(np, np);
+  const Eigen::MatrixXd physical_stiffness =
+      Eigen::MatrixXd(system_.stiffness).bottomRightCorner(np, np);
+  const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
+  if (np > 0) {
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(c0 * physical_mass_ + c1 * physical_damping_ +
+                                            physical_stiffness);
+    physical_flexibility_ = lu.inverse();
+    WT_CHECK(physical_flexibility_.allFinite(), "the physical block is not factorable");
+  }
+  physical_load_ = system_.constant_load.tail(np);
+  for (auto* v : {&physical_u_, &physical_v_, &physical_a_, &physical_pred_, &physical_abar_,
+                  &physical_vbar_, &physical_rhs_, &physical_force_})
+    v->setZero(np);
+  for (Eigen::VectorXd* v : {&u_, &v_, &a_}) v->setZero(n);
+}
+
+std::string ModalTrapezoidal::name() const {
+  std::ostringstream s;
+  s << "modal trapezoidal (" << mode_count_ << " complex modes up to "
+    << modes_->highest_frequency_hz() << " Hz, Ritz basis " << modes_->basis_size()
+    << ", residual flexibility)";
+  return s.str();
+}
+
+void ModalTrapezoidal::Gather(Rows* rows, bool with_rate) const {
+  const int m = mode_count_;
+  const size_t size = rows->dofs.size() * m;
+  rows->shape_re.assign(size, 0.0);
+  rows->shape_im.assign(size, 0.0);
+  rows->rate_re.assign(with_rate ? size : 0, 0.0);
+  rows->rate_im.assign(with_rate ? size : 0, 0.0);
+  for (size_t r = 0; r < rows->dofs.size(); ++r)
+    for (int j = 0; j < m; ++j) {
+      const std::complex<double> phi = modes_->shapes()(rows->dofs[r], j);
+      rows->shape_re[r * m + j] = phi.real();
+      rows->shape_im[r * m + j] = phi.imag();
+      if (!with_rate) continue;
+      const std::complex<double> rate = modes_->eigenvalues()(j) * phi;
+      rows->rate_re[r * m + j] = rate.real();
+      rows->rate_im[r * m + j] = rate.imag();
+    }
+}
+
+void ModalTrapezoidal::Observe(std::span<const int> displacement_dofs,
+                               std::span<const int> motion_dofs) {
+  auto modal_only = [this](std::span<const int> dofs) {
+    std::vector<int> out;
+    for (int dof : dofs) {
+      WT_CHECK(dof >= 0 && dof < system_.size(), "observed DOF out of range");
+      if (dof < modal_dofs_) out.push_back(dof);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  };
+  motion_rows_.dofs = modal_only(motion_dofs);
+  displacement_rows_.dofs.clear();
+  for (int dof : modal_only(displacement_dofs))
+    if (!std::binary_search(motion_rows_.dofs.begin(), motion_rows_.dofs.end(), dof))
+      displacement_rows_.dofs.push_back(dof);
+  Gather(&displacement_rows_, false);
+  Gather(&motion_rows_, true);
+  displacement_work_.setZero(static_cast<Eigen::Index>(displacement_rows_.dofs.size()));
+  const auto motion = static_cast<Eigen::Index>(motion_rows_.dofs.size());
+  for (auto* v : {&motion_u_, &motion_v_, &motion_a_, &residual_u_, &residual_v_,
+                  &residual_work_})
+    v->setZero(motion);
+  displacement_residual_ = modes_->ResidualFlexibility(displacement_rows_.dofs, local_.dofs);
+  motion_residual_ = modes_->ResidualFlexibility(motion_rows_.dofs, local_.dofs);
+}
+
+void ModalTrapezoidal::SetLocalDofs(std::span<const int> dofs) {
+  if (std::equal(dofs.begin(), dofs.end(), local_dofs_.begin(), local_dofs_.end())) return;
+  std::vector<int> positions, ids;
+  for (size_t i = 0; i < dofs.size(); ++i) {
+    WT_CHECK(dofs[i] >= 0 && dofs[i] < system_.size(), "local DOF out of range");
+    if (dofs[i] < modal_dofs_) {
+      positions.push_back(static_cast<int>(i));
+      ids.push_back(dofs[i]);
+    }
+  }
+  // Carry f_n over; a DOF that enters has none.
+  const auto count = static_cast<Eigen::Index>(ids.size());
+  Eigen::VectorXd force = Eigen::VectorXd::Zero(count);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const auto old = std::find(local_.dofs.begin(), local_.dofs.end(), ids[k]);
+    if (old != local_.dofs.end()) force(k) = local_force_(old - local_.dofs.begin());
+  }
+  local_dofs_.assign(dofs.begin(), dofs.end());
+  modal_local_ = std::move(positions);
+  local_.dofs = std::move(ids);
+  local_force_ = force;
+  Gather(&local_, true);
+
+  const double h = options_.time_step;
+  local_residual_ = modes_->ResidualFlexibility(local_.dofs, local_.dofs);
+  local_flexibility_ = local_residual_;
+  local_rate_flexibility_ = local_residual_ / h;
+  for (Eigen::Index a = 0; a < count; ++a)
+    for (Eigen::Index b = 0; b < count; ++b) {
+      std::complex<double> sum = 0.0, rate_sum = 0.0;
+      for (int j = 0; j < mode_count_; ++j) {
+        const std::complex<double> term = modes_->shapes()(local_.dofs[a], j) *
+                                          std::complex<double>(input_re_[j], input_im_[j]) *
+                                          modes_->shapes()(local_.dofs[b], j);
+        sum += term;
+        rate_sum += modes_->eigenvalues()(j) * term;
+      }
+      local_flexibility_(a, b) += sum.real();
+      local_rate_flexibility_(a, b) += rate_sum.real();
+    }
+  local_rate_map_ = count > 0 ? Eigen::MatrixXd(local_flexibility_.transpose()
+                                                    .partialPivLu()
+                                                    .solve(local_rate_flexibility_.transpose())
+                                                    .transpose())
+                              : Eigen::MatrixXd();
+  for (auto* v : {&free_u_, &free_v_, &work_local_}) v->setZero(count);
+  displacement_residual_ = modes_->ResidualFlexibility(displacement_rows_.dofs, local_.dofs);
+  motion_residual_ = modes_->ResidualFlexibility(motion_rows_.dofs, local_.dofs);
+}
+
+void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
+                                  const Eigen::VectorXd& a0) {
+  const int n = system_.size();
+  WT_CHECK(u0.size() == n && v0.size() == n && a0.size() == n, "initial state of the wrong size");
+  WT_CHECK(v0.head(modal_dofs_).isZero(0.0) && a0.head(modal_dofs_).isZero(0.0),
+           "the modal solver starts the track at rest");
+  time_ = t0;
+  u_ = u0;
+  v_ = v0;
+  a_ = a0;
+  stats_ = IntegratorStats{};
+  local_dofs_.clear();
+  local_.dofs.clear();
+  modal_local_.clear();
+  local_force_.resize(0);
+  if (nonlinearity_) {
+    // The contact's own state at t0 (its outputs), as in GeneralizedAlpha.
+    nonlinearity_->BeginStep(t0);
+    const auto dofs = nonlinearity_->dofs();
+    SetLocalDofs(dofs);
+    const int m = static_cast<int>(dofs.size());
+    LocalVector u_local(m), v_local(m), force;
+    for (int i = 0; i < m; ++i) {
+      u_local(i) = u_(dofs[i]);
+      v_local(i) = v_(dofs[i]);
+    }
+    nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
+    nonlinearity_->AcceptStep();
+  }
+  // The local load that holds the track in the given state, K u0 - f_const: Newmark's
+  // equilibrium at t0 with a0 = v0 = 0. Anywhere but on the contact's DOFs it must vanish.
+  Eigen::VectorXd load =
+      system_.stiffness.topLeftCorner(modal_dofs_, modal_dofs_) * u0.head(modal_dofs_);
+  load -= system_.constant_load.head(modal_dofs_);
+  const double scale = load.cwiseAbs().maxCoeff() + system_.constant_load.cwiseAbs().maxCoeff();
+  for (size_t k = 0; k < local_.dofs.size(); ++k) {
+    local_force_(k) = load(local_.dofs[k]);
+    load(local_.dofs[k]) = 0.0;
+  }
+  WT_CHECK(load.cwiseAbs().maxCoeff() <= 1e-9 * scale,
+           "the modal solver needs a static equilibrium as its initial state");
+  // At rest under f_const + f_local: eta_j = -weight_j g_j / lambda_j for every kept mode.
+  for (int j = 0; j < mode_count_; ++j) {
+    std::complex<double> g = 0.0;
+    for (size_t k = 0; k < local_.dofs.size(); ++k)
+      g += local_force_(k) * modes_->shapes()(local_.dofs[k], j);
+    const std::complex<double> eta = -modes_->weights()(j) * g / modes_->eigenvalues()(j);
+    const std::complex<double> state =
+        std::complex<double>(decay_re_[j], decay_im_[j]) * eta +
+        std::complex<double>(input_re_[j], input_im_[j]) * g;
+    state_re_[j] = state.real();
+    state_im_[j] = state.imag();
+  }
+  for (size_t o = 0; o < motion_rows_.dofs.size(); ++o) {
+    motion_u_(o) = u0(motion_rows_.dofs[o]);
+    motion_v_(o) = motion_a_(o) = 0.0;
+  }
+  if (!local_.dofs.empty()) residual_u_ = motion_residual_ * local_force_;
+  residual_v_.setZero();
+  for (size_t i = 0; i < physical_.size(); ++i) {
+    physical_u_(i) = u_(physical_[i]);
+    physical_v_(i) = v_(physical_[i]);
+    physical_a_(i) = a_(physical_[i]);
+  }
+}
+
+void ModalTrapezoidal::Step() {
+  const double h = options_.time_step;
+  const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
+  const long step_index = stats_.steps + 1;
+  const double t_next = time_ + h;
+
+  std::span<const int> dofs;
+  if (nonlinearity_) {
+    nonlinearity_->BeginStep(t_next);
+    dofs = nonlinearity_->dofs();
+    SetLocalDofs(dofs);
+  }
+  const int m = static_cast<int>(dofs.size());
+  WT_CHECK(m <= LocalNonlinearity::kMaxDofs, "too many local DOFs");
+  const int count = static_cast<int>(local_.dofs.size());
+
+  // Free responses: the modal predictor on L, Newmark's on the physical block.
+  modal_kernels::RealProjection(mode_count_, count, local_.shape_re.data(),
+                                local_.shape_im.data(), state_re_.data(), state_im_.data(),
+                                free_u_.data());
+  modal_kernels::RealProjection(mode_count_, count, local_.rate_re.data(), local_.rate_im.data(),
+                                state_re_.data(), state_im_.data(), free_v_.data());
+  if (count > 0) {
+    for (int k = 0; k < count; ++k) free_u_(k) += static_offset_(local_.dofs[k]);
+    free_v_.noalias() -= (1.0 / h) * (local_residual_ * local_force_);
+  }
+  if (!physical_.empty()) {
+    physical_abar_ = -c0 * physical_u_ - (c0 * h) * physical_v_ - physical_a_;
+    physical_vbar_ = -c1 * physical_u_ - physical_v_;
+    physical_rhs_ = physical_load_;
+    physical_rhs_.noalias() -= physical_mass_ * physical_abar_;
+    physical_rhs_.noalias() -= physical_damping_ * physical_vbar_;
+    physical_pred_.noalias() = physical_flexibility_ * physical_rhs_;
+  }
+
+  if (m > 0) {
+    // Local system: u = u_pred + H f, v = V u + v_bar (H, V block diagonal).
+    LocalVector u_pred(m), v_bar(m), u_local(m), v_local(m), force(m), residual(m), correction(m);
+    LocalMatrix flexibility = LocalMatrix::Zero(m, m), rate_map = LocalMatrix::Zero(m, m);
+    LocalMatrix dforce_du(m, m), dforce_dv(m, m), jacobian(m, m);
+    std::array<int, LocalNonlinearity::kMaxDofs> modal_position, physical_position;
+    for (int i = 0; i < m; ++i) modal_position[i] = physical_position[i] = -1;
+    for (int k = 0; k < count; ++k) modal_position[modal_local_[k]] = k;
+    work_local_.noalias() = free_v_ - local_rate_map_ * free_u_;
+    for (int i = 0; i < m; ++i) {
+      if (const int k = modal_position[i]; k >= 0) {
+        u_pred(i) = free_u_(k);
+        v_bar(i) = work_local_(k);
+      } else {
+        const int p = physical_index_[dofs[i]];
+        WT_CHECK(p >= 0, "local DOF in neither block");
+        physical_position[i] = p;
+        u_pred(i) = physical_pred_(p);
+        v_bar(i) = physical_vbar_(p);
+      }
+    }
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j) {
+        if (modal_position[i] >= 0 && modal_position[j] >= 0) {
+          flexibility(i, j) = local_flexibility_(modal_position[i], modal_position[j]);
+          rate_map(i, j) = local_rate_map_(modal_position[i], modal_position[j]);
+        } else if (physical_position[i] >= 0 && physical_position[j] >= 0) {
+          flexibility(i, j) = physical_flexibility_(physical_position[i], physical_position[j]);
+          rate_map(i, j) = i == j ? c1 : 0.0;
+        }
+      }
+    u_local = u_pred;
+    int iteration = 0;
+    bool converged = false;
+    for (; iteration < options_.max_newton_iterations; ++iteration) {
+      v_local.noalias() = rate_map * u_local;
+      v_local += v_bar;
+      nonlinearity_->Evaluate(u_local, v_local, &force, &dforce_du, &dforce_dv);
+      residual = u_local - u_pred - flexibility * force;
+      jacobian = LocalMatrix::Identity(m, m) - flexibility * (dforce_du + dforce_dv * rate_map);
+      correction = jacobian.partialPivLu().solve(residual);
+      u_local -= correction;
+      if (!correction.allFinite()) break;
+      if (correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {
+        converged = true;
+        ++iteration;
+        break;
+      }
+    }
+    if (!converged) {
+      std::ostringstream s;
+      s << "the contact iteration did not converge at step " << step_index << " (t = " << t_next
+        << " s) within " << options_.max_newton_iterations
+        << " iterations; reduce simulation.time_step or raise contact.max_iterations";
+      throw SimulationError(s.str());
+    }
+    v_local.noalias() = rate_map * u_local;
+    v_local += v_bar;
+    nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
+    stats_.newton_iterations += iteration;
+    stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, iteration);
+    const double size = u_local.cwiseAbs().maxCoeff();
+    if (!std::isfinite(size) || size > 1.0 || !force.allFinite() || !v_local.allFinite()) {
+      std::ostringstream s;
+      s << "the simulation diverged at step " << step_index << " (t = " << t_next
+        << " s): max |displacement| = " << size
+        << " m; reduce simulation.time_step or check the parameters";
+      throw SimulationError(s.str());
+    }
+    physical_force_.setZero();
+    for (int i = 0; i < m; ++i) {
+      u_(dofs[i]) = u_local(i);
+      v_(dofs[i]) = v_local(i);
+      if (modal_position[i] >= 0) local_force_(modal_position[i]) = force(i);
+      if (physical_position[i] >= 0) physical_force_(physical_position[i]) += force(i);
+    }
+    if (!physical_.empty()) physical_pred_.noalias() += physical_flexibility_ * physical_force_;
+  }
+  if (nonlinearity_) nonlinearity_->AcceptStep();
+
+  // Modal update with the accepted force: eta_{n+1} and its rate.
+  modal_kernels::TrapezoidalUpdate(mode_count_, count, local_.shape_re.data(),
+                                   local_.shape_im.data(), local_force_.data(), decay_re_.data(),
+                                   decay_im_.data(), input_re_.data(), input_im_.data(),
+                                   lambda_re_.data(), lambda_im_.data(), weight_.data(),
+                                   state_re_.data(), state_im_.data(), eta_re_.data(),
+                                   eta_im_.data(), rate_re_.data(), rate_im_.data());
+  // Observed DOFs: kept modes plus the residual flexibility.
+  if (const int rows = static_cast<int>(displacement_rows_.dofs.size()); rows > 0) {
+    modal_kernels::RealProjection(mode_count_, rows, displacement_rows_.shape_re.data(),
+                                  displacement_rows_.shape_im.data(), eta_re_.data(),
+                                  eta_im_.data(), displacement_work_.data());
+    if (count > 0) displacement_work_.noalias() += displacement_residual_ * local_force_;
+    for (int o = 0; o < rows; ++o) {
+      const int dof = displacement_rows_.dofs[o];
+      u_(dof) = static_offset_(dof) + displacement_work_(o);
+    }
+  }
+  if (const int rows = static_cast<int>(motion_rows_.dofs.size()); rows > 0) {
+    const double* eta_re = eta_re_.data();
+    const double* eta_im = eta_im_.data();
+    modal_kernels::RealProjection(mode_count_, rows, motion_rows_.shape_re.data(),
+                                  motion_rows_.shape_im.data(), eta_re, eta_im, motion_u_.data());
+    modal_kernels::RealProjection(mode_count_, rows, motion_rows_.rate_re.data(),
+                                  motion_rows_.rate_im.data(), eta_re, eta_im, motion_v_.data());
+    modal_kernels::RealProjection(mode_count_, rows, motion_rows_.rate_re.data(),
+                                  motion_rows_.rate_im.data(), rate_re_.data(), rate_im_.data(),
+                                  motion_a_.data());
+    if (count > 0) residual_work_.noalias() = motion_residual_ * local_force_;
+    else residual_work_.setZero();
+    for (int o = 0; o < rows; ++o) {
+      const int dof = motion_rows_.dofs[o];
+      const double residual_v = (residual_work_(o) - residual_u_(o)) / h;
+      const double residual_a = (residual_v - residual_v_(o)) / h;
+      residual_u_(o) = residual_work_(o);
+      residual_v_(o) = residual_v;
+      u_(dof) = static_offset_(dof) + motion_u_(o) + residual_work_(o);
+      v_(dof) = motion_v_(o) + residual_v;
+      a_(dof) = motion_a_(o) + residual_a;
+    }
+  }
+  // Physical block: Newmark updates.
+  if (!physical_.empty()) {
+    physical_a_ = physical_abar_ + c0 * physical_pred_;
+    physical_v_ = physical_vbar_ + c1 * physical_pred_;
+    physical_u_ = physical_pred_;
+    for (size_t i = 0; i < physical_.size(); ++i) {
+      u_(physical_[i]) = physical_u_(i);
+      v_(physical_[i]) = physical_v_(i);
+      a_(physical_[i]) = physical_a_(i);
+    }
+  }
+  time_ = t_next;
+  ++stats_.steps;
+}
+
+}  // namespace wt

@@ -1,0 +1,117 @@
+// The fast solver: Newmark's average-acceleration rule applied in complex modal coordinates.
+//
+// The system is split into a modal block (the first `modal_dofs` DOFs: the track) and a
+// physical block (the rest: the vehicle); the two may couple only through the local
+// nonlinearity (the contact). Newmark's average acceleration is the trapezoidal rule on the
+// first-order system, so per complex mode (complex_modes.h), with g = phi^T f_local,
+//
+//   eta_{n+1} = decay eta_n + input (g_n + g_{n+1}),
+//   decay = (1 + lambda h/2) / (1 - lambda h/2),  input = weight (h/2) / (1 - lambda h/2),
+//   u = Re sum phi eta,  v = Re sum lambda phi eta,  a = Re sum lambda phi (lambda eta + weight g),
+//
+// reproduces the direct solution of the kept modes to round-off. The modes above the cutoff are
+// replaced by their static residual flexibility R at the contact and at the observed DOFs
+// (Craig & Kurdila, Fundamentals of Structural Dynamics, 2nd ed., 2006, sec. 14.6): u_res = R f,
+// with v_res and a_res its backward differences. The physical block is integrated by Newmark
+// directly, and the contact is solved by Newton inside each step on its local DOFs, as in
+// GeneralizedAlpha, with the local displacements and velocities affine in the local force:
+//
+//   u_L = u_free + H_u f_L,  v_L = v_free + H_v f_L.
+//
+// Only the DOFs given to Observe(), the contact's DOFs and the physical block are kept current
+// in displacement()/velocity()/acceleration(); that is where the speed comes from.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "integration/complex_modes.h"
+#include "integration/second_order_system.h"
+#include "integration/time_integrator.h"
+
+namespace wt {
+
+struct ModalTrapezoidalOptions {
+  double time_step = 5e-6;          // s
+  double newton_tolerance = 1e-13;  // m, max |correction| of the local displacements
+  int max_newton_iterations = 50;
+  bool IsValid(std::string* error) const;
+};
+
+class ModalTrapezoidal final : public TimeIntegrator {
+ public:
+  // `system` and `nonlinearity` must outlive the integrator; `modes` are those of the leading
+  // modal_dofs x modal_dofs block of `system`.
+  ModalTrapezoidal(const SecondOrderSystem& system, int modal_dofs,
+                   std::shared_ptr<const ComplexModes> modes, LocalNonlinearity* nonlinearity,
+                   const ModalTrapezoidalOptions& options);
+
+  void Observe(std::span<const int> displacement_dofs, std::span<const int> motion_dofs) override;
+  // The modal block must start at rest in static equilibrium (v0 = a0 = 0 there).
+  void Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
+                  const Eigen::VectorXd& a0) override;
+  void Step() override;
+  double time() const override { return time_; }
+  double time_step() const override { return options_.time_step; }
+  const Eigen::VectorXd& displacement() const override { return u_; }
+  const Eigen::VectorXd& velocity() const override { return v_; }
+  const Eigen::VectorXd& acceleration() const override { return a_; }
+  IntegratorStats stats() const override { return stats_; }
+  std::string name() const override;
+
+ private:
+  using LocalVector = LocalNonlinearity::LocalVector;
+  using LocalMatrix = LocalNonlinearity::LocalMatrix;
+  // Mode-shape rows of some DOFs, in the kernels' layout; `rate` rows are lambda_j phi_j.
+  struct Rows {
+    std::vector<int> dofs;
+    std::vector<double> shape_re, shape_im, rate_re, rate_im;
+  };
+  void Gather(Rows* rows, bool with_rate) const;
+  // Re-gathers the mode shapes and flexibilities when the contact's modal DOFs change.
+  void SetLocalDofs(std::span<const int> dofs);
+
+  const SecondOrderSystem& system_;
+  const int modal_dofs_;
+  std::shared_ptr<const ComplexModes> modes_;
+  LocalNonlinearity* nonlinearity_;
+  ModalTrapezoidalOptions options_;
+  int mode_count_ = 0;
+
+  // Per-mode constants and state (structure of arrays).
+  std::vector<double> decay_re_, decay_im_, input_re_, input_im_, lambda_re_, lambda_im_, weight_;
+  std::vector<double> state_re_, state_im_, eta_re_, eta_im_, rate_re_, rate_im_;
+  Eigen::VectorXd static_offset_;  // K^-1 f_const of the modal block
+
+  // The contact's modal DOFs L in the current step.
+  std::vector<int> local_dofs_;   // dofs() at the last SetLocalDofs
+  std::vector<int> modal_local_;  // positions in dofs() of the DOFs of L
+  Rows local_;
+  Eigen::MatrixXd local_residual_;         // R_LL
+  Eigen::MatrixXd local_flexibility_;      // H_u
+  Eigen::MatrixXd local_rate_flexibility_; // H_v
+  Eigen::MatrixXd local_rate_map_;         // V = H_v H_u^-1: v_L = V u_L + (v_free - V u_free)
+  Eigen::VectorXd local_force_;            // f_n on L
+  Eigen::VectorXd free_u_, free_v_, work_local_;
+
+  // Observed modal DOFs.
+  Rows displacement_rows_, motion_rows_;
+  Eigen::MatrixXd displacement_residual_, motion_residual_;  // R_OL
+  Eigen::VectorXd displacement_work_, motion_u_, motion_v_, motion_a_;
+  Eigen::VectorXd residual_u_, residual_v_, residual_work_;  // of the motion rows
+
+  // Physical block: Newmark with a dense inverse of the effective matrix.
+  std::vector<int> physical_;
+  std::vector<int> physical_index_;  // DOF -> index in the physical block or -1
+  Eigen::MatrixXd physical_mass_, physical_damping_;
+  Eigen::MatrixXd physical_flexibility_;  // K_eff^-1
+  Eigen::VectorXd physical_load_, physical_u_, physical_v_, physical_a_, physical_pred_;
+  Eigen::VectorXd physical_abar_, physical_vbar_, physical_rhs_, physical_force_;
+
+  double time_ = 0.0;
+  Eigen::VectorXd u_, v_, a_;
+  IntegratorStats stats_;
+};
+
+}  // namespace wt

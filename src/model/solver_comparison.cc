@@ -1,0 +1,71 @@
+#include "model/solver_comparison.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/errors.h"
+
+namespace wt {
+
+namespace {
+
+ChannelDeviation Compare(const Channel& reference, const Channel& run) {
+  ChannelDeviation d;
+  d.name = reference.name;
+  double peak_ref = 0.0, peak = 0.0, sum_ref = 0.0, sum_diff = 0.0;
+  for (size_t i = 0; i < reference.values.size(); ++i) {
+    const double x = reference.values[i], y = run.values[i];
+    peak_ref = std::max(peak_ref, std::abs(x));
+    peak = std::max(peak, std::abs(y));
+    sum_ref += x * x;
+    sum_diff += (y - x) * (y - x);
+  }
+  if (!std::isfinite(peak) || !std::isfinite(sum_diff)) {
+    d.peak = d.rms_diff = INFINITY;
+    return d;
+  }
+  d.peak = peak_ref > 0 ? std::abs(peak - peak_ref) / peak_ref : (peak > 0 ? INFINITY : 0.0);
+  d.rms_diff = sum_ref > 0 ? std::sqrt(sum_diff / sum_ref) : (sum_diff > 0 ? INFINITY : 0.0);
+  return d;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+SolverDeviation CompareRuns(const SimulationResult& reference, const SimulationResult& run) {
+  if (reference.time.size() != run.time.size() || reference.groups.size() != run.groups.size())
+    throw SimulationError("the runs to compare have different outputs");
+  SolverDeviation result;
+  bool have_lowpass = false;
+  for (size_t g = 0; g < reference.groups.size(); ++g) {
+    const ChannelGroup& a = reference.groups[g];
+    const ChannelGroup& b = run.groups[g];
+    if (a.file != b.file || a.channels.size() != b.channels.size())
+      throw SimulationError("the runs to compare have different outputs");
+    for (size_t c = 0; c < a.channels.size(); ++c) {
+      const ChannelDeviation d = Compare(a.channels[c], b.channels[c]);
+      result.channels.push_back(d);
+      const std::string& name = a.channels[c].name;
+      if (a.file == "contact.csv" && name == "contact_force")
+        result.contact_force = d.worst();
+      else if (a.file == "contact.csv" && name == "penetration")
+        result.penetration = d.worst();
+      else if (a.file == "vehicle.csv" && EndsWith(name, "_accel"))
+        result.vehicle_accel = std::max(result.vehicle_accel, d.worst());
+      else if (a.file == "rail.csv" && EndsWith(name, "_accel_lp5000Hz")) {
+        result.rail_accel_lp5k = std::max(result.rail_accel_lp5k, d.worst());
+        have_lowpass = true;
+      }
+    }
+  }
+  if (!have_lowpass)
+    throw SimulationError(
+        "no rail acceleration low-passed at 5 kHz to compare (output.rail_nodes and "
+        "output.rail_accel_lowpass_hz = 5000)");
+  return result;
+}
+
+}  // namespace wt
