@@ -51,6 +51,15 @@ WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int w
   }
   accepted_q_.assign(rays_.size(), 0.0);
   dofs_.reserve(kMaxDofs);
+  // gap = dz - (R_W0 - R cos psi) <= -(R_W0 - R_max cos psi) without an irregularity.
+  const double max_radius = profile_.max_radius(c.wheel.profile);
+  for (Ray& ray : rays_) ray.gap_bound = -(radius_ - max_radius * ray.cos_psi);
+  order_.resize(rays_.size());
+  for (size_t k = 0; k < rays_.size(); ++k) order_[k] = static_cast<int>(k);
+  std::stable_sort(order_.begin(), order_.end(),
+                   [this](int a, int b) { return rays_[a].gap_bound > rays_[b].gap_bound; });
+  cull_ = irregularity_.is_none();
+  zone_reach_ = half_width * std::max(1.0, max_radius / radius_);
 }
 
 std::vector<int> WheelRailContact::PotentialDofs() const {
@@ -76,10 +85,12 @@ double WheelRailContact::defect_passage_time(int n) const {
 }
 
 void WheelRailContact::BeginStep(double t) {
-  const double x_wheel = wheel_position(t);
-  const double theta_bottom = initial_bottom_angle_ + speed_ * t / radius_;
-  const double angular_rate = speed_ / radius_;
-  const bool point_law = model_ != ContactModel::kDistributed;
+  x_wheel_ = wheel_position(t);
+  theta_bottom_ = initial_bottom_angle_ + speed_ * t / radius_;
+  ++stamp_;
+  for (int k : evaluated_) rays_[k].force = rays_[k].total = 0.0;
+  evaluated_.clear();
+  // The local DOFs: the wheel, then the DOFs of the elements the rays can reach, in order.
   dofs_.clear();
   dofs_.push_back(wheel_dof_);
   wheel_local_ = 0;
@@ -91,40 +102,60 @@ void WheelRailContact::BeginStep(double t) {
     dofs_.push_back(dof);
     return static_cast<int>(dofs_.size() - 1);
   };
-  for (Ray& ray : rays_) {
-    double r, r_slope;
-    profile_.Evaluate(case_.wheel.profile, theta_bottom + ray.psi, &r, &r_slope);
-    const double sin_psi = ray.sin_psi, cos_psi = ray.cos_psi;
-    ray.x = x_wheel + r * sin_psi;
-    ray.x_rate = speed_ + r_slope * angular_rate * sin_psi;
-    double height = 0.0, slope = 0.0;
-    double stiffness = point_law ? hertz_constant_ : bed_constant_;
-    if (!irregularity_.is_none()) {
-      const IrregularitySample sample = irregularity_.Evaluate(ray.x);
-      height = sample.height;
-      slope = sample.slope;
-      if (point_law && case_.contact.hertz_constant_mode == HertzConstantMode::kFromRadius) {
-        // 1/R = 1/R_R + 1/R_W (eq. 8), kept within [R_W/10, 10 R_W] (conformal dips).
-        const double inverse = std::clamp(irregularity_.InverseRadius(ray.x) + 1 / radius_,
-                                          0.1 / radius_, 10 / radius_);
-        stiffness =
-            HertzConstant(case_.rail.youngs_modulus, case_.rail.poisson_ratio,
-                          case_.wheel.youngs_modulus, case_.wheel.poisson_ratio, 1 / inverse);
-      }
-    }
-    ray.stiffness = stiffness;
-    ray.gap = height - (radius_ - r * cos_psi);
-    ray.gap_rate = slope * ray.x_rate + r_slope * angular_rate * cos_psi;
-    int element;
-    double xi;
-    track_.Locate(ray.x, &element, &xi);
-    const HermiteShape shape = EvaluateHermite(xi, track_.element_length());
-    ray.shape = shape.value;
-    ray.shape_slope = shape.slope;
-    const auto element_dofs = track_.element_dofs(element);
-    for (int i = 0; i < 4; ++i) ray.local[i] = local_index(element_dofs[i]);
+  int first, last;
+  double xi;
+  const bool single = rays_.size() == 1;
+  track_.Locate(single ? x_wheel_ : x_wheel_ - zone_reach_, &first, &xi);
+  track_.Locate(single ? x_wheel_ : x_wheel_ + zone_reach_, &last, &xi);
+  first_element_ = first;
+  element_local_.resize(last - first + 1);
+  for (int e = first; e <= last; ++e) {
+    const auto element_dofs = track_.element_dofs(e);
+    for (int i = 0; i < 4; ++i) element_local_[e - first][i] = local_index(element_dofs[i]);
   }
-  current_.wheel_position = x_wheel;
+  current_.wheel_position = x_wheel_;
+  if (!cull_)
+    for (Ray& ray : rays_) ComputeGeometry(&ray);
+}
+
+void WheelRailContact::ComputeGeometry(Ray* ray_pointer) {
+  Ray& ray = *ray_pointer;
+  if (ray.stamp == stamp_) return;
+  ray.stamp = stamp_;
+  const double angular_rate = speed_ / radius_;
+  const bool point_law = model_ != ContactModel::kDistributed;
+  double r, r_slope;
+  profile_.Evaluate(case_.wheel.profile, theta_bottom_ + ray.psi, &r, &r_slope);
+  const double sin_psi = ray.sin_psi, cos_psi = ray.cos_psi;
+  ray.x = x_wheel_ + r * sin_psi;
+  ray.x_rate = speed_ + r_slope * angular_rate * sin_psi;
+  double height = 0.0, slope = 0.0;
+  double stiffness = point_law ? hertz_constant_ : bed_constant_;
+  if (!irregularity_.is_none()) {
+    const IrregularitySample sample = irregularity_.Evaluate(ray.x);
+    height = sample.height;
+    slope = sample.slope;
+    if (point_law && case_.contact.hertz_constant_mode == HertzConstantMode::kFromRadius) {
+      // 1/R = 1/R_R + 1/R_W (eq. 8), kept within [R_W/10, 10 R_W] (conformal dips).
+      const double inverse = std::clamp(irregularity_.InverseRadius(ray.x) + 1 / radius_,
+                                        0.1 / radius_, 10 / radius_);
+      stiffness = HertzConstant(case_.rail.youngs_modulus, case_.rail.poisson_ratio,
+                                case_.wheel.youngs_modulus, case_.wheel.poisson_ratio, 1 / inverse);
+    }
+  }
+  ray.stiffness = stiffness;
+  ray.gap = height - (radius_ - r * cos_psi);
+  ray.gap_rate = slope * ray.x_rate + r_slope * angular_rate * cos_psi;
+  int element;
+  double xi;
+  track_.Locate(ray.x, &element, &xi);
+  const HermiteShape shape = EvaluateHermite(xi, track_.element_length());
+  ray.shape = shape.value;
+  ray.shape_slope = shape.slope;
+  const int slot = element - first_element_;
+  WT_CHECK(slot >= 0 && slot < static_cast<int>(element_local_.size()),
+           "a contact ray left the contact zone");
+  for (int i = 0; i < 4; ++i) ray.local[i] = element_local_[slot][i];
 }
 
 void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
@@ -133,22 +164,50 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
   const double z = u(wheel_local_), z_rate = v(wheel_local_);
   double max_delta = -1e300, max_rate = 0.0;
   int max_ray = 0;
-  for (size_t k = 0; k < rays_.size(); ++k) {
-    Ray& ray = rays_[k];
-    double w = 0.0, w_rate = 0.0, w_slope = 0.0;
+  // Penetrations first; the rates only where they are used (active rays and the deepest).
+  auto rate_of = [&](const Ray& ray) {
+    if (static_) return 0.0;
+    double w_rate = 0.0, w_slope = 0.0;
     for (int i = 0; i < 4; ++i) {
       if (ray.local[i] < 0) continue;
-      w += ray.shape[i] * u(ray.local[i]);
       w_rate += ray.shape[i] * v(ray.local[i]);
       w_slope += ray.shape_slope[i] * u(ray.local[i]);
     }
+    return z_rate - w_rate - ray.x_rate * w_slope + ray.gap_rate;
+  };
+  // A lower bound of the rail deflection over the zone: on a Hermite element
+  // |w - (the nodal values' hull)| <= 4/27 l (|theta_1| + |theta_2|).
+  double w_low = 0.0;
+  if (cull_) {
+    double w_min = 1e300, theta_max = 0.0;
+    for (const auto& local : element_local_) {
+      for (int i : {0, 2}) w_min = std::min(w_min, local[i] >= 0 ? u(local[i]) : 0.0);
+      for (int i : {1, 3}) theta_max = std::max(theta_max, local[i] >= 0 ? std::abs(u(local[i])) : 0.0);
+    }
+    w_low = w_min - 8.0 / 27.0 * track_.element_length() * theta_max;
+  }
+  for (int k : evaluated_) rays_[k].force = rays_[k].total = 0.0;
+  evaluated_.clear();
+  for (const int k : order_) {
+    Ray& ray = rays_[k];
+    // delta_k <= z - w_low + gap_bound: stop when no ray left can touch or be the deepest.
+    if (cull_ && z - w_low + ray.gap_bound <= std::min(0.0, max_delta)) break;
+    ComputeGeometry(&ray);
+    evaluated_.push_back(k);
+    double w = 0.0;
+    for (int i = 0; i < 4; ++i)
+      if (ray.local[i] >= 0) w += ray.shape[i] * u(ray.local[i]);
     ray.delta = z - w + ray.gap;
-    ray.delta_rate = static_ ? 0.0 : z_rate - w_rate - ray.x_rate * w_slope + ray.gap_rate;
     if (ray.delta > max_delta) {
       max_delta = ray.delta;
-      max_rate = ray.delta_rate;
-      max_ray = static_cast<int>(k);
+      max_ray = k;
     }
+    ray.delta_rate = ray.delta > 0.0 ? rate_of(ray) : 0.0;
+  }
+  if (!rays_.empty()) {
+    Ray& deepest = rays_[max_ray];
+    if (deepest.delta <= 0.0) deepest.delta_rate = rate_of(deepest);
+    max_rate = deepest.delta_rate;
   }
   if (force) force->setZero(m);
   if (dforce_du) dforce_du->setZero(m, m);
@@ -157,11 +216,11 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
   // Elastic (eq. 8 with D) force of each active ray, and the force-weighted rate.
   double elastic_total = 0.0, weighted_rate = 0.0;
   const bool single = model_ != ContactModel::kDistributed;
-  for (size_t k = 0; k < rays_.size(); ++k) {
+  for (const int k : evaluated_) {
     Ray& ray = rays_[k];
     ray.force = 0.0;
     ray.total = 0.0;
-    if (single && static_cast<int>(k) != max_ray) continue;
+    if (single && k != max_ray) continue;
     if (ray.delta <= 0.0) continue;
     double d_delta, d_rate;
     ray.force = ray.weight *
@@ -188,7 +247,7 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
   LocalVector weighted_b(m), weighted_d(m);
   weighted_b.setZero(m);
   weighted_d.setZero(m);
-  for (size_t k = 0; k < rays_.size(); ++k) {
+  for (const int k : evaluated_) {
     Ray& ray = rays_[k];
     if (ray.force <= 0.0) continue;
     const double share = ray.force / elastic_total;

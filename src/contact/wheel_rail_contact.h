@@ -15,6 +15,7 @@
 // spring while in contact, on the force-weighted penetration rate, and never pulls.
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -71,6 +72,8 @@ class WheelRailContact final : public LocalNonlinearity {
     double gap, gap_rate;  // geometric part of delta and its time derivative
     double stiffness;      // k of eq. (8) at x (point models) or k_q (bed)
     int local[4];          // local indices of the element DOFs (-1: constrained)
+    long stamp = -1;       // the step whose geometry the fields above hold
+    double gap_bound;      // m, upper bound of gap over all wheel angles (for culling)
     Eigen::Vector4d shape = Eigen::Vector4d::Zero(), shape_slope = Eigen::Vector4d::Zero();
     // Per evaluation:
     double delta, delta_rate, force, total;  // force: elastic; total: with the damper
@@ -89,7 +92,20 @@ class WheelRailContact final : public LocalNonlinearity {
   double contact_damping_;
   int wheel_dof_;
   bool static_ = false;
+  // Ray geometry of the current step, computed on first use.
+  void ComputeGeometry(Ray* ray);
   std::vector<Ray> rays_;
+  // Rays by decreasing gap_bound: Evaluate stops at the first ray that can be neither in
+  // contact nor the deepest (exact culling; all rays when the rail has an irregularity).
+  std::vector<int> order_;
+  bool cull_ = false;
+  std::vector<int> evaluated_;  // rays of the last Evaluate
+  long stamp_ = 0;
+  double x_wheel_ = 0.0, theta_bottom_ = 0.0;
+  double zone_reach_ = 0.0;  // m, farthest ray from the wheel centre along x
+  // The zone's elements and the local indices of their DOFs [w1, theta1, w2, theta2].
+  int first_element_ = 0;
+  std::vector<std::array<int, 4>> element_local_;
   std::vector<double> offsets_;
   std::vector<int> dofs_;
   int wheel_local_ = 0;

@@ -45,6 +45,7 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
   basis_size_ = m;
   if (m == 0) {
     shapes_.resize(n, 0);
+    static_factors_.resize(0);
     return;
   }
   const Eigen::MatrixXd basis = undamped.eigenvectors().leftCols(m);
@@ -90,6 +91,7 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
     reduced_shapes.col(c) = q;
   }
   shapes_ = basis.cast<Complex>() * reduced_shapes;
+  static_factors_ = weights_.cast<Complex>().cwiseQuotient(-eigenvalues_);
 }
 
 double ComplexModes::highest_frequency_hz() const {
@@ -117,12 +119,9 @@ Eigen::MatrixXd ComplexModes::ResidualFlexibility(const std::vector<int>& rows,
   Eigen::MatrixXd r(rows.size(), cols.size());
   for (size_t b = 0; b < cols.size(); ++b) {
     const Eigen::VectorXd& column = StaticResponse(cols[b]);
-    for (size_t a = 0; a < rows.size(); ++a) {
-      Complex kept = 0.0;
-      for (int j = 0; j < size(); ++j)
-        kept += weights_(j) * shapes_(rows[a], j) * shapes_(cols[b], j) / (-eigenvalues_(j));
-      r(a, b) = column(rows[a]) - kept.real();
-    }
+    const Eigen::VectorXcd scaled = shapes_.row(cols[b]).transpose().cwiseProduct(static_factors_);
+    for (size_t a = 0; a < rows.size(); ++a)
+      r(a, b) = column(rows[a]) - (shapes_.row(rows[a]) * scaled)(0).real();
   }
   return r;
 }

@@ -57,6 +57,7 @@ class ComplexModes {
 
  private:
   Eigen::VectorXcd eigenvalues_;
+  Eigen::VectorXcd static_factors_;  // weight_j / (-lambda_j)
   Eigen::VectorXd weights_;
   Eigen::MatrixXcd shapes_;
   int basis_size_ = 0;

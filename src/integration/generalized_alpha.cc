@@ -156,14 +156,20 @@ void GeneralizedAlpha::Step() {
       u_pred(i) = predicted_(dofs[i]);
       v_bar(i) = v_bar_(dofs[i]);
     }
-    u_local = u_pred;
+    // Warm start from the last accepted local force (the contact changes little in a step).
+    LocalVector warm = LocalVector::Zero(m);
+    for (int i = 0; i < m; ++i)
+      for (size_t k = 0; k < last_dofs_.size(); ++k)
+        if (last_dofs_[k] == dofs[i]) warm(i) = last_force_(k);
+    u_local = u_pred + flexibility * warm;
     int iteration = 0;
     bool converged = false;
     for (; iteration < options_.max_newton_iterations; ++iteration) {
       v_local = c1 * u_local + v_bar;
       nonlinearity_->Evaluate(u_local, v_local, &force, &dforce_du, &dforce_dv);
       residual = u_local - u_pred - flexibility * force;
-      jacobian = LocalMatrix::Identity(m, m) - flexibility * (dforce_du + c1 * dforce_dv);
+      // Coefficient-based product: these matrices are at most 32 x 32, GEMM would cost more.
+      jacobian = LocalMatrix::Identity(m, m) - flexibility.lazyProduct(dforce_du + c1 * dforce_dv);
       correction = jacobian.partialPivLu().solve(residual);
       u_local -= correction;
       if (!correction.allFinite()) break;

@@ -204,10 +204,13 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   v_ = v0;
   a_ = a0;
   stats_ = IntegratorStats{};
+  jacobian_valid_ = false;
   local_dofs_.clear();
   local_.dofs.clear();
   modal_local_.clear();
   local_force_.resize(0);
+  last_dofs_.clear();
+  last_force_.resize(0);
   if (nonlinearity_) {
     // The contact's own state at t0 (its outputs), as in GeneralizedAlpha.
     nonlinearity_->BeginStep(t0);
@@ -221,6 +224,8 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
     }
     nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
     nonlinearity_->AcceptStep();
+    last_dofs_.assign(dofs.begin(), dofs.end());
+    last_force_ = force;
   }
   // The local load that holds the track in the given state, K u0 - f_const: Newmark's
   // equilibrium at t0 with a0 = v0 = 0. Anywhere but on the contact's DOFs it must vanish.
@@ -325,23 +330,50 @@ void ModalTrapezoidal::Step() {
           rate_map(i, j) = i == j ? c1 : 0.0;
         }
       }
-    u_local = u_pred;
+    // Warm start from the last accepted local force (the contact changes little in a step).
+    LocalVector warm = LocalVector::Zero(m);
+    for (int i = 0; i < m; ++i)
+      for (size_t k = 0; k < last_dofs_.size(); ++k)
+        if (last_dofs_[k] == dofs[i]) warm(i) = last_force_(k);
+    u_local = u_pred + flexibility * warm;
+    // Modified Newton: the factored Jacobian is kept across steps while the contact's DOFs stay
+    // the same and the iteration contracts fast; it is refreshed otherwise. The converged
+    // state is the same to the tolerance; only the path to it differs.
+    bool refresh = !jacobian_valid_ ||
+                   !std::equal(dofs.begin(), dofs.end(), jacobian_dofs_.begin(),
+                               jacobian_dofs_.end());
     int iteration = 0;
     bool converged = false;
+    double previous_size = INFINITY;
     for (; iteration < options_.max_newton_iterations; ++iteration) {
       v_local.noalias() = rate_map * u_local;
       v_local += v_bar;
-      nonlinearity_->Evaluate(u_local, v_local, &force, &dforce_du, &dforce_dv);
+      nonlinearity_->Evaluate(u_local, v_local, &force, refresh ? &dforce_du : nullptr,
+                              refresh ? &dforce_dv : nullptr);
       residual = u_local - u_pred - flexibility * force;
-      jacobian = LocalMatrix::Identity(m, m) - flexibility * (dforce_du + dforce_dv * rate_map);
-      correction = jacobian.partialPivLu().solve(residual);
+      if (refresh) {
+        // Coefficient-based products: these matrices are at most 32 x 32.
+        jacobian = dforce_du;
+        jacobian.noalias() += dforce_dv.lazyProduct(rate_map);
+        jacobian = LocalMatrix::Identity(m, m) - flexibility.lazyProduct(jacobian);
+        jacobian_lu_.compute(jacobian);
+        jacobian_dofs_.assign(dofs.begin(), dofs.end());
+        jacobian_valid_ = true;
+        ++stats_jacobians_;
+        refresh = false;
+      }
+      correction = jacobian_lu_.solve(residual);
       u_local -= correction;
       if (!correction.allFinite()) break;
-      if (correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {
+      const double size = correction.cwiseAbs().maxCoeff();
+      if (size <= options_.newton_tolerance) {
         converged = true;
         ++iteration;
         break;
       }
+      // Slow contraction (the contact opened or closed): a fresh Jacobian next time.
+      if (size > 0.1 * previous_size) refresh = true;
+      previous_size = size;
     }
     if (!converged) {
       std::ostringstream s;
@@ -371,6 +403,8 @@ void ModalTrapezoidal::Step() {
       if (physical_position[i] >= 0) physical_force_(physical_position[i]) += force(i);
     }
     if (!physical_.empty()) physical_pred_.noalias() += physical_flexibility_ * physical_force_;
+    last_dofs_.assign(dofs.begin(), dofs.end());
+    last_force_ = force;
   }
   if (nonlinearity_) nonlinearity_->AcceptStep();
 

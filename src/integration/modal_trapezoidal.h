@@ -22,6 +22,7 @@
 // in displacement()/velocity()/acceleration(); that is where the speed comes from.
 #pragma once
 
+#include <Eigen/LU>
 #include <memory>
 #include <string>
 #include <vector>
@@ -108,6 +109,15 @@ class ModalTrapezoidal final : public TimeIntegrator {
   Eigen::MatrixXd physical_flexibility_;  // K_eff^-1
   Eigen::VectorXd physical_load_, physical_u_, physical_v_, physical_a_, physical_pred_;
   Eigen::VectorXd physical_abar_, physical_vbar_, physical_rhs_, physical_force_;
+
+  // The factored contact Jacobian of the modified Newton iteration.
+  Eigen::PartialPivLU<LocalMatrix> jacobian_lu_;
+  std::vector<int> jacobian_dofs_;
+  bool jacobian_valid_ = false;
+  long stats_jacobians_ = 0;
+  // The last accepted local force, for the warm start of the contact iteration.
+  std::vector<int> last_dofs_;
+  LocalVector last_force_;
 
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;

@@ -459,6 +459,20 @@ double WheelProfile::FourierRadius(double theta) const {
   return cosine_coefficients_(0) + sum;
 }
 
+double WheelProfile::max_radius(ProfileKind kind) const {
+  // A defect only removes material from the exact wheel.
+  if (kind == ProfileKind::kExact) return nominal_radius_;
+  // Cubic Hermite on a cell: |H| <= 1 for the values, 4/27 for the slopes.
+  double bound = 0.0;
+  for (size_t i = 0; i < grid_.size(); ++i) {
+    const GridNode& a = grid_[i];
+    const GridNode& b = grid_[(i + 1) % grid_.size()];
+    bound = std::max(bound, std::max(a.radius, b.radius) +
+                                4.0 / 27.0 * grid_step_ * (std::abs(a.slope) + std::abs(b.slope)));
+  }
+  return bound;
+}
+
 void WheelProfile::Evaluate(ProfileKind kind, double theta, double* radius, double* slope) const {
   if (kind == ProfileKind::kExact) {
     ExactDeviation(theta, radius, slope);

@@ -38,6 +38,8 @@ class WheelProfile {
   WheelProfile(double nominal_radius, const WheelDefect& defect, int harmonics);
 
   double nominal_radius() const { return nominal_radius_; }
+  // An upper bound of the radius that Evaluate(kind, ...) can return at any angle (m).
+  double max_radius(ProfileKind kind) const;
   int harmonics() const { return harmonics_; }
   DefectType defect_type() const { return defect_type_; }
 
