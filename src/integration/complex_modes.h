@@ -27,7 +27,7 @@ namespace wt {
 
 struct ComplexModesOptions {
   double cutoff_hz = 20000.0;  // Hz, keep the modes with |lambda| / 2 pi <= cutoff
-  double basis_factor = 3.0;   // -, undamped modes up to basis_factor * cutoff span the basis
+  double basis_factor = 1.5;   // -, undamped modes up to basis_factor * cutoff span the basis
   bool IsValid(std::string* error) const;
 };
 

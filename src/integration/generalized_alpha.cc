@@ -9,6 +9,10 @@
 
 namespace wt {
 
+namespace {
+constexpr int kCycling = 12;  // iterations before the contact steps are halved
+}  // namespace
+
 GeneralizedAlphaOptions GeneralizedAlphaOptions::Newmark(double dt) {
   GeneralizedAlphaOptions o;
   o.time_step = dt;
@@ -171,6 +175,9 @@ void GeneralizedAlpha::Step() {
       // Coefficient-based product: these matrices are at most 32 x 32, GEMM would cost more.
       jacobian = LocalMatrix::Identity(m, m) - flexibility.lazyProduct(dforce_du + c1 * dforce_dv);
       correction = jacobian.partialPivLu().solve(residual);
+      // Cycling across a jump of the contact law (the damper engages at first touch): after
+      // kCycling iterations the steps are halved, which bisects to the jump.
+      if (iteration >= kCycling) correction *= std::ldexp(1.0, kCycling - iteration);
       u_local -= correction;
       if (!correction.allFinite()) break;
       if (correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {

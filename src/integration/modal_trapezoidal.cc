@@ -11,6 +11,10 @@
 
 namespace wt {
 
+namespace {
+constexpr int kCycling = 12;  // iterations before the contact steps are halved
+}  // namespace
+
 bool ModalTrapezoidalOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* message) {
     if (error) *error = message;
@@ -363,16 +367,23 @@ void ModalTrapezoidal::Step() {
         refresh = false;
       }
       correction = jacobian_lu_.solve(residual);
+      // Cycling across a jump of the contact law (the damper engages at first touch): after
+      // kCycling iterations the steps are halved, which bisects to the jump.
+      if (iteration >= kCycling) correction *= std::ldexp(1.0, kCycling - iteration);
       u_local -= correction;
       if (!correction.allFinite()) break;
       const double size = correction.cwiseAbs().maxCoeff();
-      if (size <= options_.newton_tolerance) {
+      // Converged; or stalled within 100 tolerances (the damper's frozen weights make the
+      // Jacobian approximate, so the last digits may not contract).
+      if (size <= options_.newton_tolerance ||
+          (iteration >= 4 && size <= 100 * options_.newton_tolerance && size >= previous_size)) {
         converged = true;
         ++iteration;
         break;
       }
-      // Slow contraction (the contact opened or closed): a fresh Jacobian next time.
-      if (size > 0.1 * previous_size) refresh = true;
+      // Slow contraction (the contact opened or closed): a fresh Jacobian next time; after a
+      // few iterations, full Newton.
+      if (size > 0.1 * previous_size || iteration >= 4) refresh = true;
       previous_size = size;
     }
     if (!converged) {

@@ -9,11 +9,13 @@ namespace wt {
 
 namespace {
 
-ChannelDeviation Compare(const Channel& reference, const Channel& run) {
+ChannelDeviation Compare(const Channel& reference, const Channel& run, size_t skip) {
   ChannelDeviation d;
   d.name = reference.name;
   double peak_ref = 0.0, peak = 0.0, sum_ref = 0.0, sum_diff = 0.0;
-  for (size_t i = 0; i < reference.values.size(); ++i) {
+  const size_t n = reference.values.size();
+  if (2 * skip >= n) skip = 0;
+  for (size_t i = skip; i + skip < n; ++i) {
     const double x = reference.values[i], y = run.values[i];
     peak_ref = std::max(peak_ref, std::abs(x));
     peak = std::max(peak, std::abs(y));
@@ -38,6 +40,14 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 SolverDeviation CompareRuns(const SimulationResult& reference, const SimulationResult& run) {
   if (reference.time.size() != run.time.size() || reference.groups.size() != run.groups.size())
     throw SimulationError("the runs to compare have different outputs");
+  // The zero-phase filter's edge transients: the direct solution carries an undamped
+  // Nyquist-rate oscillation of its highest modes (Newmark has no numerical damping), which the
+  // filter removes everywhere but within a few milliseconds of the ends of the record.
+  size_t edge = 0;
+  if (reference.time.size() > 1) {
+    const double sample = reference.time[1] - reference.time[0];
+    edge = static_cast<size_t>(std::ceil(kFilterEdge / sample));
+  }
   SolverDeviation result;
   bool have_lowpass = false;
   for (size_t g = 0; g < reference.groups.size(); ++g) {
@@ -46,9 +56,10 @@ SolverDeviation CompareRuns(const SimulationResult& reference, const SimulationR
     if (a.file != b.file || a.channels.size() != b.channels.size())
       throw SimulationError("the runs to compare have different outputs");
     for (size_t c = 0; c < a.channels.size(); ++c) {
-      const ChannelDeviation d = Compare(a.channels[c], b.channels[c]);
-      result.channels.push_back(d);
       const std::string& name = a.channels[c].name;
+      const bool filtered = name.find("_lp") != std::string::npos;
+      const ChannelDeviation d = Compare(a.channels[c], b.channels[c], filtered ? edge : 0);
+      result.channels.push_back(d);
       if (a.file == "contact.csv" && name == "contact_force")
         result.contact_force = d.worst();
       else if (a.file == "contact.csv" && name == "penetration")

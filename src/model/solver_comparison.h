@@ -1,6 +1,7 @@
 // Agreement of a run with a reference run of the same case (issue 3's acceptance measure): for
 // each channel, the larger of the relative deviation of the peak |x| and the RMS of the
-// difference relative to the RMS of the reference; for each family, the worst channel.
+// difference relative to the RMS of the reference; for each family, the worst channel. Filtered
+// channels skip kFilterEdge at each end of the record.
 #pragma once
 
 #include <string>
@@ -9,6 +10,9 @@
 #include "model/simulation.h"
 
 namespace wt {
+
+// s, excluded at each end of low-pass filtered channels (the filter's edge transients).
+constexpr double kFilterEdge = 0.005;
 
 struct ChannelDeviation {
   std::string name;
