@@ -1,5 +1,6 @@
-// Google Benchmark: the paper case with the direct (reference) solver. Run with
+// Google Benchmark: the paper case with the direct (reference) and the modal solver. Run with
 //   build/wheeltrack_bench --benchmark_repetitions=5
+// `wheeltrack bench CASE` measures the same in one process and checks the agreement.
 #include <benchmark/benchmark.h>
 
 #include "io/case_io.h"
@@ -7,13 +8,15 @@
 
 namespace {
 
-wt::Case PaperCase() {
-  return wt::LoadCase(std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/paper-60kmh.toml");
+wt::Case PaperCase(wt::SolverKind solver) {
+  wt::Case c = wt::LoadCase(std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/paper-60kmh.toml");
+  c.integration.solver = solver;
+  return c;
 }
 
 // Full run: static solve, factorisation and 80,000 steps.
 void BM_PaperCaseDirect(benchmark::State& state) {
-  const wt::Case c = PaperCase();
+  const wt::Case c = PaperCase(wt::SolverKind::kDirect);
   for (auto _ : state) {
     wt::Simulation simulation(c);
     benchmark::DoNotOptimize(simulation.Run().summary.peak_force);
@@ -21,9 +24,41 @@ void BM_PaperCaseDirect(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperCaseDirect)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// Setup only: assembly, static equilibrium.
+// Modal, fixed parameters: the complex modes are computed once, outside the timing.
+void BM_PaperCaseModalRun(benchmark::State& state) {
+  wt::Simulation simulation(PaperCase(wt::SolverKind::kModal));
+  simulation.PrepareSolver();
+  for (auto _ : state) benchmark::DoNotOptimize(simulation.Run().summary.peak_force);
+}
+BENCHMARK(BM_PaperCaseModalRun)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Modal, one-off setup of a parameter set: assembly and complex modes.
+void BM_PaperCaseModalSetup(benchmark::State& state) {
+  const wt::Case c = PaperCase(wt::SolverKind::kModal);
+  for (auto _ : state) {
+    wt::Simulation simulation(c);
+    simulation.PrepareSolver();
+    benchmark::DoNotOptimize(simulation.modes()->size());
+  }
+}
+BENCHMARK(BM_PaperCaseModalSetup)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Modal after a parameter change: a new model, its modes and its run (one calibration
+// evaluation).
+void BM_PaperCaseModalChanged(benchmark::State& state) {
+  wt::Case c = PaperCase(wt::SolverKind::kModal);
+  int change = 0;
+  for (auto _ : state) {
+    c.track.support.pad_stiffness *= 1.0 + 1e-3 * (++change);
+    wt::Simulation simulation(c);
+    benchmark::DoNotOptimize(simulation.Run().summary.peak_force);
+  }
+}
+BENCHMARK(BM_PaperCaseModalChanged)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Setup of the direct solver only: assembly, static equilibrium.
 void BM_PaperCaseSetup(benchmark::State& state) {
-  const wt::Case c = PaperCase();
+  const wt::Case c = PaperCase(wt::SolverKind::kDirect);
   for (auto _ : state) {
     wt::Simulation simulation(c);
     benchmark::DoNotOptimize(simulation.SolveStatic().wheel_load);

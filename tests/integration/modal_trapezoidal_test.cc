@@ -157,8 +157,8 @@ TEST(ModalTrapezoidal, AllModesReproduceNewmarkToRoundOff) {
 }
 
 TEST(ModalTrapezoidal, TruncationErrorFallsAsModesAreAdded) {
-  // No residual-flexibility shortcut here: every mode above the cutoff is dropped from the
-  // dynamics and returned statically, which is the approximation the paper case relies on.
+  // The modes above the cutoff leave the dynamics and stay only as static residual
+  // flexibility: the approximation the paper case relies on.
   const double dt = 2e-5;
   const int steps = 5000;
   Bumper direct_bumper(2, 5, 5e7, 2e3);
