@@ -215,6 +215,8 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   local_force_.resize(0);
   last_dofs_.clear();
   last_force_.resize(0);
+  older_dofs_.clear();
+  older_force_.resize(0);
   if (nonlinearity_) {
     // The contact's own state at t0 (its outputs), as in GeneralizedAlpha.
     nonlinearity_->BeginStep(t0);
@@ -335,10 +337,16 @@ void ModalTrapezoidal::Step() {
         }
       }
     // Warm start from the last accepted local force (the contact changes little in a step).
+    // The force extrapolated linearly from the last two steps (where both are known).
     LocalVector warm = LocalVector::Zero(m);
-    for (int i = 0; i < m; ++i)
-      for (size_t k = 0; k < last_dofs_.size(); ++k)
-        if (last_dofs_[k] == dofs[i]) warm(i) = last_force_(k);
+    for (int i = 0; i < m; ++i) {
+      for (size_t k = 0; k < last_dofs_.size(); ++k) {
+        if (last_dofs_[k] != dofs[i]) continue;
+        warm(i) = last_force_(k);
+        for (size_t j = 0; j < older_dofs_.size(); ++j)
+          if (older_dofs_[j] == dofs[i]) warm(i) = 2.0 * last_force_(k) - older_force_(j);
+      }
+    }
     u_local = u_pred + flexibility * warm;
     // Modified Newton: the factored Jacobian is kept across steps while the contact's DOFs stay
     // the same and the iteration contracts fast; it is refreshed otherwise. The converged
@@ -347,7 +355,7 @@ void ModalTrapezoidal::Step() {
                    !std::equal(dofs.begin(), dofs.end(), jacobian_dofs_.begin(),
                                jacobian_dofs_.end());
     int iteration = 0;
-    bool converged = false;
+    bool converged = false, last_evaluated = false;
     double previous_size = INFINITY;
     for (; iteration < options_.max_newton_iterations; ++iteration) {
       v_local.noalias() = rate_map * u_local;
@@ -367,6 +375,13 @@ void ModalTrapezoidal::Step() {
         refresh = false;
       }
       correction = jacobian_lu_.solve(residual);
+      if (correction.allFinite() && correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {
+        // Converged at the point just evaluated: keep it, so that the force, the contact's
+        // accepted state and u agree exactly (the correction is below the tolerance).
+        converged = last_evaluated = true;
+        ++iteration;
+        break;
+      }
       // Cycling across a jump of the contact law (the damper engages at first touch): after
       // kCycling iterations the steps are halved, which bisects to the jump.
       if (iteration >= kCycling) correction *= std::ldexp(1.0, kCycling - iteration);
@@ -393,9 +408,12 @@ void ModalTrapezoidal::Step() {
         << " iterations; reduce simulation.time_step or raise contact.max_iterations";
       throw SimulationError(s.str());
     }
-    v_local.noalias() = rate_map * u_local;
-    v_local += v_bar;
-    nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
+    if (!last_evaluated) {
+      // Stopped after a correction (stalled or bisected): evaluate the final point.
+      v_local.noalias() = rate_map * u_local;
+      v_local += v_bar;
+      nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
+    }
     stats_.newton_iterations += iteration;
     stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, iteration);
     const double size = u_local.cwiseAbs().maxCoeff();
@@ -414,6 +432,8 @@ void ModalTrapezoidal::Step() {
       if (physical_position[i] >= 0) physical_force_(physical_position[i]) += force(i);
     }
     if (!physical_.empty()) physical_pred_.noalias() += physical_flexibility_ * physical_force_;
+    older_dofs_.swap(last_dofs_);
+    older_force_ = last_force_;
     last_dofs_.assign(dofs.begin(), dofs.end());
     last_force_ = force;
   }

@@ -116,8 +116,8 @@ class ModalTrapezoidal final : public TimeIntegrator {
   bool jacobian_valid_ = false;
   long stats_jacobians_ = 0;
   // The last accepted local force, for the warm start of the contact iteration.
-  std::vector<int> last_dofs_;
-  LocalVector last_force_;
+  std::vector<int> last_dofs_, older_dofs_;
+  LocalVector last_force_, older_force_;
 
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;
