@@ -75,8 +75,9 @@ int RunBench(const BenchOptions& options) {
   // After a track parameter changes: a new model, its modes and a run.
   if (log) std::cerr << "bench: " << options.repeat << " runs after a parameter change...\n";
   std::vector<double> changed_times;
+  // Distinct parameter sets throughout, so that no evaluation finds its modes cached.
   std::vector<Case> changed_cases;
-  for (int i = 0; i < std::max(options.repeat, 4); ++i) {
+  for (int i = 0; i < options.repeat + 4; ++i) {
     Case c = fast;
     c.track.support.pad_stiffness *= 1.0 + 1e-3 * (i + 1);
     changed_cases.push_back(c);
@@ -84,18 +85,16 @@ int RunBench(const BenchOptions& options) {
   for (int i = 0; i < options.repeat; ++i) changed_times.push_back(Evaluate(changed_cases[i]));
   const double changed_s = Median(changed_times);
 
-  // Throughput: four independent evaluations, one after another and then in two threads.
+  // Throughput: two independent evaluations one after the other, then two more in two threads.
   if (log) std::cerr << "bench: throughput in two threads...\n";
   start = std::chrono::steady_clock::now();
-  for (int i = 0; i < 4; ++i) Evaluate(changed_cases[i]);
+  for (int i = 0; i < 2; ++i) Evaluate(changed_cases[options.repeat + i]);
   const double serial_s = Seconds(start);
   start = std::chrono::steady_clock::now();
   {
     std::vector<std::thread> workers;
     for (int w = 0; w < 2; ++w)
-      workers.emplace_back([&, w] {
-        for (int i = w; i < 4; i += 2) Evaluate(changed_cases[i]);
-      });
+      workers.emplace_back([&, w] { Evaluate(changed_cases[options.repeat + 2 + w]); });
     for (std::thread& t : workers) t.join();
   }
   const double parallel_s = Seconds(start);

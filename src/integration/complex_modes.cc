@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "io/errors.h"
@@ -94,6 +95,52 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
   static_factors_ = weights_.cast<Complex>().cwiseQuotient(-eigenvalues_);
 }
 
+namespace {
+
+// FNV-1a over the bytes of the matrices' values and pattern and of the options.
+std::uint64_t Fingerprint(const std::vector<const Eigen::SparseMatrix<double>*>& matrices,
+                          const ComplexModesOptions& options) {
+  std::uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) hash = (hash ^ p[i]) * 1099511628211ull;
+  };
+  for (const auto* m : matrices) {
+    Eigen::SparseMatrix<double> c = *m;
+    c.makeCompressed();
+    const Eigen::Index rows = c.rows(), nnz = c.nonZeros();
+    mix(&rows, sizeof(rows));
+    mix(&nnz, sizeof(nnz));
+    mix(c.valuePtr(), sizeof(double) * nnz);
+    mix(c.innerIndexPtr(), sizeof(int) * nnz);
+    mix(c.outerIndexPtr(), sizeof(int) * (c.outerSize() + 1));
+  }
+  mix(&options.cutoff_hz, sizeof(double));
+  mix(&options.basis_factor, sizeof(double));
+  return hash;
+}
+
+}  // namespace
+
+std::shared_ptr<const ComplexModes> ComplexModes::Shared(
+    const Eigen::SparseMatrix<double>& mass, const Eigen::SparseMatrix<double>& damping,
+    const Eigen::SparseMatrix<double>& stiffness, const ComplexModesOptions& options) {
+  constexpr size_t kEntries = 4;  // the most recent parameter sets
+  static std::mutex mutex;
+  static std::vector<std::pair<std::uint64_t, std::shared_ptr<const ComplexModes>>> cache;
+  const std::uint64_t key = Fingerprint({&mass, &damping, &stiffness}, options);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [k, modes] : cache)
+      if (k == key) return modes;
+  }
+  auto modes = std::make_shared<const ComplexModes>(mass, damping, stiffness, options);
+  std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace_back(key, modes);
+  if (cache.size() > kEntries) cache.erase(cache.begin());
+  return modes;
+}
+
 double ComplexModes::highest_frequency_hz() const {
   return size() == 0 ? 0.0 : eigenvalues_.cwiseAbs().maxCoeff() / (2 * std::numbers::pi);
 }
@@ -105,6 +152,7 @@ Eigen::VectorXd ComplexModes::SolveStatic(const Eigen::VectorXd& load) const {
 
 const Eigen::VectorXd& ComplexModes::StaticResponse(int dof) const {
   WT_CHECK(dof >= 0 && dof < dofs(), "static response of a DOF out of range");
+  std::lock_guard<std::mutex> lock(static_mutex_);
   if (!have_static_response_[dof]) {
     Eigen::VectorXd unit = Eigen::VectorXd::Zero(dofs());
     unit(dof) = 1.0;

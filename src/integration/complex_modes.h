@@ -20,6 +20,8 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <complex>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -50,9 +52,17 @@ class ComplexModes {
   // of the kept modes, Re sum_j weight_j phi_j phi_j^T / (-lambda_j).
   Eigen::MatrixXd ResidualFlexibility(const std::vector<int>& rows,
                                       const std::vector<int>& cols) const;
+  // The modes of (mass, damping, stiffness), shared with earlier calls for the same matrices and
+  // options (a small process-wide cache: sweeps and fits over vehicle, wheel or speed
+  // parameters reuse the track's modes). Thread-safe.
+  static std::shared_ptr<const ComplexModes> Shared(const Eigen::SparseMatrix<double>& mass,
+                                                    const Eigen::SparseMatrix<double>& damping,
+                                                    const Eigen::SparseMatrix<double>& stiffness,
+                                                    const ComplexModesOptions& options);
+
   // K^-1 load.
   Eigen::VectorXd SolveStatic(const Eigen::VectorXd& load) const;
-  // K^-1 e_dof (cached).
+  // K^-1 e_dof (computed on first use; thread-safe).
   const Eigen::VectorXd& StaticResponse(int dof) const;
 
  private:
@@ -62,6 +72,7 @@ class ComplexModes {
   Eigen::MatrixXcd shapes_;
   int basis_size_ = 0;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> stiffness_factor_;
+  mutable std::mutex static_mutex_;
   mutable std::vector<Eigen::VectorXd> static_responses_;
   mutable std::vector<char> have_static_response_;
 };

@@ -193,9 +193,9 @@ void Simulation::PrepareSolver() {
   ComplexModesOptions options;
   options.cutoff_hz = case_.integration.modal_cutoff_hz;
   options.basis_factor = case_.integration.modal_basis_factor;
-  modes_ = std::make_shared<const ComplexModes>(system_.mass.topLeftCorner(nt, nt),
-                                                system_.damping.topLeftCorner(nt, nt),
-                                                system_.stiffness.topLeftCorner(nt, nt), options);
+  modes_ = ComplexModes::Shared(system_.mass.topLeftCorner(nt, nt),
+                                system_.damping.topLeftCorner(nt, nt),
+                                system_.stiffness.topLeftCorner(nt, nt), options);
 }
 
 std::unique_ptr<TimeIntegrator> Simulation::MakeIntegrator() {

@@ -85,7 +85,8 @@ class Simulation {
 
   StaticState SolveStatic();
   // The one-off setup of the selected solver for this parameter set (the complex modes of the
-  // track for integration.solver = modal; nothing for direct). Run() calls it if needed.
+  // track for integration.solver = modal, shared through ComplexModes::Shared with any earlier
+  // model of the same track; nothing for direct). Run() calls it if needed.
   void PrepareSolver();
   const ComplexModes* modes() const { return modes_.get(); }
   // The integrator selected by the case, for this model.

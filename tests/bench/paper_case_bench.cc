@@ -34,8 +34,10 @@ BENCHMARK(BM_PaperCaseModalRun)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Modal, one-off setup of a parameter set: assembly and complex modes.
 void BM_PaperCaseModalSetup(benchmark::State& state) {
-  const wt::Case c = PaperCase(wt::SolverKind::kModal);
+  wt::Case c = PaperCase(wt::SolverKind::kModal);
+  int change = 0;
   for (auto _ : state) {
+    c.track.support.pad_stiffness *= 1.0 - 1e-3 * (++change);  // not in the modes cache
     wt::Simulation simulation(c);
     simulation.PrepareSolver();
     benchmark::DoNotOptimize(simulation.modes()->size());
