@@ -44,7 +44,6 @@ int RunBench(const BenchOptions& options) {
     throw InputError(options.case_file, "output.rail_nodes",
                      "the benchmark compares rail accelerations: give at least one rail node");
   base.output.rail_accel_lowpass_hz = 5000.0;
-  base.output.every = 1;  // decimated, the direct rail accelerations alias (performance.md)
   Case direct = base, fast = base;
   direct.integration.solver = SolverKind::kDirect;
   fast.integration.solver = SolverKind::kModal;

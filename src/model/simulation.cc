@@ -339,6 +339,12 @@ SimulationResult Simulation::Run() {
   integrator->Initialize(0.0, summary.static_state.displacement, zero, zero);
   summary.integrator = integrator->name();
 
+  // Rail accelerations are low-passed at the full rate and decimated afterwards: decimated
+  // first, the undamped Nyquist-rate oscillation of the highest beam modes would alias.
+  const double cutoff = case_.output.rail_accel_lowpass_hz;
+  const bool filter_rail = cutoff > 0.0 && outputs > 16;
+  std::vector<std::vector<double>> full_rate_accel(
+      filter_rail ? probes.size() : 0, std::vector<double>(filter_rail ? steps + 1 : 0, 0.0));
   double previous_rate = contact_->accepted().penetration_rate;
   auto record = [&](long step) {
     const Eigen::VectorXd& u = integrator->displacement();
@@ -365,6 +371,15 @@ SimulationResult Simulation::Run() {
       result.load_times.push_back(t);
       result.load_wheel_positions.push_back(cs.wheel_position);
       result.load_values.push_back(contact_->load_distribution());
+    }
+    if (filter_rail) {
+      for (size_t i = 0; i < probes.size(); ++i) {
+        double wa = 0.0;
+        for (int k = 0; k < 4; ++k)
+          if (probes[i].dofs[k] >= 0 && probes[i].shape[k] != 0.0)
+            wa += probes[i].shape[k] * a(probes[i].dofs[k]);
+        full_rate_accel[i][step] = wa;
+      }
     }
     if (step % every != 0) return;
     const long row = step / every;
@@ -406,13 +421,14 @@ SimulationResult Simulation::Run() {
   summary.max_newton_iterations = stats.max_newton_iterations;
 
   // Low-pass filtered rail accelerations (an accelerometer's band).
-  const double cutoff = case_.output.rail_accel_lowpass_hz;
-  if (cutoff > 0.0 && outputs > 16) {
-    const size_t count = rail.channels.size();
-    for (size_t i = 2; i < count; i += 3) {
-      Channel filtered{rail.channels[i].name + "_lp" + FormatNumber(cutoff) + "Hz", "m/s^2", {}};
-      filtered.values = LowPassZeroPhase(rail.channels[i].values, 1.0 / (dt * every), cutoff, 4,
-                                         "output.rail_accel_lowpass_hz");
+  if (filter_rail) {
+    for (size_t i = 0; i < probes.size(); ++i) {
+      const Channel& raw = rail.channels[3 * i + 2];
+      Channel filtered{raw.name + "_lp" + FormatNumber(cutoff) + "Hz", "m/s^2", {}};
+      const std::vector<double> full = LowPassZeroPhase(full_rate_accel[i], 1.0 / dt, cutoff, 4,
+                                                        "output.rail_accel_lowpass_hz");
+      filtered.values.resize(outputs);
+      for (long row = 0; row < outputs; ++row) filtered.values[row] = full[row * every];
       rail.channels.push_back(std::move(filtered));
     }
   }

@@ -21,9 +21,6 @@ SolverDeviation CompareSolvers(const std::string& file, const std::vector<std::s
                                RunSummary* direct_summary) {
   Case base = LoadCase(std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/" + file, overrides);
   base.output.rail_accel_lowpass_hz = 5000.0;
-  // Every step: decimated, the direct solution's undamped Nyquist-rate oscillation of its
-  // highest modes aliases into the rail accelerations (docs/performance.md).
-  base.output.every = 1;
   Case direct = base, modal = base;
   direct.integration.solver = SolverKind::kDirect;
   modal.integration.solver = SolverKind::kModal;
