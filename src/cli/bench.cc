@@ -106,8 +106,9 @@ int RunBench(const BenchOptions& options) {
        << ", \"modal_cutoff_hz\": " << fast.integration.modal_cutoff_hz
        << ", \"direct_s\": " << direct_s << ", \"fast_s\": " << fast_s
        << ", \"fast_setup_s\": " << setup_s << ", \"fast_changed_s\": " << changed_s
-       << ", \"ratio\": " << direct_s / fast_s << ", \"max_rel_dev\": {\"contact_force\": "
-       << deviation.contact_force << ", \"penetration\": " << deviation.penetration
+       << ", \"ratio\": " << direct_s / fast_s
+       << ", \"max_rel_dev\": {\"contact_force\": " << deviation.contact_force
+       << ", \"penetration\": " << deviation.penetration
        << ", \"vehicle_accel\": " << deviation.vehicle_accel
        << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k
        << "}, \"threads_speedup\": " << serial_s / parallel_s << ", \"repeat\": " << options.repeat

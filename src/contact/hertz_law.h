@@ -33,11 +33,10 @@ struct ContactLaw {
       d_factor = 0.0;
     }
     // The common powers without std::pow (n = 3/2: the bed's 1, the point's 3/2).
-    const double elastic =
-        stiffness * (power == 1.0   ? delta
-                     : power == 1.5 ? delta * std::sqrt(delta)
-                     : power == 0.5 ? std::sqrt(delta)
-                                    : std::pow(delta, power));
+    const double elastic = stiffness * (power == 1.0   ? delta
+                                        : power == 1.5 ? delta * std::sqrt(delta)
+                                        : power == 0.5 ? std::sqrt(delta)
+                                                       : std::pow(delta, power));
     *d_delta = power * elastic / delta * factor;
     *d_rate = elastic * d_factor;
     return elastic * factor;

@@ -137,8 +137,8 @@ void WheelRailContact::ComputeGeometry(Ray* ray_pointer) {
     slope = sample.slope;
     if (point_law && case_.contact.hertz_constant_mode == HertzConstantMode::kFromRadius) {
       // 1/R = 1/R_R + 1/R_W (eq. 8), kept within [R_W/10, 10 R_W] (conformal dips).
-      const double inverse = std::clamp(irregularity_.InverseRadius(ray.x) + 1 / radius_,
-                                        0.1 / radius_, 10 / radius_);
+      const double inverse =
+          std::clamp(irregularity_.InverseRadius(ray.x) + 1 / radius_, 0.1 / radius_, 10 / radius_);
       stiffness = HertzConstant(case_.rail.youngs_modulus, case_.rail.poisson_ratio,
                                 case_.wheel.youngs_modulus, case_.wheel.poisson_ratio, 1 / inverse);
     }
@@ -182,7 +182,8 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
     double w_min = 1e300, theta_max = 0.0;
     for (const auto& local : element_local_) {
       for (int i : {0, 2}) w_min = std::min(w_min, local[i] >= 0 ? u(local[i]) : 0.0);
-      for (int i : {1, 3}) theta_max = std::max(theta_max, local[i] >= 0 ? std::abs(u(local[i])) : 0.0);
+      for (int i : {1, 3})
+        theta_max = std::max(theta_max, local[i] >= 0 ? std::abs(u(local[i])) : 0.0);
     }
     w_low = w_min - 8.0 / 27.0 * track_.element_length() * theta_max;
   }
@@ -274,7 +275,8 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
       const double d_delta = ray.d_delta, d_rate = ray.d_rate;
       for (int r = 0; r < count; ++r) {
         for (int c = 0; c < count; ++c) {
-          if (dforce_du) (*dforce_du)(index[r], index[c]) -= b[r] * (d_delta * b[c] + d_rate * d[c]);
+          if (dforce_du)
+            (*dforce_du)(index[r], index[c]) -= b[r] * (d_delta * b[c] + d_rate * d[c]);
           if (dforce_dv) (*dforce_dv)(index[r], index[c]) -= d_rate * b[r] * b[c];
         }
         weighted_b(index[r]) += share * b[r];

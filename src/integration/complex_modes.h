@@ -44,9 +44,9 @@ class ComplexModes {
   int dofs() const { return static_cast<int>(shapes_.rows()); }
   int basis_size() const { return basis_size_; }  // undamped modes in the Ritz basis
   const Eigen::VectorXcd& eigenvalues() const { return eigenvalues_; }  // rad/s
-  const Eigen::VectorXd& weights() const { return weights_; }          // 1 or 2
-  const Eigen::MatrixXcd& shapes() const { return shapes_; }           // dofs x size
-  double highest_frequency_hz() const;  // of the kept modes
+  const Eigen::VectorXd& weights() const { return weights_; }           // 1 or 2
+  const Eigen::MatrixXcd& shapes() const { return shapes_; }            // dofs x size
+  double highest_frequency_hz() const;                                  // of the kept modes
 
   // Static flexibility K^-1 restricted to rows `rows` and columns `cols`, minus the static part
   // of the kept modes, Re sum_j weight_j phi_j phi_j^T / (-lambda_j).

@@ -49,8 +49,7 @@ WT_KERNEL void TrapezoidalUpdate(int modes, int rows, const double* shape_re,
                                  const double* input_re, const double* input_im,
                                  const double* lambda_re, const double* lambda_im,
                                  const double* weight, double* state_re, double* state_im,
-                                 double* eta_re, double* eta_im, double* rate_re,
-                                 double* rate_im) {
+                                 double* eta_re, double* eta_im, double* rate_re, double* rate_im) {
   // Modal loads g = Phi^T f, accumulated row by row into rate (used as scratch).
   for (int j = 0; j < modes; ++j) rate_re[j] = rate_im[j] = 0.0;
   for (int k = 0; k < rows; ++k) {

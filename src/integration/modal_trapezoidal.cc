@@ -140,8 +140,7 @@ void ModalTrapezoidal::Observe(std::span<const int> displacement_dofs,
   Gather(&motion_rows_, true);
   displacement_work_.setZero(static_cast<Eigen::Index>(displacement_rows_.dofs.size()));
   const auto motion = static_cast<Eigen::Index>(motion_rows_.dofs.size());
-  for (auto* v : {&motion_u_, &motion_v_, &motion_a_, &residual_u_, &residual_v_,
-                  &residual_work_})
+  for (auto* v : {&motion_u_, &motion_v_, &motion_a_, &residual_u_, &residual_v_, &residual_work_})
     v->setZero(motion);
   displacement_residual_ = modes_->ResidualFlexibility(displacement_rows_.dofs, local_.dofs);
   motion_residual_ = modes_->ResidualFlexibility(motion_rows_.dofs, local_.dofs);
@@ -251,9 +250,8 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
     for (size_t k = 0; k < local_.dofs.size(); ++k)
       g += local_force_(k) * modes_->shapes()(local_.dofs[k], j);
     const std::complex<double> eta = -modes_->weights()(j) * g / modes_->eigenvalues()(j);
-    const std::complex<double> state =
-        std::complex<double>(decay_re_[j], decay_im_[j]) * eta +
-        std::complex<double>(input_re_[j], input_im_[j]) * g;
+    const std::complex<double> state = std::complex<double>(decay_re_[j], decay_im_[j]) * eta +
+                                       std::complex<double>(input_re_[j], input_im_[j]) * g;
     state_re_[j] = state.real();
     state_im_[j] = state.imag();
   }
@@ -287,9 +285,8 @@ void ModalTrapezoidal::Step() {
   const int count = static_cast<int>(local_.dofs.size());
 
   // Free responses: the modal predictor on L, Newmark's on the physical block.
-  modal_kernels::RealProjection(mode_count_, count, local_.shape_re.data(),
-                                local_.shape_im.data(), state_re_.data(), state_im_.data(),
-                                free_u_.data());
+  modal_kernels::RealProjection(mode_count_, count, local_.shape_re.data(), local_.shape_im.data(),
+                                state_re_.data(), state_im_.data(), free_u_.data());
   modal_kernels::RealProjection(mode_count_, count, local_.rate_re.data(), local_.rate_im.data(),
                                 state_re_.data(), state_im_.data(), free_v_.data());
   if (count > 0) {
@@ -351,9 +348,8 @@ void ModalTrapezoidal::Step() {
     // Modified Newton: the factored Jacobian is kept across steps while the contact's DOFs stay
     // the same and the iteration contracts fast; it is refreshed otherwise. The converged
     // state is the same to the tolerance; only the path to it differs.
-    bool refresh = !jacobian_valid_ ||
-                   !std::equal(dofs.begin(), dofs.end(), jacobian_dofs_.begin(),
-                               jacobian_dofs_.end());
+    bool refresh = !jacobian_valid_ || !std::equal(dofs.begin(), dofs.end(), jacobian_dofs_.begin(),
+                                                   jacobian_dofs_.end());
     int iteration = 0;
     bool converged = false, last_evaluated = false;
     double previous_size = INFINITY;
@@ -440,12 +436,11 @@ void ModalTrapezoidal::Step() {
   if (nonlinearity_) nonlinearity_->AcceptStep();
 
   // Modal update with the accepted force: eta_{n+1} and its rate.
-  modal_kernels::TrapezoidalUpdate(mode_count_, count, local_.shape_re.data(),
-                                   local_.shape_im.data(), local_force_.data(), decay_re_.data(),
-                                   decay_im_.data(), input_re_.data(), input_im_.data(),
-                                   lambda_re_.data(), lambda_im_.data(), weight_.data(),
-                                   state_re_.data(), state_im_.data(), eta_re_.data(),
-                                   eta_im_.data(), rate_re_.data(), rate_im_.data());
+  modal_kernels::TrapezoidalUpdate(
+      mode_count_, count, local_.shape_re.data(), local_.shape_im.data(), local_force_.data(),
+      decay_re_.data(), decay_im_.data(), input_re_.data(), input_im_.data(), lambda_re_.data(),
+      lambda_im_.data(), weight_.data(), state_re_.data(), state_im_.data(), eta_re_.data(),
+      eta_im_.data(), rate_re_.data(), rate_im_.data());
   // Observed DOFs: kept modes plus the residual flexibility.
   if (const int rows = static_cast<int>(displacement_rows_.dofs.size()); rows > 0) {
     modal_kernels::RealProjection(mode_count_, rows, displacement_rows_.shape_re.data(),
@@ -467,8 +462,10 @@ void ModalTrapezoidal::Step() {
     modal_kernels::RealProjection(mode_count_, rows, motion_rows_.rate_re.data(),
                                   motion_rows_.rate_im.data(), rate_re_.data(), rate_im_.data(),
                                   motion_a_.data());
-    if (count > 0) residual_work_.noalias() = motion_residual_ * local_force_;
-    else residual_work_.setZero();
+    if (count > 0)
+      residual_work_.noalias() = motion_residual_ * local_force_;
+    else
+      residual_work_.setZero();
     for (int o = 0; o < rows; ++o) {
       const int dof = motion_rows_.dofs[o];
       const double residual_v = (residual_work_(o) - residual_u_(o)) / h;

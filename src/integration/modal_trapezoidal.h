@@ -89,11 +89,11 @@ class ModalTrapezoidal final : public TimeIntegrator {
   std::vector<int> local_dofs_;   // dofs() at the last SetLocalDofs
   std::vector<int> modal_local_;  // positions in dofs() of the DOFs of L
   Rows local_;
-  Eigen::MatrixXd local_residual_;         // R_LL
-  Eigen::MatrixXd local_flexibility_;      // H_u
-  Eigen::MatrixXd local_rate_flexibility_; // H_v
-  Eigen::MatrixXd local_rate_map_;         // V = H_v H_u^-1: v_L = V u_L + (v_free - V u_free)
-  Eigen::VectorXd local_force_;            // f_n on L
+  Eigen::MatrixXd local_residual_;          // R_LL
+  Eigen::MatrixXd local_flexibility_;       // H_u
+  Eigen::MatrixXd local_rate_flexibility_;  // H_v
+  Eigen::MatrixXd local_rate_map_;          // V = H_v H_u^-1: v_L = V u_L + (v_free - V u_free)
+  Eigen::VectorXd local_force_;             // f_n on L
   Eigen::VectorXd free_u_, free_v_, work_local_;
 
   // Observed modal DOFs.

@@ -425,8 +425,8 @@ SimulationResult Simulation::Run() {
     for (size_t i = 0; i < probes.size(); ++i) {
       const Channel& raw = rail.channels[3 * i + 2];
       Channel filtered{raw.name + "_lp" + FormatNumber(cutoff) + "Hz", "m/s^2", {}};
-      const std::vector<double> full = LowPassZeroPhase(full_rate_accel[i], 1.0 / dt, cutoff, 4,
-                                                        "output.rail_accel_lowpass_hz");
+      const std::vector<double> full =
+          LowPassZeroPhase(full_rate_accel[i], 1.0 / dt, cutoff, 4, "output.rail_accel_lowpass_hz");
       filtered.values.resize(outputs);
       for (long row = 0; row < outputs; ++row) filtered.values[row] = full[row * every];
       rail.channels.push_back(std::move(filtered));

@@ -76,7 +76,8 @@ TEST(ComplexModes, ChainMatchesTheDenseQuadraticEigenproblem) {
   Eigen::EigenSolver<Eigen::MatrixXd> reference(companion);
   std::vector<double> expected, got;
   for (int j = 0; j < 2 * n; ++j)
-    if (reference.eigenvalues()(j).imag() > 0) expected.push_back(reference.eigenvalues()(j).imag());
+    if (reference.eigenvalues()(j).imag() > 0)
+      expected.push_back(reference.eigenvalues()(j).imag());
   for (int j = 0; j < n; ++j) got.push_back(modes.eigenvalues()(j).imag());
   std::sort(expected.begin(), expected.end());
   std::sort(got.begin(), got.end());
@@ -88,7 +89,8 @@ TEST(ComplexModes, ChainMatchesTheDenseQuadraticEigenproblem) {
   for (int j = 0; j < n; ++j) {
     const std::complex<double> lambda = modes.eigenvalues()(j);
     const Eigen::VectorXcd phi = modes.shapes().col(j);
-    const Eigen::VectorXcd r = (lambda * lambda * s.m + lambda * s.c + s.k).cast<std::complex<double>>() * phi;
+    const Eigen::VectorXcd r =
+        (lambda * lambda * s.m + lambda * s.c + s.k).cast<std::complex<double>>() * phi;
     EXPECT_LT(r.norm() / (s.k.norm() * phi.norm()), kTolerance);
   }
   // Static completeness: sum_j weight_j phi phi^T / (-lambda) = K^-1, so no residual is left.
