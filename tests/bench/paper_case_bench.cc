@@ -8,6 +8,13 @@
 
 namespace {
 
+// A new pad stiffness for every call in the process, so that no parameter set finds its modes
+// in ComplexModes::Shared's cache (repetitions re-run the same benchmark function).
+double NextPadStiffnessFactor() {
+  static int calls = 0;
+  return 1.0 + 1e-4 * (++calls);
+}
+
 wt::Case PaperCase(wt::SolverKind solver) {
   wt::Case c = wt::LoadCase(std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/paper-60kmh.toml");
   c.integration.solver = solver;
@@ -26,7 +33,9 @@ BENCHMARK(BM_PaperCaseDirect)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Modal, fixed parameters: the complex modes are computed once, outside the timing.
 void BM_PaperCaseModalRun(benchmark::State& state) {
-  wt::Simulation simulation(PaperCase(wt::SolverKind::kModal));
+  wt::Case c = PaperCase(wt::SolverKind::kModal);
+  c.track.support.pad_stiffness *= NextPadStiffnessFactor();
+  wt::Simulation simulation(c);
   simulation.PrepareSolver();
   for (auto _ : state) benchmark::DoNotOptimize(simulation.Run().summary.peak_force);
 }
@@ -35,9 +44,8 @@ BENCHMARK(BM_PaperCaseModalRun)->Unit(benchmark::kMillisecond)->Iterations(1);
 // Modal, one-off setup of a parameter set: assembly and complex modes.
 void BM_PaperCaseModalSetup(benchmark::State& state) {
   wt::Case c = PaperCase(wt::SolverKind::kModal);
-  int change = 0;
   for (auto _ : state) {
-    c.track.support.pad_stiffness *= 1.0 - 1e-3 * (++change);  // not in the modes cache
+    c.track.support.pad_stiffness *= NextPadStiffnessFactor();
     wt::Simulation simulation(c);
     simulation.PrepareSolver();
     benchmark::DoNotOptimize(simulation.modes()->size());
@@ -49,9 +57,8 @@ BENCHMARK(BM_PaperCaseModalSetup)->Unit(benchmark::kMillisecond)->Iterations(1);
 // evaluation).
 void BM_PaperCaseModalChanged(benchmark::State& state) {
   wt::Case c = PaperCase(wt::SolverKind::kModal);
-  int change = 0;
   for (auto _ : state) {
-    c.track.support.pad_stiffness *= 1.0 + 1e-3 * (++change);
+    c.track.support.pad_stiffness *= NextPadStiffnessFactor();
     wt::Simulation simulation(c);
     benchmark::DoNotOptimize(simulation.Run().summary.peak_force);
   }
