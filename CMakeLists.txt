@@ -23,6 +23,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(Threads REQUIRED)
+# LAPACK for the modal solver's dense eigenproblems (integration/dense_eigen.h); at run time
+# Debian's alternatives pick the provider, OpenBLAS when installed (scripts/install-deps.sh).
+set(BLA_VENDOR Generic)  # libblas/liblapack: the system alternatives, not ATLAS directly
+find_package(LAPACK REQUIRED)
 
 # The core library: physics and I/O. It never includes Ceres or NLopt.
 file(GLOB_RECURSE WHEELTRACK_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
@@ -33,7 +37,7 @@ set_source_files_properties(src/integration/modal_kernels.cc PROPERTIES COMPILE_
                             "-fopenmp-simd")
 target_include_directories(wheeltrack_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
-                                             Threads::Threads)
+                                             Threads::Threads LAPACK::LAPACK ${CMAKE_DL_LIBS})
 target_compile_definitions(wheeltrack_core PUBLIC WHEELTRACK_VERSION="${PROJECT_VERSION}"
                            WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

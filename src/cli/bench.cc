@@ -27,12 +27,20 @@ double Median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-// One calibration-style evaluation: a new parameter set, its setup and its run.
-double Evaluate(const Case& c) {
+// One calibration-style evaluation: a new parameter set, its setup (assembly and modes) and
+// its run.
+struct Evaluation {
+  double setup_s = 0.0, total_s = 0.0;
+};
+Evaluation Evaluate(const Case& c) {
   const auto start = std::chrono::steady_clock::now();
   Simulation simulation(c);
+  simulation.PrepareSolver();
+  Evaluation e;
+  e.setup_s = Seconds(start);
   simulation.Run();
-  return Seconds(start);
+  e.total_s = Seconds(start);
+  return e;
 }
 
 }  // namespace
@@ -60,7 +68,7 @@ int RunBench(const BenchOptions& options) {
   start = std::chrono::steady_clock::now();
   Simulation fast_simulation(fast);
   fast_simulation.PrepareSolver();
-  const double setup_s = Seconds(start);
+  const double first_setup_s = Seconds(start);  // with the process's one-off warm-up
   std::vector<double> run_times;
   SimulationResult result;
   for (int i = 0; i < options.repeat; ++i) {
@@ -73,7 +81,7 @@ int RunBench(const BenchOptions& options) {
 
   // After a track parameter changes: a new model, its modes and a run.
   if (log) std::cerr << "bench: " << options.repeat << " runs after a parameter change...\n";
-  std::vector<double> changed_times;
+  std::vector<double> changed_times, setup_times;
   // Distinct parameter sets throughout, so that no evaluation finds its modes cached.
   std::vector<Case> changed_cases;
   for (int i = 0; i < options.repeat + 4; ++i) {
@@ -81,22 +89,29 @@ int RunBench(const BenchOptions& options) {
     c.track.support.pad_stiffness *= 1.0 + 1e-3 * (i + 1);
     changed_cases.push_back(c);
   }
-  for (int i = 0; i < options.repeat; ++i) changed_times.push_back(Evaluate(changed_cases[i]));
-  const double changed_s = Median(changed_times);
+  for (int i = 0; i < options.repeat; ++i) {
+    const Evaluation e = Evaluate(changed_cases[i]);
+    setup_times.push_back(e.setup_s);
+    changed_times.push_back(e.total_s);
+  }
+  const double changed_s = Median(changed_times), setup_s = Median(setup_times);
 
   // Throughput: two independent evaluations one after the other, then two more in two threads.
-  if (log) std::cerr << "bench: throughput in two threads...\n";
-  start = std::chrono::steady_clock::now();
-  for (int i = 0; i < 2; ++i) Evaluate(changed_cases[options.repeat + i]);
-  const double serial_s = Seconds(start);
-  start = std::chrono::steady_clock::now();
-  {
-    std::vector<std::thread> workers;
-    for (int w = 0; w < 2; ++w)
-      workers.emplace_back([&, w] { Evaluate(changed_cases[options.repeat + 2 + w]); });
-    for (std::thread& t : workers) t.join();
+  double serial_s = 0.0, parallel_s = 0.0;
+  if (options.throughput) {
+    if (log) std::cerr << "bench: throughput in two threads...\n";
+    start = std::chrono::steady_clock::now();
+    for (int i = 0; i < 2; ++i) Evaluate(changed_cases[options.repeat + i]);
+    serial_s = Seconds(start);
+    start = std::chrono::steady_clock::now();
+    {
+      std::vector<std::thread> workers;
+      for (int w = 0; w < 2; ++w)
+        workers.emplace_back([&, w] { Evaluate(changed_cases[options.repeat + 2 + w]); });
+      for (std::thread& t : workers) t.join();
+    }
+    parallel_s = Seconds(start);
   }
-  const double parallel_s = Seconds(start);
 
   std::ostringstream json;
   json << std::setprecision(6);
@@ -105,14 +120,17 @@ int RunBench(const BenchOptions& options) {
        << ", \"modes\": " << (fast_simulation.modes() ? fast_simulation.modes()->size() : 0)
        << ", \"modal_cutoff_hz\": " << fast.integration.modal_cutoff_hz
        << ", \"direct_s\": " << direct_s << ", \"fast_s\": " << fast_s
-       << ", \"fast_setup_s\": " << setup_s << ", \"fast_changed_s\": " << changed_s
-       << ", \"ratio\": " << direct_s / fast_s
+       << ", \"fast_setup_s\": " << setup_s << ", \"fast_first_setup_s\": " << first_setup_s
+       << ", \"fast_changed_s\": " << changed_s << ", \"ratio\": " << direct_s / fast_s
        << ", \"max_rel_dev\": {\"contact_force\": " << deviation.contact_force
        << ", \"penetration\": " << deviation.penetration
        << ", \"vehicle_accel\": " << deviation.vehicle_accel
-       << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k
-       << "}, \"threads_speedup\": " << serial_s / parallel_s << ", \"repeat\": " << options.repeat
-       << "}";
+       << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k << "}, \"threads_speedup\": ";
+  if (options.throughput)
+    json << serial_s / parallel_s;
+  else
+    json << "null";
+  json << ", \"repeat\": " << options.repeat << "}";
   std::cout << json.str() << "\n";
   return 0;
 }

@@ -30,6 +30,7 @@ struct BenchOptions {
   std::vector<std::string> overrides;
   int repeat = 5;  // timed runs of the fast solver (median)
   bool quiet = false;
+  bool throughput = true;  // time two evaluations in two threads (threads_speedup)
 };
 // Prints one JSON object: the modal solver against the direct one (docs/performance.md).
 int RunBench(const BenchOptions& options);

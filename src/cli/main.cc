@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
   ben->add_option("--repeat", bench.repeat, "Timed runs of the modal solver (median)")
       ->check(CLI::Range(1, 1000));
   ben->add_flag("--quiet", bench.quiet, "No progress lines on stderr");
+  ben->add_flag_callback(
+      "--no-throughput", [&bench] { bench.throughput = false; },
+      "Skip the two-thread throughput runs (threads_speedup is null)");
   CLI::App* cal = app.add_subcommand("calibrate", "Fit parameters to traces and targets");
   cal->add_option("spec", calibrate.spec_file, "Calibration spec (TOML)")->required();
   cal->add_option("--set", calibrate.overrides, "Override a spec key: key=value (repeatable)");

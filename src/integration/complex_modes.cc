@@ -1,10 +1,10 @@
 #include "integration/complex_modes.h"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 
+#include "integration/dense_eigen.h"
 #include "io/errors.h"
 
 namespace wt {
@@ -36,33 +36,30 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
   have_static_response_.assign(n, 0);
 
   // Undamped modes (K phi = w^2 M phi, phi^T M phi = 1) up to the basis frequency.
-  const Eigen::MatrixXd k_dense(stiffness), m_dense(mass);
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> undamped(k_dense, m_dense);
-  WT_CHECK(undamped.info() == Eigen::Success, "the undamped eigenproblem failed");
   const double cutoff = 2 * std::numbers::pi * options.cutoff_hz;
   const double basis_limit = options.basis_factor * cutoff;
-  int m = 0;
-  while (m < n && undamped.eigenvalues()(m) <= basis_limit * basis_limit) ++m;
+  const SymmetricEigenResult undamped = GeneralizedSymmetricEigen(
+      Eigen::MatrixXd(stiffness), Eigen::MatrixXd(mass), basis_limit * basis_limit);
+  const int m = static_cast<int>(undamped.eigenvalues.size());
   basis_size_ = m;
   if (m == 0) {
     shapes_.resize(n, 0);
     static_factors_.resize(0);
     return;
   }
-  const Eigen::MatrixXd basis = undamped.eigenvectors().leftCols(m);
+  const Eigen::MatrixXd& basis = undamped.eigenvectors;
   const Eigen::MatrixXd reduced_damping = basis.transpose() * (damping * basis);
 
   // Reduced first-order problem y' = S y, y = [q; q'].
   Eigen::MatrixXd state = Eigen::MatrixXd::Zero(2 * m, 2 * m);
   state.topRightCorner(m, m).setIdentity();
-  state.bottomLeftCorner(m, m).diagonal() = -undamped.eigenvalues().head(m);
+  state.bottomLeftCorner(m, m).diagonal() = -undamped.eigenvalues;
   state.bottomRightCorner(m, m) = -reduced_damping;
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(state, true);
-  WT_CHECK(solver.info() == Eigen::Success, "the damped eigenproblem failed");
+  const RealEigenResult solver = RealEigen(state);
 
   std::vector<int> kept;
   for (int j = 0; j < 2 * m; ++j) {
-    const Complex lambda = solver.eigenvalues()(j);
+    const Complex lambda = solver.eigenvalues(j);
     if (std::abs(lambda) > cutoff) continue;
     if (lambda.imag() < -1e-10 * std::abs(lambda)) continue;  // the conjugate is kept
     kept.push_back(j);
@@ -73,8 +70,8 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
   Eigen::MatrixXcd reduced_shapes(m, count);
   for (int c = 0; c < count; ++c) {
     const int j = kept[c];
-    Complex lambda = solver.eigenvalues()(j);
-    Eigen::VectorXcd q = solver.eigenvectors().col(j).head(m);
+    Complex lambda = solver.eigenvalues(j);
+    Eigen::VectorXcd q = solver.eigenvectors.col(j).head(m);
     const bool real = std::abs(lambda.imag()) <= 1e-10 * std::abs(lambda);
     if (real) {
       lambda = lambda.real();

@@ -468,7 +468,10 @@ SimulationResult Simulation::Run() {
     summary.impacts = FindLandingImpacts(result.step_time, result.step_force);
   }
 
-  result.groups = {std::move(rail), std::move(supports), std::move(vehicle), std::move(contact)};
+  // Moved one by one: an initializer list would copy every channel.
+  result.groups.reserve(4);
+  for (ChannelGroup* g : {&rail, &supports, &vehicle, &contact})
+    result.groups.push_back(std::move(*g));
   if (result.groups[1].channels.empty()) result.groups.erase(result.groups.begin() + 1);
   summary.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

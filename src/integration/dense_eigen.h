@@ -1,0 +1,32 @@
+// Dense eigensolvers of the modal solver's setup, on LAPACK (Anderson et al., LAPACK Users'
+// Guide, 3rd ed., SIAM 1999). Debian's OpenBLAS supplies an optimised LAPACK; Eigen's own
+// solvers are unblocked and about three times slower at the paper case's size (726 DOFs).
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace wt {
+
+// K x = w M x for the eigenvalues w <= upper (K, M symmetric, M positive definite), ascending,
+// with x^T M x = 1: Cholesky reduction to standard form (dpotrf, dsygst), the relatively robust
+// representations algorithm on the selected range (dsyevr), back-substitution (dtrtrs).
+struct SymmetricEigenResult {
+  Eigen::VectorXd eigenvalues;   // ascending, <= upper
+  Eigen::MatrixXd eigenvectors;  // n x count, M-orthonormal
+};
+SymmetricEigenResult GeneralizedSymmetricEigen(const Eigen::MatrixXd& stiffness,
+                                               const Eigen::MatrixXd& mass, double upper);
+
+// All eigenvalues and right eigenvectors of a real square matrix (dgeev): the QR algorithm with
+// aggressive early deflation. Eigenvectors have unit 2-norm.
+struct RealEigenResult {
+  Eigen::VectorXcd eigenvalues;
+  Eigen::MatrixXcd eigenvectors;
+};
+RealEigenResult RealEigen(const Eigen::MatrixXd& matrix);
+
+// Makes a multithreaded BLAS (OpenBLAS) run in the caller's thread: wheeltrack parallelises
+// over runs, not inside one. Called by the functions above; idempotent.
+void UseSingleThreadedBlas();
+
+}  // namespace wt
