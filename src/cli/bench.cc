@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cli/commands.h"
+#include "integration/dense_eigen.h"
 #include "io/case_io.h"
 #include "io/errors.h"
 #include "model/simulation.h"
@@ -84,7 +85,7 @@ int RunBench(const BenchOptions& options) {
   std::vector<double> changed_times, setup_times;
   // Distinct parameter sets throughout, so that no evaluation finds its modes cached.
   std::vector<Case> changed_cases;
-  for (int i = 0; i < options.repeat + 4; ++i) {
+  for (int i = 0; i < 5 * options.repeat; ++i) {
     Case c = fast;
     c.track.support.pad_stiffness *= 1.0 + 1e-3 * (i + 1);
     changed_cases.push_back(c);
@@ -96,21 +97,25 @@ int RunBench(const BenchOptions& options) {
   }
   const double changed_s = Median(changed_times), setup_s = Median(setup_times);
 
-  // Throughput: two independent evaluations one after the other, then two more in two threads.
-  double serial_s = 0.0, parallel_s = 0.0;
+  // Throughput: two independent evaluations one after the other, then two more in two threads;
+  // `repeat` rounds, the median of the rounds' ratios (a ratio within one round is robust to
+  // the drift of a shared machine's speed).
+  std::vector<double> speedups;
   if (options.throughput) {
     if (log) std::cerr << "bench: throughput in two threads...\n";
-    start = std::chrono::steady_clock::now();
-    for (int i = 0; i < 2; ++i) Evaluate(changed_cases[options.repeat + i]);
-    serial_s = Seconds(start);
-    start = std::chrono::steady_clock::now();
-    {
-      std::vector<std::thread> workers;
-      for (int w = 0; w < 2; ++w)
-        workers.emplace_back([&, w] { Evaluate(changed_cases[options.repeat + 2 + w]); });
-      for (std::thread& t : workers) t.join();
+    for (int round = 0; round < options.repeat; ++round) {
+      const Case* cases = &changed_cases[options.repeat + 4 * round];
+      start = std::chrono::steady_clock::now();
+      for (int i = 0; i < 2; ++i) Evaluate(cases[i]);
+      const double serial_s = Seconds(start);
+      start = std::chrono::steady_clock::now();
+      {
+        std::vector<std::thread> workers;
+        for (int w = 0; w < 2; ++w) workers.emplace_back([&, w] { Evaluate(cases[2 + w]); });
+        for (std::thread& t : workers) t.join();
+      }
+      speedups.push_back(serial_s / Seconds(start));
     }
-    parallel_s = Seconds(start);
   }
 
   std::ostringstream json;
@@ -127,10 +132,10 @@ int RunBench(const BenchOptions& options) {
        << ", \"vehicle_accel\": " << deviation.vehicle_accel
        << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k << "}, \"threads_speedup\": ";
   if (options.throughput)
-    json << serial_s / parallel_s;
+    json << Median(speedups);
   else
     json << "null";
-  json << ", \"repeat\": " << options.repeat << "}";
+  json << ", \"repeat\": " << options.repeat << ", \"blas\": \"" << BlasLibrary() << "\"}";
   std::cout << json.str() << "\n";
   return 0;
 }

@@ -88,7 +88,7 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
     weights_(c) = real ? 1.0 : 2.0;
     reduced_shapes.col(c) = q;
   }
-  shapes_ = basis.cast<Complex>() * reduced_shapes;
+  shapes_ = RealTimesComplex(basis, reduced_shapes);
   static_factors_ = weights_.cast<Complex>().cwiseQuotient(-eigenvalues_);
 }
 

@@ -20,6 +20,9 @@ void dsyevr_(const char* jobz, const char* range, const char* uplo, const int* n
              double* work, const int* lwork, int* iwork, const int* liwork, int* info);
 void dtrtrs_(const char* uplo, const char* trans, const char* diag, const int* n, const int* nrhs,
              const double* a, const int* lda, double* b, const int* ldb, int* info);
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
+            const double* beta, double* c, const int* ldc);
 void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* a, const int* lda,
             double* wr, double* wi, double* vl, const int* ldvl, double* vr, const int* ldvr,
             double* work, const int* lwork, int* info);
@@ -35,6 +38,31 @@ void UseSingleThreadedBlas() {
     if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
       set(1);
   });
+}
+
+std::string BlasLibrary() {
+  Dl_info info;
+  void* symbol = dlsym(RTLD_DEFAULT, "dgemm_");
+  if (symbol && dladdr(symbol, &info) && info.dli_fname) return info.dli_fname;
+  return "";
+}
+
+Eigen::MatrixXcd RealTimesComplex(const Eigen::MatrixXd& a, const Eigen::MatrixXcd& b) {
+  UseSingleThreadedBlas();
+  WT_CHECK(a.cols() == b.rows(), "RealTimesComplex: inner sizes differ");
+  const int m = static_cast<int>(a.rows()), n = static_cast<int>(b.cols()),
+            k = static_cast<int>(a.cols());
+  Eigen::MatrixXcd product(m, n);
+  if (m == 0 || n == 0) return product;
+  if (k == 0) return product.setZero();
+  const Eigen::MatrixXd real = b.real(), imag = b.imag();
+  Eigen::MatrixXd real_out(m, n), imag_out(m, n);
+  const double one = 1.0, zero = 0.0;
+  dgemm_("N", "N", &m, &n, &k, &one, a.data(), &m, real.data(), &k, &zero, real_out.data(), &m);
+  dgemm_("N", "N", &m, &n, &k, &one, a.data(), &m, imag.data(), &k, &zero, imag_out.data(), &m);
+  product.real() = real_out;
+  product.imag() = imag_out;
+  return product;
 }
 
 SymmetricEigenResult GeneralizedSymmetricEigen(const Eigen::MatrixXd& stiffness,

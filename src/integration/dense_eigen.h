@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <string>
 
 namespace wt {
 
@@ -24,6 +25,13 @@ struct RealEigenResult {
   Eigen::MatrixXcd eigenvectors;
 };
 RealEigenResult RealEigen(const Eigen::MatrixXd& matrix);
+
+// a * b for a real a and a complex b, as two real matrix products (dgemm).
+Eigen::MatrixXcd RealTimesComplex(const Eigen::MatrixXd& a, const Eigen::MatrixXcd& b);
+
+// The file of the shared library that provides BLAS's dgemm to the process, or "" if unknown:
+// with several BLAS installed (Ceres may bring ATLAS), the first one loaded serves LAPACK too.
+std::string BlasLibrary();
 
 // Makes a multithreaded BLAS (OpenBLAS) run in the caller's thread: wheeltrack parallelises
 // over runs, not inside one. Called by the functions above; idempotent.

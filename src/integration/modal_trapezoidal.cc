@@ -50,7 +50,8 @@ ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_do
   const double h = options_.time_step;
   mode_count_ = modes_->size();
   for (auto* v : {&decay_re_, &decay_im_, &input_re_, &input_im_, &lambda_re_, &lambda_im_,
-                  &weight_, &state_re_, &state_im_, &eta_re_, &eta_im_, &rate_re_, &rate_im_})
+                  &weight_, &state_re_, &state_im_, &state_rate_re_, &state_rate_im_, &eta_re_,
+                  &eta_im_, &eta_rate_re_, &eta_rate_im_, &accel_re_, &accel_im_})
     v->assign(mode_count_, 0.0);
   for (int j = 0; j < mode_count_; ++j) {
     const std::complex<double> lambda = modes_->eigenvalues()(j);
@@ -100,22 +101,16 @@ std::string ModalTrapezoidal::name() const {
   return s.str();
 }
 
-void ModalTrapezoidal::Gather(Rows* rows, bool with_rate) const {
+void ModalTrapezoidal::Gather(Rows* rows) const {
   const int m = mode_count_;
   const size_t size = rows->dofs.size() * m;
   rows->shape_re.assign(size, 0.0);
   rows->shape_im.assign(size, 0.0);
-  rows->rate_re.assign(with_rate ? size : 0, 0.0);
-  rows->rate_im.assign(with_rate ? size : 0, 0.0);
   for (size_t r = 0; r < rows->dofs.size(); ++r)
     for (int j = 0; j < m; ++j) {
       const std::complex<double> phi = modes_->shapes()(rows->dofs[r], j);
       rows->shape_re[r * m + j] = phi.real();
       rows->shape_im[r * m + j] = phi.imag();
-      if (!with_rate) continue;
-      const std::complex<double> rate = modes_->eigenvalues()(j) * phi;
-      rows->rate_re[r * m + j] = rate.real();
-      rows->rate_im[r * m + j] = rate.imag();
     }
 }
 
@@ -136,8 +131,8 @@ void ModalTrapezoidal::Observe(std::span<const int> displacement_dofs,
   for (int dof : modal_only(displacement_dofs))
     if (!std::binary_search(motion_rows_.dofs.begin(), motion_rows_.dofs.end(), dof))
       displacement_rows_.dofs.push_back(dof);
-  Gather(&displacement_rows_, false);
-  Gather(&motion_rows_, true);
+  Gather(&displacement_rows_);
+  Gather(&motion_rows_);
   displacement_work_.setZero(static_cast<Eigen::Index>(displacement_rows_.dofs.size()));
   const auto motion = static_cast<Eigen::Index>(motion_rows_.dofs.size());
   for (auto* v : {&motion_u_, &motion_v_, &motion_a_, &residual_u_, &residual_v_, &residual_work_})
@@ -167,7 +162,7 @@ void ModalTrapezoidal::SetLocalDofs(std::span<const int> dofs) {
   modal_local_ = std::move(positions);
   local_.dofs = std::move(ids);
   local_force_ = force;
-  Gather(&local_, true);
+  Gather(&local_);
 
   const double h = options_.time_step;
   local_residual_ = modes_->ResidualFlexibility(local_.dofs, local_.dofs);
@@ -254,6 +249,9 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
                                        std::complex<double>(input_re_[j], input_im_[j]) * g;
     state_re_[j] = state.real();
     state_im_[j] = state.imag();
+    const std::complex<double> state_rate = modes_->eigenvalues()(j) * state;
+    state_rate_re_[j] = state_rate.real();
+    state_rate_im_[j] = state_rate.imag();
   }
   for (size_t o = 0; o < motion_rows_.dofs.size(); ++o) {
     motion_u_(o) = u0(motion_rows_.dofs[o]);
@@ -285,10 +283,13 @@ void ModalTrapezoidal::Step() {
   const int count = static_cast<int>(local_.dofs.size());
 
   // Free responses: the modal predictor on L, Newmark's on the physical block.
-  modal_kernels::RealProjection(mode_count_, count, local_.shape_re.data(), local_.shape_im.data(),
-                                state_re_.data(), state_im_.data(), free_u_.data());
-  modal_kernels::RealProjection(mode_count_, count, local_.rate_re.data(), local_.rate_im.data(),
-                                state_re_.data(), state_im_.data(), free_v_.data());
+  {
+    const modal_kernels::ComplexSpan vectors[] = {{state_re_.data(), state_im_.data()},
+                                                  {state_rate_re_.data(), state_rate_im_.data()}};
+    double* const out[] = {free_u_.data(), free_v_.data()};
+    modal_kernels::RealProjection(mode_count_, count, local_.shape_re.data(),
+                                  local_.shape_im.data(), 2, vectors, out);
+  }
   if (count > 0) {
     for (int k = 0; k < count; ++k) free_u_(k) += static_offset_(local_.dofs[k]);
     free_v_.noalias() -= (1.0 / h) * (local_residual_ * local_force_);
@@ -439,13 +440,15 @@ void ModalTrapezoidal::Step() {
   modal_kernels::TrapezoidalUpdate(
       mode_count_, count, local_.shape_re.data(), local_.shape_im.data(), local_force_.data(),
       decay_re_.data(), decay_im_.data(), input_re_.data(), input_im_.data(), lambda_re_.data(),
-      lambda_im_.data(), weight_.data(), state_re_.data(), state_im_.data(), eta_re_.data(),
-      eta_im_.data(), rate_re_.data(), rate_im_.data());
+      lambda_im_.data(), weight_.data(), state_re_.data(), state_im_.data(), state_rate_re_.data(),
+      state_rate_im_.data(), eta_re_.data(), eta_im_.data(), eta_rate_re_.data(),
+      eta_rate_im_.data(), accel_re_.data(), accel_im_.data());
   // Observed DOFs: kept modes plus the residual flexibility.
   if (const int rows = static_cast<int>(displacement_rows_.dofs.size()); rows > 0) {
+    const modal_kernels::ComplexSpan vectors[] = {{eta_re_.data(), eta_im_.data()}};
+    double* const out[] = {displacement_work_.data()};
     modal_kernels::RealProjection(mode_count_, rows, displacement_rows_.shape_re.data(),
-                                  displacement_rows_.shape_im.data(), eta_re_.data(),
-                                  eta_im_.data(), displacement_work_.data());
+                                  displacement_rows_.shape_im.data(), 1, vectors, out);
     if (count > 0) displacement_work_.noalias() += displacement_residual_ * local_force_;
     for (int o = 0; o < rows; ++o) {
       const int dof = displacement_rows_.dofs[o];
@@ -453,15 +456,12 @@ void ModalTrapezoidal::Step() {
     }
   }
   if (const int rows = static_cast<int>(motion_rows_.dofs.size()); rows > 0) {
-    const double* eta_re = eta_re_.data();
-    const double* eta_im = eta_im_.data();
+    const modal_kernels::ComplexSpan vectors[] = {{eta_re_.data(), eta_im_.data()},
+                                                  {eta_rate_re_.data(), eta_rate_im_.data()},
+                                                  {accel_re_.data(), accel_im_.data()}};
+    double* const out[] = {motion_u_.data(), motion_v_.data(), motion_a_.data()};
     modal_kernels::RealProjection(mode_count_, rows, motion_rows_.shape_re.data(),
-                                  motion_rows_.shape_im.data(), eta_re, eta_im, motion_u_.data());
-    modal_kernels::RealProjection(mode_count_, rows, motion_rows_.rate_re.data(),
-                                  motion_rows_.rate_im.data(), eta_re, eta_im, motion_v_.data());
-    modal_kernels::RealProjection(mode_count_, rows, motion_rows_.rate_re.data(),
-                                  motion_rows_.rate_im.data(), rate_re_.data(), rate_im_.data(),
-                                  motion_a_.data());
+                                  motion_rows_.shape_im.data(), 3, vectors, out);
     if (count > 0)
       residual_work_.noalias() = motion_residual_ * local_force_;
     else

@@ -64,12 +64,13 @@ class ModalTrapezoidal final : public TimeIntegrator {
  private:
   using LocalVector = LocalNonlinearity::LocalVector;
   using LocalMatrix = LocalNonlinearity::LocalMatrix;
-  // Mode-shape rows of some DOFs, in the kernels' layout; `rate` rows are lambda_j phi_j.
+  // Mode-shape rows of some DOFs, in the kernels' layout. Velocities and accelerations use the
+  // same rows against lambda-scaled modal vectors, so the rows are read once a step.
   struct Rows {
     std::vector<int> dofs;
-    std::vector<double> shape_re, shape_im, rate_re, rate_im;
+    std::vector<double> shape_re, shape_im;
   };
-  void Gather(Rows* rows, bool with_rate) const;
+  void Gather(Rows* rows) const;
   // Re-gathers the mode shapes and flexibilities when the contact's modal DOFs change.
   void SetLocalDofs(std::span<const int> dofs);
 
@@ -82,7 +83,10 @@ class ModalTrapezoidal final : public TimeIntegrator {
 
   // Per-mode constants and state (structure of arrays).
   std::vector<double> decay_re_, decay_im_, input_re_, input_im_, lambda_re_, lambda_im_, weight_;
-  std::vector<double> state_re_, state_im_, eta_re_, eta_im_, rate_re_, rate_im_;
+  // state: the predictor of the next step; eta: the state at the end of the step; the rates are
+  // lambda times them, accel = lambda eta' (modal_kernels::TrapezoidalUpdate).
+  std::vector<double> state_re_, state_im_, state_rate_re_, state_rate_im_, eta_re_, eta_im_,
+      eta_rate_re_, eta_rate_im_, accel_re_, accel_im_;
   Eigen::VectorXd static_offset_;  // K^-1 f_const of the modal block
 
   // The contact's modal DOFs L in the current step.

@@ -96,5 +96,17 @@ TEST(RealEigen, EigenpairsOfADampedStateMatrix) {
   EXPECT_GT(pairs, 0);
 }
 
+TEST(RealTimesComplex, MatchesEigensProduct) {
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Random(37, 23);
+  const Eigen::MatrixXcd b = Eigen::MatrixXcd::Random(23, 11);
+  const Eigen::MatrixXcd reference = a.cast<std::complex<double>>() * b;
+  EXPECT_LT((RealTimesComplex(a, b) - reference).cwiseAbs().maxCoeff(), 1e-13);
+}
+
+TEST(BlasLibrary, NamesTheLibraryThatServesLapack) {
+  // The test binary links LAPACK, so some loaded library provides dgemm.
+  EXPECT_NE(BlasLibrary(), "");
+}
+
 }  // namespace
 }  // namespace wt
