@@ -348,7 +348,9 @@ Schema<Case> MakeCaseSchema() {
       [](C & c) -> auto& { return c.integration.solver; });
   s.Real(
       "integration.modal_cutoff_hz", "Hz", Range::Closed(100.0, 1e6),
-      "Modal solver: the track modes kept, |lambda| / 2 pi up to this frequency.",
+      "Modal solver: the track modes kept, |lambda| / 2 pi up to this frequency. 20 kHz holds "
+      "issue 3's tolerances at simulation.time_step = 5e-6 s; raise it as the step shrinks "
+      "(40 kHz at 1.25e-6 s) and for runs without impacts (docs/performance.md).",
       [](C & c) -> auto& { return c.integration.modal_cutoff_hz; });
   s.Real(
       "integration.modal_basis_factor", "-", Range::Closed(1.0, 10.0),
