@@ -33,8 +33,9 @@ file(GLOB_RECURSE WHEELTRACK_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
 list(FILTER WHEELTRACK_CORE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cc$")
 add_library(wheeltrack_core STATIC ${WHEELTRACK_CORE_SOURCES})
 # The modal solver's per-mode loops: vectorised reductions (omp simd, no OpenMP runtime).
+# Clang at the sanitizer builds' -O1 declines some of them and says so (-Wpass-failed).
 set_source_files_properties(src/integration/modal_kernels.cc PROPERTIES COMPILE_OPTIONS
-                            "-fopenmp-simd")
+                            "-fopenmp-simd;$<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>")
 target_include_directories(wheeltrack_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
                                              Threads::Threads LAPACK::LAPACK ${CMAKE_DL_LIBS})

@@ -161,12 +161,17 @@ const Eigen::VectorXd& ComplexModes::StaticResponse(int dof) const {
 
 Eigen::MatrixXd ComplexModes::ResidualFlexibility(const std::vector<int>& rows,
                                                   const std::vector<int>& cols) const {
-  Eigen::MatrixXd r(rows.size(), cols.size());
-  for (size_t b = 0; b < cols.size(); ++b) {
+  const auto row_count = static_cast<Eigen::Index>(rows.size());
+  const auto col_count = static_cast<Eigen::Index>(cols.size());
+  // The rows of the shapes gathered once (a row of the column-major shapes is strided).
+  Eigen::MatrixXcd row_shapes(row_count, size()), col_shapes(col_count, size());
+  for (Eigen::Index a = 0; a < row_count; ++a) row_shapes.row(a) = shapes_.row(rows[a]);
+  for (Eigen::Index b = 0; b < col_count; ++b)
+    col_shapes.row(b) = shapes_.row(cols[b]).cwiseProduct(static_factors_.transpose());
+  Eigen::MatrixXd r = -(row_shapes * col_shapes.transpose()).real();
+  for (Eigen::Index b = 0; b < col_count; ++b) {
     const Eigen::VectorXd& column = StaticResponse(cols[b]);
-    const Eigen::VectorXcd scaled = shapes_.row(cols[b]).transpose().cwiseProduct(static_factors_);
-    for (size_t a = 0; a < rows.size(); ++a)
-      r(a, b) = column(rows[a]) - (shapes_.row(rows[a]) * scaled)(0).real();
+    for (Eigen::Index a = 0; a < row_count; ++a) r(a, b) += column(rows[a]);
   }
   return r;
 }

@@ -168,19 +168,26 @@ void ModalTrapezoidal::SetLocalDofs(std::span<const int> dofs) {
   local_residual_ = modes_->ResidualFlexibility(local_.dofs, local_.dofs);
   local_flexibility_ = local_residual_;
   local_rate_flexibility_ = local_residual_ / h;
-  for (Eigen::Index a = 0; a < count; ++a)
+  // H_u = R + Re Phi_L diag(input) Phi_L^T, H_v = R / h + Re Phi_L diag(lambda input) Phi_L^T,
+  // on the gathered (contiguous) rows.
+  for (Eigen::Index a = 0; a < count; ++a) {
+    const double* ar = local_.shape_re.data() + a * mode_count_;
+    const double* ai = local_.shape_im.data() + a * mode_count_;
     for (Eigen::Index b = 0; b < count; ++b) {
-      std::complex<double> sum = 0.0, rate_sum = 0.0;
+      const double* br = local_.shape_re.data() + b * mode_count_;
+      const double* bi = local_.shape_im.data() + b * mode_count_;
+      double sum = 0.0, rate_sum = 0.0;
       for (int j = 0; j < mode_count_; ++j) {
-        const std::complex<double> term = modes_->shapes()(local_.dofs[a], j) *
+        const std::complex<double> term = std::complex<double>(ar[j], ai[j]) *
                                           std::complex<double>(input_re_[j], input_im_[j]) *
-                                          modes_->shapes()(local_.dofs[b], j);
-        sum += term;
-        rate_sum += modes_->eigenvalues()(j) * term;
+                                          std::complex<double>(br[j], bi[j]);
+        sum += term.real();
+        rate_sum += (std::complex<double>(lambda_re_[j], lambda_im_[j]) * term).real();
       }
-      local_flexibility_(a, b) += sum.real();
-      local_rate_flexibility_(a, b) += rate_sum.real();
+      local_flexibility_(a, b) += sum;
+      local_rate_flexibility_(a, b) += rate_sum;
     }
+  }
   local_rate_map_ = count > 0 ? Eigen::MatrixXd(local_flexibility_.transpose()
                                                     .partialPivLu()
                                                     .solve(local_rate_flexibility_.transpose())
