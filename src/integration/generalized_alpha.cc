@@ -103,16 +103,8 @@ void GeneralizedAlpha::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   last_dofs_.clear();
   last_force_.resize(0);
   if (!nonlinearity_) return;
-  nonlinearity_->BeginStep(t0);
+  last_force_ = nonlinearity_->AcceptStateAt(t0, u_, v_);
   const auto dofs = nonlinearity_->dofs();
-  const int m = static_cast<int>(dofs.size());
-  LocalVector u_local(m), v_local(m);
-  for (int i = 0; i < m; ++i) {
-    u_local(i) = u_(dofs[i]);
-    v_local(i) = v_(dofs[i]);
-  }
-  nonlinearity_->Evaluate(u_local, v_local, &last_force_, nullptr, nullptr);
-  nonlinearity_->AcceptStep();
   last_dofs_.assign(dofs.begin(), dofs.end());
 }
 
@@ -187,11 +179,7 @@ void GeneralizedAlpha::Step() {
       }
     }
     if (!converged) {
-      std::ostringstream s;
-      s << "the contact iteration did not converge at step " << step_index << " (t = " << t_next
-        << " s) within " << options_.max_newton_iterations
-        << " iterations; reduce simulation.time_step or raise contact.max_iterations";
-      throw SimulationError(s.str());
+      ThrowContactNotConverged(step_index, t_next, options_.max_newton_iterations);
     }
     // Final evaluation at the converged point, the accepted state.
     v_local = c1 * u_local + v_bar;
@@ -216,11 +204,7 @@ void GeneralizedAlpha::Step() {
   if ((stats_.steps & 63) == 0 || m == 0) {
     const double size = u_.cwiseAbs().maxCoeff();
     if (!std::isfinite(size) || size > 1.0 || !v_.allFinite()) {
-      std::ostringstream s;
-      s << "the simulation diverged at step " << step_index << " (t = " << t_next
-        << " s): max |displacement| = " << size
-        << " m; reduce simulation.time_step or check the parameters";
-      throw SimulationError(s.str());
+      ThrowDiverged(step_index, t_next, size);
     }
   }
 }

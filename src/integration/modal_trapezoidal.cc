@@ -220,19 +220,10 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   older_force_.resize(0);
   if (nonlinearity_) {
     // The contact's own state at t0 (its outputs), as in GeneralizedAlpha.
-    nonlinearity_->BeginStep(t0);
+    last_force_ = nonlinearity_->AcceptStateAt(t0, u_, v_);
     const auto dofs = nonlinearity_->dofs();
     SetLocalDofs(dofs);
-    const int m = static_cast<int>(dofs.size());
-    LocalVector u_local(m), v_local(m), force;
-    for (int i = 0; i < m; ++i) {
-      u_local(i) = u_(dofs[i]);
-      v_local(i) = v_(dofs[i]);
-    }
-    nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
-    nonlinearity_->AcceptStep();
     last_dofs_.assign(dofs.begin(), dofs.end());
-    last_force_ = force;
   }
   // The local load that holds the track in the given state, K u0 - f_const: Newmark's
   // equilibrium at t0 with a0 = v0 = 0. Anywhere but on the contact's DOFs it must vanish.
@@ -406,11 +397,7 @@ void ModalTrapezoidal::Step() {
       previous_size = size;
     }
     if (!converged) {
-      std::ostringstream s;
-      s << "the contact iteration did not converge at step " << step_index << " (t = " << t_next
-        << " s) within " << options_.max_newton_iterations
-        << " iterations; reduce simulation.time_step or raise contact.max_iterations";
-      throw SimulationError(s.str());
+      ThrowContactNotConverged(step_index, t_next, options_.max_newton_iterations);
     }
     if (!last_evaluated) {
       // Stopped after a correction (stalled or bisected): evaluate the final point.
@@ -422,11 +409,7 @@ void ModalTrapezoidal::Step() {
     stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, iteration);
     const double size = u_local.cwiseAbs().maxCoeff();
     if (!std::isfinite(size) || size > 1.0 || !force.allFinite() || !v_local.allFinite()) {
-      std::ostringstream s;
-      s << "the simulation diverged at step " << step_index << " (t = " << t_next
-        << " s): max |displacement| = " << size
-        << " m; reduce simulation.time_step or check the parameters";
-      throw SimulationError(s.str());
+      ThrowDiverged(step_index, t_next, size);
     }
     physical_force_.setZero();
     for (int i = 0; i < m; ++i) {

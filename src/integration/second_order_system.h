@@ -39,6 +39,23 @@ class LocalNonlinearity {
                         LocalMatrix* dforce_du, LocalMatrix* dforce_dv) = 0;
   // The last Evaluate is the accepted state of the step.
   virtual void AcceptStep() = 0;
+
+  // The accepted state at time t with the whole system at (u, v), as an integrator's initial
+  // state: BeginStep(t), Evaluate at the values of dofs(), AcceptStep. Returns the force on
+  // dofs().
+  LocalVector AcceptStateAt(double t, const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+    BeginStep(t);
+    const std::span<const int> local = dofs();
+    const auto m = static_cast<Eigen::Index>(local.size());
+    LocalVector u_local(m), v_local(m), force;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      u_local(i) = u(local[i]);
+      v_local(i) = v(local[i]);
+    }
+    Evaluate(u_local, v_local, &force, nullptr, nullptr);
+    AcceptStep();
+    return force;
+  }
 };
 
 }  // namespace wt

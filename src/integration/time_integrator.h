@@ -4,7 +4,10 @@
 
 #include <Eigen/Dense>
 #include <span>
+#include <sstream>
 #include <string>
+
+#include "io/errors.h"
 
 namespace wt {
 
@@ -39,5 +42,21 @@ class TimeIntegrator {
   virtual IntegratorStats stats() const = 0;
   virtual std::string name() const = 0;
 };
+
+// The integrators' run-time failures (SimulationError), with the step, the time and the remedy.
+[[noreturn]] inline void ThrowContactNotConverged(long step, double time, int max_iterations) {
+  std::ostringstream s;
+  s << "the contact iteration did not converge at step " << step << " (t = " << time
+    << " s) within " << max_iterations
+    << " iterations; reduce simulation.time_step or raise contact.max_iterations";
+  throw SimulationError(s.str());
+}
+[[noreturn]] inline void ThrowDiverged(long step, double time, double max_displacement) {
+  std::ostringstream s;
+  s << "the simulation diverged at step " << step << " (t = " << time
+    << " s): max |displacement| = " << max_displacement
+    << " m; reduce simulation.time_step or check the parameters";
+  throw SimulationError(s.str());
+}
 
 }  // namespace wt

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "integration/chain_assembly.h"  // tests/integration
+
 namespace wt {
 namespace {
 
@@ -46,17 +48,9 @@ Chain MakeChain() {
   const int n = 6;
   Chain s{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
   for (int i = 0; i < n; ++i) s.m(i, i) = 1.0 + 0.3 * i;
-  auto link = [](Eigen::MatrixXd& a, int i, int j, double value) {
-    a(i, i) += value;
-    if (j >= 0) {
-      a(j, j) += value;
-      a(i, j) -= value;
-      a(j, i) -= value;
-    }
-  };
-  for (int i = 0; i < n; ++i) link(s.k, i, i - 1, 1e6 * (1 + i));
-  link(s.c, 0, -1, 300.0);
-  link(s.c, 4, 3, 150.0);
+  for (int i = 0; i < n; ++i) test::AddLink(s.k, i, i - 1, 1e6 * (1 + i));
+  test::AddLink(s.c, 0, -1, 300.0);
+  test::AddLink(s.c, 4, 3, 150.0);
   return s;
 }
 

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "integration/chain_assembly.h"  // tests/integration
 #include "integration/generalized_alpha.h"
 
 namespace wt {
@@ -63,17 +64,9 @@ Model MakeModel(Bumper* bumper) {
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n), c = m, k = m;
   for (int i = 0; i < 5; ++i) m(i, i) = 10.0 + 2.0 * i;
   m(5, 5) = 50.0;
-  auto link = [](Eigen::MatrixXd& a, int i, int j, double value) {
-    a(i, i) += value;
-    if (j >= 0) {
-      a(j, j) += value;
-      a(i, j) -= value;
-      a(j, i) -= value;
-    }
-  };
-  for (int i = 0; i < 5; ++i) link(k, i, i - 1, 2e7 * (1 + 0.5 * i));
-  link(c, 0, -1, 4e3);
-  link(c, 3, 2, 2e3);
+  for (int i = 0; i < 5; ++i) test::AddLink(k, i, i - 1, 2e7 * (1 + 0.5 * i));
+  test::AddLink(c, 0, -1, 4e3);
+  test::AddLink(c, 3, 2, 2e3);
   k(5, 5) = 1.0;  // a soft suspension keeps the physical block non-singular
   Model model;
   model.system.mass = m.sparseView();
