@@ -1,5 +1,7 @@
 // wheeltrack bench CASE: the fast (modal) solver against the direct reference, in one process.
 #include <algorithm>
+#include <array>
+#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -29,18 +31,21 @@ double Median(std::vector<double> values) {
 }
 
 // One calibration-style evaluation: a new parameter set, its setup (assembly and modes) and
-// its run.
+// its run. With a barrier, the run waits until every thread at it has finished its setup.
 struct Evaluation {
-  double setup_s = 0.0, total_s = 0.0;
+  std::chrono::steady_clock::time_point start, setup_done, run_done;
+  double setup_s() const { return std::chrono::duration<double>(setup_done - start).count(); }
+  double total_s() const { return std::chrono::duration<double>(run_done - start).count(); }
 };
-Evaluation Evaluate(const Case& c) {
-  const auto start = std::chrono::steady_clock::now();
+Evaluation Evaluate(const Case& c, std::barrier<>* meeting = nullptr) {
+  Evaluation e;
+  e.start = std::chrono::steady_clock::now();
   Simulation simulation(c);
   simulation.PrepareSolver();
-  Evaluation e;
-  e.setup_s = Seconds(start);
+  e.setup_done = std::chrono::steady_clock::now();
+  if (meeting) meeting->arrive_and_wait();
   simulation.Run();
-  e.total_s = Seconds(start);
+  e.run_done = std::chrono::steady_clock::now();
   return e;
 }
 
@@ -92,29 +97,42 @@ int RunBench(const BenchOptions& options) {
   }
   for (int i = 0; i < options.repeat; ++i) {
     const Evaluation e = Evaluate(changed_cases[i]);
-    setup_times.push_back(e.setup_s);
-    changed_times.push_back(e.total_s);
+    setup_times.push_back(e.setup_s());
+    changed_times.push_back(e.total_s());
   }
   const double changed_s = Median(changed_times), setup_s = Median(setup_times);
 
   // Throughput: two independent evaluations one after the other, then two more in two threads;
   // `repeat` rounds, the median of the rounds' ratios (a ratio within one round is robust to
-  // the drift of a shared machine's speed).
-  std::vector<double> speedups;
+  // the drift of a shared machine's speed). The threads meet at a barrier between the setup and
+  // the run, so that each phase's speed-up is measured on its own.
+  std::vector<double> speedups, setup_speedups, run_speedups;
   if (options.throughput) {
     if (log) std::cerr << "bench: throughput in two threads...\n";
     for (int round = 0; round < options.repeat; ++round) {
       const Case* cases = &changed_cases[options.repeat + 4 * round];
-      start = std::chrono::steady_clock::now();
-      for (int i = 0; i < 2; ++i) Evaluate(cases[i]);
-      const double serial_s = Seconds(start);
-      start = std::chrono::steady_clock::now();
+      double serial_setup_s = 0.0, serial_s = 0.0;  // from construction to the run's end
+      for (int i = 0; i < 2; ++i) {
+        const Evaluation e = Evaluate(cases[i]);
+        serial_setup_s += e.setup_s();
+        serial_s += e.total_s();
+      }
+      std::array<Evaluation, 2> parallel;
+      std::barrier meeting(2);
+      const auto begin = std::chrono::steady_clock::now();
       {
         std::vector<std::thread> workers;
-        for (int w = 0; w < 2; ++w) workers.emplace_back([&, w] { Evaluate(cases[2 + w]); });
+        for (int w = 0; w < 2; ++w)
+          workers.emplace_back([&, w] { parallel[w] = Evaluate(cases[2 + w], &meeting); });
         for (std::thread& t : workers) t.join();
       }
-      speedups.push_back(serial_s / Seconds(start));
+      const auto setup_end = std::max(parallel[0].setup_done, parallel[1].setup_done);
+      const auto end = std::max(parallel[0].run_done, parallel[1].run_done);
+      const double parallel_setup_s = std::chrono::duration<double>(setup_end - begin).count();
+      const double parallel_run_s = std::chrono::duration<double>(end - setup_end).count();
+      speedups.push_back(serial_s / (parallel_setup_s + parallel_run_s));
+      setup_speedups.push_back(serial_setup_s / parallel_setup_s);
+      run_speedups.push_back((serial_s - serial_setup_s) / parallel_run_s);
     }
   }
 
@@ -130,11 +148,17 @@ int RunBench(const BenchOptions& options) {
        << ", \"max_rel_dev\": {\"contact_force\": " << deviation.contact_force
        << ", \"penetration\": " << deviation.penetration
        << ", \"vehicle_accel\": " << deviation.vehicle_accel
-       << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k << "}, \"threads_speedup\": ";
-  if (options.throughput)
-    json << Median(speedups);
-  else
-    json << "null";
+       << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k << "}";
+  auto throughput = [&](const char* key, const std::vector<double>& values) {
+    json << ", \"" << key << "\": ";
+    if (options.throughput)
+      json << Median(values);
+    else
+      json << "null";
+  };
+  throughput("threads_speedup", speedups);
+  throughput("threads_speedup_setup", setup_speedups);
+  throughput("threads_speedup_run", run_speedups);
   json << ", \"repeat\": " << options.repeat << ", \"blas\": \"" << BlasLibrary() << "\"}";
   std::cout << json.str() << "\n";
   return 0;

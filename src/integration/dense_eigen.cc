@@ -47,21 +47,24 @@ std::string BlasLibrary() {
   return "";
 }
 
-Eigen::MatrixXcd RealTimesComplex(const Eigen::MatrixXd& a, const Eigen::MatrixXcd& b) {
+Eigen::MatrixXd RealProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   UseSingleThreadedBlas();
-  WT_CHECK(a.cols() == b.rows(), "RealTimesComplex: inner sizes differ");
+  WT_CHECK(a.cols() == b.rows(), "RealProduct: inner sizes differ");
   const int m = static_cast<int>(a.rows()), n = static_cast<int>(b.cols()),
             k = static_cast<int>(a.cols());
-  Eigen::MatrixXcd product(m, n);
+  Eigen::MatrixXd product(m, n);
   if (m == 0 || n == 0) return product;
   if (k == 0) return product.setZero();
-  const Eigen::MatrixXd real = b.real(), imag = b.imag();
-  Eigen::MatrixXd real_out(m, n), imag_out(m, n);
   const double one = 1.0, zero = 0.0;
-  dgemm_("N", "N", &m, &n, &k, &one, a.data(), &m, real.data(), &k, &zero, real_out.data(), &m);
-  dgemm_("N", "N", &m, &n, &k, &one, a.data(), &m, imag.data(), &k, &zero, imag_out.data(), &m);
-  product.real() = real_out;
-  product.imag() = imag_out;
+  dgemm_("N", "N", &m, &n, &k, &one, a.data(), &m, b.data(), &k, &zero, product.data(), &m);
+  return product;
+}
+
+Eigen::MatrixXcd RealTimesComplex(const Eigen::MatrixXd& a, const Eigen::MatrixXcd& b) {
+  WT_CHECK(a.cols() == b.rows(), "RealTimesComplex: inner sizes differ");
+  Eigen::MatrixXcd product(a.rows(), b.cols());
+  product.real() = RealProduct(a, b.real());
+  product.imag() = RealProduct(a, b.imag());
   return product;
 }
 

@@ -1,11 +1,11 @@
 #include "integration/modal_kernels.h"
 
-// GCC builds an x86-64-v3 (AVX2, FMA) clone and a baseline clone of each kernel and picks one
-// when the program loads (function multi-versioning). "arch=haswell" would dispatch on the CPU
-// model (Intel Haswell and later only) and leave AMD processors on the baseline clone; the
-// helpers are always inlined so that they are compiled for the clone's target.
+// GCC builds x86-64-v4 (AVX-512), x86-64-v3 (AVX2, FMA) and baseline clones of each kernel and
+// picks one when the program loads (function multi-versioning). "arch=haswell" would dispatch
+// on the CPU model (Intel Haswell and later only) and leave AMD processors on the baseline
+// clone; the helpers are always inlined so that they are compiled for the clone's target.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define WT_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define WT_KERNEL __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define WT_KERNEL
 #endif
@@ -14,55 +14,64 @@ namespace wt::modal_kernels {
 
 namespace {
 
-// Rows in blocks of four: for each vector, eight independent sums (real and imaginary products
-// apart), enough to hide the latency of the fused multiply-adds. The block (4 rows of `modes`,
-// 14 kB at 225 modes) stays in L1 while the vectors pass over it, so each row is read from
-// memory once per call.
+// Rows in blocks of four, every vector in the same pass over the modes: each loaded shape value
+// serves all V vectors, so the loop is bound by the multiply-adds, not the loads. One sum per
+// (row, vector), Re(a x) = a_re x_re - a_im x_im as two fused multiply-adds; 4 V independent
+// sums hide the latency.
 template <int V>
 [[gnu::always_inline]] inline void Project(int modes, int rows, const double* shape_re,
                                            const double* shape_im, const ComplexSpan* vectors,
                                            double* const* out) {
+  const double* x0 = vectors[0].re;
+  const double* y0 = vectors[0].im;
+  const double* x1 = vectors[V > 1 ? 1 : 0].re;
+  const double* y1 = vectors[V > 1 ? 1 : 0].im;
+  const double* x2 = vectors[V > 2 ? 2 : 0].re;
+  const double* y2 = vectors[V > 2 ? 2 : 0].im;
   int r = 0;
   for (; r + 4 <= rows; r += 4) {
     const double* a0 = shape_re + static_cast<long>(r) * modes;
     const double* b0 = shape_im + static_cast<long>(r) * modes;
     const double *a1 = a0 + modes, *a2 = a1 + modes, *a3 = a2 + modes;
     const double *b1 = b0 + modes, *b2 = b1 + modes, *b3 = b2 + modes;
-    for (int k = 0; k < V; ++k) {
-      const double* x = vectors[k].re;
-      const double* y = vectors[k].im;
-      double p0 = 0.0, p1 = 0.0, p2 = 0.0, p3 = 0.0, q0 = 0.0, q1 = 0.0, q2 = 0.0, q3 = 0.0;
-#pragma omp simd reduction(+ : p0, p1, p2, p3, q0, q1, q2, q3)
-      for (int j = 0; j < modes; ++j) {
-        p0 += a0[j] * x[j];
-        q0 += b0[j] * y[j];
-        p1 += a1[j] * x[j];
-        q1 += b1[j] * y[j];
-        p2 += a2[j] * x[j];
-        q2 += b2[j] * y[j];
-        p3 += a3[j] * x[j];
-        q3 += b3[j] * y[j];
+    double s00 = 0.0, s01 = 0.0, s02 = 0.0, s03 = 0.0;  // s<vector><row>
+    double s10 = 0.0, s11 = 0.0, s12 = 0.0, s13 = 0.0;
+    double s20 = 0.0, s21 = 0.0, s22 = 0.0, s23 = 0.0;
+#pragma omp simd reduction(+ : s00, s01, s02, s03, s10, s11, s12, s13, s20, s21, s22, s23)
+    for (int j = 0; j < modes; ++j) {
+      s00 += a0[j] * x0[j] - b0[j] * y0[j];
+      s01 += a1[j] * x0[j] - b1[j] * y0[j];
+      s02 += a2[j] * x0[j] - b2[j] * y0[j];
+      s03 += a3[j] * x0[j] - b3[j] * y0[j];
+      if constexpr (V > 1) {
+        s10 += a0[j] * x1[j] - b0[j] * y1[j];
+        s11 += a1[j] * x1[j] - b1[j] * y1[j];
+        s12 += a2[j] * x1[j] - b2[j] * y1[j];
+        s13 += a3[j] * x1[j] - b3[j] * y1[j];
       }
-      out[k][r] = p0 - q0;
-      out[k][r + 1] = p1 - q1;
-      out[k][r + 2] = p2 - q2;
-      out[k][r + 3] = p3 - q3;
+      if constexpr (V > 2) {
+        s20 += a0[j] * x2[j] - b0[j] * y2[j];
+        s21 += a1[j] * x2[j] - b1[j] * y2[j];
+        s22 += a2[j] * x2[j] - b2[j] * y2[j];
+        s23 += a3[j] * x2[j] - b3[j] * y2[j];
+      }
     }
+    const double sums[3][4] = {{s00, s01, s02, s03}, {s10, s11, s12, s13}, {s20, s21, s22, s23}};
+    for (int k = 0; k < V; ++k)
+      for (int i = 0; i < 4; ++i) out[k][r + i] = sums[k][i];
   }
   for (; r < rows; ++r) {
     const double* a = shape_re + static_cast<long>(r) * modes;
     const double* b = shape_im + static_cast<long>(r) * modes;
-    for (int k = 0; k < V; ++k) {
-      const double* x = vectors[k].re;
-      const double* y = vectors[k].im;
-      double p = 0.0, q = 0.0;
-#pragma omp simd reduction(+ : p, q)
-      for (int j = 0; j < modes; ++j) {
-        p += a[j] * x[j];
-        q += b[j] * y[j];
-      }
-      out[k][r] = p - q;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2)
+    for (int j = 0; j < modes; ++j) {
+      s0 += a[j] * x0[j] - b[j] * y0[j];
+      if constexpr (V > 1) s1 += a[j] * x1[j] - b[j] * y1[j];
+      if constexpr (V > 2) s2 += a[j] * x2[j] - b[j] * y2[j];
     }
+    const double sums[3] = {s0, s1, s2};
+    for (int k = 0; k < V; ++k) out[k][r] = sums[k];
   }
 }
 
@@ -89,17 +98,39 @@ WT_KERNEL void TrapezoidalUpdate(
     const double* lambda_re, const double* lambda_im, const double* weight, double* state_re,
     double* state_im, double* state_rate_re, double* state_rate_im, double* eta_re, double* eta_im,
     double* eta_rate_re, double* eta_rate_im, double* accel_re, double* accel_im) {
-  // Modal loads g = Phi^T f, accumulated row by row into accel (used as scratch).
+  // Modal loads g = Phi^T f over the loaded rows, four rows a pass, accumulated into accel
+  // (used as scratch).
+  int loaded[kMaxUpdateRows];
+  int n = 0;
+  for (int k = 0; k < rows; ++k)
+    if (force[k] != 0.0) loaded[n++] = k;
   for (int j = 0; j < modes; ++j) accel_re[j] = accel_im[j] = 0.0;
-  for (int k = 0; k < rows; ++k) {
-    const double fk = force[k];
-    if (fk == 0.0) continue;
-    const double* a = shape_re + static_cast<long>(k) * modes;
-    const double* b = shape_im + static_cast<long>(k) * modes;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const double f0 = force[loaded[i]], f1 = force[loaded[i + 1]], f2 = force[loaded[i + 2]],
+                 f3 = force[loaded[i + 3]];
+    const double* a0 = shape_re + static_cast<long>(loaded[i]) * modes;
+    const double* a1 = shape_re + static_cast<long>(loaded[i + 1]) * modes;
+    const double* a2 = shape_re + static_cast<long>(loaded[i + 2]) * modes;
+    const double* a3 = shape_re + static_cast<long>(loaded[i + 3]) * modes;
+    const double* b0 = shape_im + static_cast<long>(loaded[i]) * modes;
+    const double* b1 = shape_im + static_cast<long>(loaded[i + 1]) * modes;
+    const double* b2 = shape_im + static_cast<long>(loaded[i + 2]) * modes;
+    const double* b3 = shape_im + static_cast<long>(loaded[i + 3]) * modes;
 #pragma omp simd
     for (int j = 0; j < modes; ++j) {
-      accel_re[j] += a[j] * fk;
-      accel_im[j] += b[j] * fk;
+      accel_re[j] += a0[j] * f0 + a1[j] * f1 + a2[j] * f2 + a3[j] * f3;
+      accel_im[j] += b0[j] * f0 + b1[j] * f1 + b2[j] * f2 + b3[j] * f3;
+    }
+  }
+  for (; i < n; ++i) {
+    const double f = force[loaded[i]];
+    const double* a = shape_re + static_cast<long>(loaded[i]) * modes;
+    const double* b = shape_im + static_cast<long>(loaded[i]) * modes;
+#pragma omp simd
+    for (int j = 0; j < modes; ++j) {
+      accel_re[j] += a[j] * f;
+      accel_im[j] += b[j] * f;
     }
   }
 #pragma omp simd

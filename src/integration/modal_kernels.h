@@ -1,6 +1,6 @@
 // The per-mode loops of the modal solver, on structure-of-arrays data (real and imaginary parts
 // in separate arrays, row-major rows of length `modes`). They know nothing of the physics. They
-// are compiled for AVX2/FMA with a portable fallback chosen at load time.
+// are compiled for AVX-512 and AVX2/FMA with a portable fallback chosen at load time.
 #pragma once
 
 namespace wt::modal_kernels {
@@ -16,7 +16,10 @@ struct ComplexSpan {
 void RealProjection(int modes, int rows, const double* shape_re, const double* shape_im,
                     int vector_count, const ComplexSpan* vectors, double* const* out);
 
-// With g_j = sum_k shape[k][j] force[k] (k < rows) and b_j = input_j g_j:
+// Most load rows TrapezoidalUpdate takes (the contact's local DOFs).
+inline constexpr int kMaxUpdateRows = 32;
+
+// With g_j = sum_k shape[k][j] force[k] (k < rows <= kMaxUpdateRows) and b_j = input_j g_j:
 //   eta_j = state_j + b_j                          (the state at the end of the step)
 //   eta_rate_j = lambda_j eta_j                    (what gives the velocity)
 //   accel_j = lambda_j (lambda_j eta_j + weight_j g_j)  (the acceleration: lambda eta')

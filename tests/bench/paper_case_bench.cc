@@ -3,6 +3,12 @@
 // `wheeltrack bench CASE` measures the same in one process and checks the agreement.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "integration/dense_eigen.h"
+#include "integration/modal_kernels.h"
 #include "io/case_io.h"
 #include "model/simulation.h"
 
@@ -74,6 +80,105 @@ void BM_PaperCaseSetup(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PaperCaseSetup)->Unit(benchmark::kMillisecond);
+
+// Lower bounds of a modal run of the paper case: only the modal algebra, at the paper case's
+// sizes, on random data (the values do not change the cost). `wheeltrack bench` is the
+// measurement; these say how far the modal design can go on this machine.
+struct ModalSizes {
+  int steps, modes, contact_rows, displacement_rows, motion_rows;
+};
+ModalSizes PaperCaseModalSizes() {
+  const wt::Case c = PaperCase(wt::SolverKind::kModal);
+  wt::Simulation simulation(c);
+  simulation.PrepareSolver();
+  ModalSizes sizes;
+  sizes.steps = static_cast<int>(std::lround(c.simulation.duration / c.simulation.time_step));
+  sizes.modes = simulation.modes()->size();
+  // The rail DOFs (w, theta) of the elements the contact zone spans.
+  const double element = c.track.sleeper_spacing / c.track.elements_per_bay;
+  const int elements = static_cast<int>(std::ceil(2 * c.contact.zone_half_width / element)) + 1;
+  sizes.contact_rows = 2 * (elements + 1);
+  // Every sleeper column (sleeper and ballast layers, u); every rail node (u, v and a).
+  sizes.displacement_rows = static_cast<int>(c.output.sleepers.size()) *
+                            (1 + static_cast<int>(c.track.support.ballast_mass.size()));
+  sizes.motion_rows = static_cast<int>(c.output.rail_nodes.size());
+  return sizes;
+}
+
+std::vector<double> RandomVector(std::mt19937* generator, int size) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<double> v(size);
+  for (double& x : v) x = 1e-3 * uniform(*generator);
+  return v;
+}
+
+// The modal solver's per-step kernels for a whole run, nothing else: the contact's free
+// response (u and v), the modal update, the observed DOFs. No contact, no Newton, no output.
+void BM_PaperCaseModalKernelsOnly(benchmark::State& state) {
+  const ModalSizes n = PaperCaseModalSizes();
+  std::mt19937 generator(1);
+  auto random = [&](int size) { return RandomVector(&generator, size); };
+  const std::vector<double> contact_re = random(n.contact_rows * n.modes),
+                            contact_im = random(n.contact_rows * n.modes),
+                            displacement_re = random(n.displacement_rows * n.modes),
+                            displacement_im = random(n.displacement_rows * n.modes),
+                            motion_re = random(n.motion_rows * n.modes),
+                            motion_im = random(n.motion_rows * n.modes);
+  std::vector<std::vector<double>> modal(14);
+  for (auto& v : modal) v = random(n.modes);
+  std::vector<double> decay_re(n.modes, 0.99), decay_im(n.modes, 0.01), force(n.contact_rows, 1.0);
+  std::vector<double> out_u(n.displacement_rows + n.contact_rows), out_v(out_u.size()),
+      out_a(out_u.size());
+  using wt::modal_kernels::ComplexSpan;
+  for (auto _ : state) {
+    for (int step = 0; step < n.steps; ++step) {
+      const ComplexSpan predictor[] = {{modal[0].data(), modal[1].data()},
+                                       {modal[2].data(), modal[3].data()}};
+      double* const two[] = {out_u.data(), out_v.data()};
+      wt::modal_kernels::RealProjection(n.modes, n.contact_rows, contact_re.data(),
+                                        contact_im.data(), 2, predictor, two);
+      force[0] = 1.0 + 1e-9 * out_u[0];
+      wt::modal_kernels::TrapezoidalUpdate(
+          n.modes, n.contact_rows, contact_re.data(), contact_im.data(), force.data(),
+          decay_re.data(), decay_im.data(), modal[4].data(), modal[5].data(), modal[6].data(),
+          modal[7].data(), modal[4].data(), modal[0].data(), modal[1].data(), modal[2].data(),
+          modal[3].data(), modal[8].data(), modal[9].data(), modal[10].data(), modal[11].data(),
+          modal[12].data(), modal[13].data());
+      const ComplexSpan eta[] = {{modal[8].data(), modal[9].data()},
+                                 {modal[10].data(), modal[11].data()},
+                                 {modal[12].data(), modal[13].data()}};
+      double* const one[] = {out_u.data()};
+      wt::modal_kernels::RealProjection(n.modes, n.displacement_rows, displacement_re.data(),
+                                        displacement_im.data(), 1, eta, one);
+      double* const three[] = {out_u.data(), out_v.data(), out_a.data()};
+      wt::modal_kernels::RealProjection(n.modes, n.motion_rows, motion_re.data(), motion_im.data(),
+                                        3, eta, three);
+      benchmark::DoNotOptimize(out_a[0]);
+    }
+  }
+  state.counters["modes"] = n.modes;
+  state.counters["contact_rows"] = n.contact_rows;
+}
+BENCHMARK(BM_PaperCaseModalKernelsOnly)->Unit(benchmark::kMillisecond);
+
+// The observed DOFs alone, as if the modal states of a whole run were stored and projected
+// afterwards in blocks of 1000 steps by one optimised matrix product each (OpenBLAS dgemm):
+// [Re phi, -Im phi] (rows x 2 modes) times [Re eta; Im eta] (2 modes x 1000), with a row for
+// each sleeper column DOF (u) and three for each rail node (u, v, a).
+void BM_PaperCaseObservedDofsBlocked(benchmark::State& state) {
+  const ModalSizes n = PaperCaseModalSizes();
+  const int rows = n.displacement_rows + 3 * n.motion_rows, block = 1000;
+  const Eigen::MatrixXd shapes = Eigen::MatrixXd::Random(rows, 2 * n.modes);
+  const Eigen::MatrixXd states = Eigen::MatrixXd::Random(2 * n.modes, block);
+  for (auto _ : state)
+    for (int done = 0; done < n.steps; done += block)
+      benchmark::DoNotOptimize(wt::RealProduct(shapes, states)(0, 0));
+  state.counters["rows"] = rows;
+  state.counters["FLOPS"] = benchmark::Counter(
+      2.0 * rows * 2 * n.modes * static_cast<double>(n.steps / block * block),
+      benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_PaperCaseObservedDofsBlocked)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -30,8 +30,10 @@ TEST(CliBench, PrintsOneJsonObjectWithTheIssueKeys) {
   EXPECT_EQ(bench["steps"].number, 2000);
   EXPECT_EQ(bench["dofs"].number, 730);
   // --no-throughput: the throughput is not measured.
-  ASSERT_TRUE(bench.Has("threads_speedup"));
-  EXPECT_EQ(bench["threads_speedup"].kind, Json::Kind::kNull);
+  for (const char* key : {"threads_speedup", "threads_speedup_setup", "threads_speedup_run"}) {
+    ASSERT_TRUE(bench.Has(key)) << key;
+    EXPECT_EQ(bench[key].kind, Json::Kind::kNull) << key;
+  }
   // Contact force and penetration agree within issue 3's 0.1 % on the first 10 ms too. The
   // accelerations are not asserted here: before the first impact they are ~0.1 m/s^2, and a
   // relative deviation of so small a signal says little (docs/performance.md, "Quiet runs");

@@ -14,7 +14,7 @@ namespace {
 constexpr double kTolerance = 1e-13;
 
 TEST(RealProjection, MatchesTheComplexDotProductsForEveryVectorCount) {
-  const int modes = 37, rows = 5;  // odd: the two-row blocks and the tail row
+  const int modes = 37, rows = 7;  // a four-row block and three tail rows; 37: a vector tail
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   auto fill = [&](int n) {
@@ -74,6 +74,52 @@ TEST(TrapezoidalUpdate, OneModeByHand) {
   expect(accel_re, accel_im, lambda * (lambda * eta + weight * g));
   expect(state_re, state_im, state);
   expect(state_rate_re, state_rate_im, lambda * state);
+}
+
+TEST(TrapezoidalUpdate, ManyRowsMatchTheComplexFormulas) {
+  // 37 modes and 11 load rows, two of them unloaded: the four-row passes, the tail rows and the
+  // skipped rows against the formulas of modal_kernels.h in complex arithmetic.
+  const int modes = 37, rows = 11;
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  auto fill = [&](int n) {
+    std::vector<double> v(n);
+    for (double& x : v) x = uniform(gen);
+    return v;
+  };
+  const std::vector<double> shape_re = fill(rows * modes), shape_im = fill(rows * modes);
+  std::vector<double> force = fill(rows);
+  force[2] = force[7] = 0.0;
+  const std::vector<double> decay_re = fill(modes), decay_im = fill(modes), input_re = fill(modes),
+                            input_im = fill(modes), lambda_re = fill(modes),
+                            lambda_im = fill(modes), weight = fill(modes);
+  std::vector<double> state_re = fill(modes), state_im = fill(modes);
+  const std::vector<double> state0_re = state_re, state0_im = state_im;
+  std::vector<double> state_rate_re(modes), state_rate_im(modes), eta_re(modes), eta_im(modes),
+      eta_rate_re(modes), eta_rate_im(modes), accel_re(modes), accel_im(modes);
+  TrapezoidalUpdate(modes, rows, shape_re.data(), shape_im.data(), force.data(), decay_re.data(),
+                    decay_im.data(), input_re.data(), input_im.data(), lambda_re.data(),
+                    lambda_im.data(), weight.data(), state_re.data(), state_im.data(),
+                    state_rate_re.data(), state_rate_im.data(), eta_re.data(), eta_im.data(),
+                    eta_rate_re.data(), eta_rate_im.data(), accel_re.data(), accel_im.data());
+  using C = std::complex<double>;
+  for (int j = 0; j < modes; ++j) {
+    C g = 0.0;
+    for (int k = 0; k < rows; ++k)
+      g += C(shape_re[k * modes + j], shape_im[k * modes + j]) * force[k];
+    const C lambda(lambda_re[j], lambda_im[j]), b = C(input_re[j], input_im[j]) * g,
+                                                eta = C(state0_re[j], state0_im[j]) + b,
+                                                state = C(decay_re[j], decay_im[j]) * eta + b;
+    auto expect = [&](double re, double im, C z, const char* what) {
+      EXPECT_NEAR(re, z.real(), kTolerance) << what << " mode " << j;
+      EXPECT_NEAR(im, z.imag(), kTolerance) << what << " mode " << j;
+    };
+    expect(eta_re[j], eta_im[j], eta, "eta");
+    expect(eta_rate_re[j], eta_rate_im[j], lambda * eta, "eta_rate");
+    expect(accel_re[j], accel_im[j], lambda * (lambda * eta + weight[j] * g), "accel");
+    expect(state_re[j], state_im[j], state, "state");
+    expect(state_rate_re[j], state_rate_im[j], lambda * state, "state_rate");
+  }
 }
 
 }  // namespace
