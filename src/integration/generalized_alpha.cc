@@ -100,12 +100,10 @@ void GeneralizedAlpha::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   u_ = u0;
   v_ = v0;
   a_ = a0;
-  last_dofs_.clear();
-  last_force_.resize(0);
+  force_history_.Clear();
   if (!nonlinearity_) return;
-  last_force_ = nonlinearity_->AcceptStateAt(t0, u_, v_);
-  const auto dofs = nonlinearity_->dofs();
-  last_dofs_.assign(dofs.begin(), dofs.end());
+  const LocalVector force = nonlinearity_->AcceptStateAt(t0, u_, v_);
+  force_history_.Push(nonlinearity_->dofs(), force);
 }
 
 void GeneralizedAlpha::Step() {
@@ -126,7 +124,9 @@ void GeneralizedAlpha::Step() {
   if (af != 0.0) {
     work_.noalias() = system_.stiffness * u_;
     rhs_ -= af * work_;
-    for (size_t i = 0; i < last_dofs_.size(); ++i) rhs_(last_dofs_[i]) += af * last_force_(i);
+    const std::vector<int>& last_dofs = force_history_.last_dofs();
+    for (size_t i = 0; i < last_dofs.size(); ++i)
+      rhs_(last_dofs[i]) += af * force_history_.last_force()(static_cast<Eigen::Index>(i));
   }
   predicted_ = factor_.solve(rhs_);
 
@@ -152,14 +152,10 @@ void GeneralizedAlpha::Step() {
       u_pred(i) = predicted_(dofs[i]);
       v_bar(i) = v_bar_(dofs[i]);
     }
-    // Warm start from the last accepted local force (the contact changes little in a step).
-    LocalVector warm = LocalVector::Zero(m);
-    for (int i = 0; i < m; ++i)
-      for (size_t k = 0; k < last_dofs_.size(); ++k)
-        if (last_dofs_[k] == dofs[i]) warm(i) = last_force_(k);
-    u_local = u_pred + flexibility * warm;
+    // Warm start: the accepted force extrapolated over the last steps.
+    u_local = u_pred + flexibility * force_history_.Extrapolate(dofs);
     int iteration = 0;
-    bool converged = false;
+    bool converged = false, last_evaluated = false;
     for (; iteration < options_.max_newton_iterations; ++iteration) {
       v_local = c1 * u_local + v_bar;
       nonlinearity_->Evaluate(u_local, v_local, &force, &dforce_du, &dforce_dv);
@@ -167,6 +163,12 @@ void GeneralizedAlpha::Step() {
       // Coefficient-based product: these matrices are at most 32 x 32, GEMM would cost more.
       jacobian = LocalMatrix::Identity(m, m) - flexibility.lazyProduct(dforce_du + c1 * dforce_dv);
       correction = jacobian.partialPivLu().solve(residual);
+      if (correction.allFinite() && correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {
+        // Converged at the point just evaluated: it is the accepted state.
+        converged = last_evaluated = true;
+        ++iteration;
+        break;
+      }
       // Cycling across a jump of the contact law (the damper engages at first touch): after
       // kCycling iterations the steps are halved, which bisects to the jump.
       if (iteration >= kCycling) correction *= std::ldexp(1.0, kCycling - iteration);
@@ -181,9 +183,11 @@ void GeneralizedAlpha::Step() {
     if (!converged) {
       ThrowContactNotConverged(step_index, t_next, options_.max_newton_iterations);
     }
-    // Final evaluation at the converged point, the accepted state.
-    v_local = c1 * u_local + v_bar;
-    nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
+    if (!last_evaluated) {
+      // Stopped after a (bisected) correction: the accepted state is the corrected point.
+      v_local = c1 * u_local + v_bar;
+      nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
+    }
     for (int j = 0; j < m; ++j)
       predicted_.noalias() += ((1 - af) * force(j)) * responses_.col(response_column_[dofs[j]]);
     stats_.newton_iterations += iteration;
@@ -197,8 +201,7 @@ void GeneralizedAlpha::Step() {
   u_.swap(predicted_);
   a_.swap(a_bar_);
   v_.swap(v_bar_);
-  last_dofs_.assign(dofs.begin(), dofs.end());
-  last_force_ = force;
+  force_history_.Push(dofs, force);
   time_ = t_next;
   ++stats_.steps;
   if ((stats_.steps & 63) == 0 || m == 0) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "integration/local_force_history.h"
 #include "integration/second_order_system.h"
 #include "integration/time_integrator.h"
 
@@ -70,9 +71,8 @@ class GeneralizedAlpha final : public TimeIntegrator {
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;
   Eigen::VectorXd rhs_, work_, predicted_, a_bar_, v_bar_;
-  // Local force of the accepted state, kept for the alpha_f weighting.
-  std::vector<int> last_dofs_;
-  LocalVector last_force_;
+  // Accepted local forces: the Newton start, and the last one for the alpha_f weighting.
+  LocalForceHistory force_history_;
   IntegratorStats stats_;
 };
 

@@ -214,16 +214,13 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   local_.dofs.clear();
   modal_local_.clear();
   local_force_.resize(0);
-  last_dofs_.clear();
-  last_force_.resize(0);
-  older_dofs_.clear();
-  older_force_.resize(0);
+  force_history_.Clear();
   if (nonlinearity_) {
     // The contact's own state at t0 (its outputs), as in GeneralizedAlpha.
-    last_force_ = nonlinearity_->AcceptStateAt(t0, u_, v_);
+    const LocalVector force = nonlinearity_->AcceptStateAt(t0, u_, v_);
     const auto dofs = nonlinearity_->dofs();
     SetLocalDofs(dofs);
-    last_dofs_.assign(dofs.begin(), dofs.end());
+    force_history_.Push(dofs, force);
   }
   // The local load that holds the track in the given state, K u0 - f_const: Newmark's
   // equilibrium at t0 with a0 = v0 = 0. Anywhere but on the contact's DOFs it must vanish.
@@ -332,17 +329,8 @@ void ModalTrapezoidal::Step() {
           rate_map(i, j) = i == j ? c1 : 0.0;
         }
       }
-    // Warm start from the last accepted local force (the contact changes little in a step).
-    // The force extrapolated linearly from the last two steps (where both are known).
-    LocalVector warm = LocalVector::Zero(m);
-    for (int i = 0; i < m; ++i) {
-      for (size_t k = 0; k < last_dofs_.size(); ++k) {
-        if (last_dofs_[k] != dofs[i]) continue;
-        warm(i) = last_force_(k);
-        for (size_t j = 0; j < older_dofs_.size(); ++j)
-          if (older_dofs_[j] == dofs[i]) warm(i) = 2.0 * last_force_(k) - older_force_(j);
-      }
-    }
+    // Warm start: the accepted force extrapolated over the last steps.
+    const LocalVector warm = force_history_.Extrapolate(dofs);
     u_local = u_pred + flexibility * warm;
     // Modified Newton: the factored Jacobian is kept across steps while the contact's DOFs stay
     // the same and the iteration contracts fast; it is refreshed otherwise. The converged
@@ -419,14 +407,12 @@ void ModalTrapezoidal::Step() {
       if (physical_position[i] >= 0) physical_force_(physical_position[i]) += force(i);
     }
     if (!physical_.empty()) physical_pred_.noalias() += physical_flexibility_ * physical_force_;
-    older_dofs_.swap(last_dofs_);
-    older_force_ = last_force_;
-    last_dofs_.assign(dofs.begin(), dofs.end());
-    last_force_ = force;
+    force_history_.Push(dofs, force);
   }
   if (nonlinearity_) nonlinearity_->AcceptStep();
 
   // Modal update with the accepted force: eta_{n+1} and its rate.
+  static_assert(modal_kernels::kMaxUpdateRows >= LocalNonlinearity::kMaxDofs);
   modal_kernels::TrapezoidalUpdate(
       mode_count_, count, local_.shape_re.data(), local_.shape_im.data(), local_force_.data(),
       decay_re_.data(), decay_im_.data(), input_re_.data(), input_im_.data(), lambda_re_.data(),

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "integration/complex_modes.h"
+#include "integration/local_force_history.h"
 #include "integration/second_order_system.h"
 #include "integration/time_integrator.h"
 
@@ -120,8 +121,7 @@ class ModalTrapezoidal final : public TimeIntegrator {
   bool jacobian_valid_ = false;
   long stats_jacobians_ = 0;
   // The last accepted local force, for the warm start of the contact iteration.
-  std::vector<int> last_dofs_, older_dofs_;
-  LocalVector last_force_, older_force_;
+  LocalForceHistory force_history_;
 
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;
