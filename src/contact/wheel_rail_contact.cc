@@ -50,6 +50,8 @@ WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int w
     offsets_.push_back(s);
   }
   accepted_q_.assign(rays_.size(), 0.0);
+  evaluated_.reserve(rays_.size());
+  accepted_rays_.reserve(rays_.size());
   dofs_.reserve(kMaxDofs);
   // gap = dz - (R_W0 - R cos psi) <= -(R_W0 - R_max cos psi) without an irregularity.
   const double max_radius = profile_.max_radius(c.wheel.profile);
@@ -300,7 +302,10 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
 
 void WheelRailContact::AcceptStep() {
   accepted_ = current_;
-  for (size_t k = 0; k < rays_.size(); ++k) accepted_q_[k] = rays_[k].total / rays_[k].weight;
+  // Rays outside evaluated_ carry no force: only the last accepted and the new rays change.
+  for (const int k : accepted_rays_) accepted_q_[k] = 0.0;
+  for (const int k : evaluated_) accepted_q_[k] = rays_[k].total / rays_[k].weight;
+  accepted_rays_.assign(evaluated_.begin(), evaluated_.end());
 }
 
 }  // namespace wt

@@ -111,6 +111,7 @@ class WheelRailContact final : public LocalNonlinearity {
   int wheel_local_ = 0;
   ContactState current_, accepted_;
   std::vector<double> accepted_q_;
+  std::vector<int> accepted_rays_;  // the rays evaluated in the accepted state
 };
 
 }  // namespace wt

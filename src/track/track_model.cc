@@ -54,14 +54,6 @@ std::array<int, 4> TrackModel::element_dofs(int element) const {
           rail_dofs_[2 * element + 3]};
 }
 
-void TrackModel::Locate(double x, int* element, double* xi) const {
-  const double position = x / element_length_;
-  int e = static_cast<int>(std::floor(position));
-  e = std::clamp(e, 0, elements() - 1);
-  *element = e;
-  *xi = position - e;
-}
-
 namespace {
 
 // Adds a 2-DOF spring (or damper) of value `value` between DOFs a and b (-1 = ground).

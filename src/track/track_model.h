@@ -8,7 +8,9 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "io/case.h"
@@ -46,7 +48,13 @@ class TrackModel {
   std::array<int, 4> element_dofs(int element) const;
 
   // Element containing x (m, from node 0) and the local coordinate xi in [0, 1].
-  void Locate(double x, int* element, double* xi) const;
+  // Inline: the contact calls it for every ray in every step.
+  void Locate(double x, int* element, double* xi) const {
+    const double position = x / element_length_;
+    const int e = std::clamp(static_cast<int>(std::floor(position)), 0, elements() - 1);
+    *element = e;
+    *xi = position - e;
+  }
 
   // Adds the track's mass, damping and stiffness to triplet lists (global DOF = local + offset).
   void Assemble(Triplets* mass, Triplets* damping, Triplets* stiffness) const;
