@@ -13,15 +13,24 @@ namespace {
 // the vectorised loop picks.
 constexpr double kTolerance = 1e-13;
 
+// Uniform random numbers in [-1, 1) from a fixed seed.
+class RandomFill {
+ public:
+  explicit RandomFill(unsigned seed) : generator_(seed) {}
+  std::vector<double> operator()(int n) {
+    std::vector<double> v(n);
+    for (double& x : v) x = uniform_(generator_);
+    return v;
+  }
+
+ private:
+  std::mt19937 generator_;
+  std::uniform_real_distribution<double> uniform_{-1.0, 1.0};
+};
+
 TEST(RealProjection, MatchesTheComplexDotProductsForEveryVectorCount) {
   const int modes = 37, rows = 7;  // a four-row block and three tail rows; 37: a vector tail
-  std::mt19937 gen(7);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  auto fill = [&](int n) {
-    std::vector<double> v(n);
-    for (double& x : v) x = uniform(gen);
-    return v;
-  };
+  RandomFill fill(7);
   const std::vector<double> shape_re = fill(rows * modes), shape_im = fill(rows * modes);
   std::vector<std::vector<double>> re, im;
   for (int k = 0; k < 3; ++k) {
@@ -80,13 +89,7 @@ TEST(TrapezoidalUpdate, ManyRowsMatchTheComplexFormulas) {
   // 37 modes and 11 load rows, two of them unloaded: the four-row passes, the tail rows and the
   // skipped rows against the formulas of modal_kernels.h in complex arithmetic.
   const int modes = 37, rows = 11;
-  std::mt19937 gen(11);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  auto fill = [&](int n) {
-    std::vector<double> v(n);
-    for (double& x : v) x = uniform(gen);
-    return v;
-  };
+  RandomFill fill(11);
   const std::vector<double> shape_re = fill(rows * modes), shape_im = fill(rows * modes);
   std::vector<double> force = fill(rows);
   force[2] = force[7] = 0.0;

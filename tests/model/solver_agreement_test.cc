@@ -18,7 +18,7 @@ constexpr double kTight = 1e-3;     // contact force, penetration, vehicle accel
 constexpr double kRailLp5k = 1e-2;  // rail accelerations low-passed at 5 kHz
 
 SolverDeviation CompareSolvers(const std::string& file, const std::vector<std::string>& overrides,
-                               RunSummary* direct_summary) {
+                               RunSummary* direct_summary, RunSummary* modal_summary = nullptr) {
   Case base = LoadCase(std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/" + file, overrides);
   base.output.rail_accel_lowpass_hz = 5000.0;
   Case direct = base, modal = base;
@@ -28,6 +28,7 @@ SolverDeviation CompareSolvers(const std::string& file, const std::vector<std::s
   const SimulationResult reference = direct_simulation.Run();
   const SimulationResult result = modal_simulation.Run();
   *direct_summary = reference.summary;
+  if (modal_summary) *modal_summary = result.summary;
   EXPECT_NE(result.summary.integrator.find("modal"), std::string::npos);
   return CompareRuns(reference, result);
 }
@@ -40,10 +41,15 @@ void ExpectAgreement(const SolverDeviation& d) {
 }
 
 TEST(SolverAgreement, PaperCase) {
-  RunSummary direct;
-  const SolverDeviation d = CompareSolvers("paper-60kmh.toml", {}, &direct);
+  RunSummary direct, modal;
+  const SolverDeviation d = CompareSolvers("paper-60kmh.toml", {}, &direct, &modal);
   ASSERT_EQ(direct.impacts.size(), 2u);  // the comparison covers both impacts
   ExpectAgreement(d);
+  // The contact iteration starts from the force extrapolated over three steps
+  // (LocalForceHistory): 1.34 evaluations a step measured, 3.0 with the linear start before.
+  // 1.6 leaves room for round-off in the convergence test and catches a return to the old start.
+  ASSERT_GT(modal.steps, 0);
+  EXPECT_LT(static_cast<double>(modal.newton_iterations) / modal.steps, 1.6);
 }
 
 TEST(SolverAgreement, DifferentSpeed) {
