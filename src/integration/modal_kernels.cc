@@ -1,5 +1,7 @@
 #include "integration/modal_kernels.h"
 
+#include "io/errors.h"
+
 // GCC builds x86-64-v4 (AVX-512), x86-64-v3 (AVX2, FMA) and baseline clones of each kernel and
 // picks one when the program loads (function multi-versioning). "arch=haswell" would dispatch
 // on the CPU model (Intel Haswell and later only) and leave AMD processors on the baseline
@@ -14,10 +16,10 @@ namespace wt::modal_kernels {
 
 namespace {
 
-// Rows in blocks of four, every vector in the same pass over the modes: each loaded shape value
-// serves all V vectors, so the loop is bound by the multiply-adds, not the loads. One sum per
-// (row, vector), Re(a x) = a_re x_re - a_im x_im as two fused multiply-adds; 4 V independent
-// sums hide the latency.
+// Rows in blocks of four, every vector in the same pass over the modes: each loaded (re, im)
+// pair of a shape serves all V vectors, so the loop is bound by the arithmetic, not the loads.
+// One sum per (row, vector) of Re(a x) = a_re x_re - a_im x_im; the 4 V independent sums hide
+// the latency.
 template <int V>
 [[gnu::always_inline]] inline void Project(int modes, int rows, const double* shape_re,
                                            const double* shape_im, const ComplexSpan* vectors,
@@ -79,6 +81,7 @@ template <int V>
 
 WT_KERNEL void RealProjection(int modes, int rows, const double* shape_re, const double* shape_im,
                               int vector_count, const ComplexSpan* vectors, double* const* out) {
+  WT_CHECK(vector_count >= 1 && vector_count <= 3, "RealProjection: 1 to 3 vectors");
   switch (vector_count) {
     case 1:
       Project<1>(modes, rows, shape_re, shape_im, vectors, out);
@@ -100,6 +103,7 @@ WT_KERNEL void TrapezoidalUpdate(
     double* eta_rate_re, double* eta_rate_im, double* accel_re, double* accel_im) {
   // Modal loads g = Phi^T f over the loaded rows, four rows a pass, accumulated into accel
   // (used as scratch).
+  WT_CHECK(rows <= kMaxUpdateRows, "TrapezoidalUpdate: more load rows than kMaxUpdateRows");
   int loaded[kMaxUpdateRows];
   int n = 0;
   for (int k = 0; k < rows; ++k)

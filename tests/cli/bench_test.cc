@@ -2,6 +2,7 @@
 // figures that are consistent with each other, and the two solvers in agreement.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,28 @@ TEST(CliBench, RejectsAZeroRepeat) {
   EXPECT_NE(result.exit_code, 0);
   EXPECT_EQ(Lines(result.err).size(), 1u) << result.err;
   EXPECT_NE(result.err.find("repeat"), std::string::npos) << result.err;
+}
+
+// With the throughput measured (one round): the whole evaluation's speed-up is the mediant of
+// the two phases' (serial setup + run over parallel setup + run), so it lies between them.
+TEST(CliBench, ThroughputOfAnEvaluationLiesBetweenItsSetupAndItsRun) {
+  ScratchDir scratch("bench-threads");
+  const RunResult result = RunWheeltrack({"bench", kPaperCase.string(), "--set",
+                                          "simulation.duration=0.01", "--repeat", "1", "--quiet"},
+                                         scratch.path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Json bench = Json::Parse(result.out);
+  for (const char* key : {"threads_speedup", "threads_speedup_setup", "threads_speedup_run"}) {
+    ASSERT_TRUE(bench.Has(key)) << key;
+    ASSERT_EQ(bench[key].kind, Json::Kind::kNumber) << key;
+    EXPECT_GT(bench[key].number, 0.0) << key;
+  }
+  const double total = bench["threads_speedup"].number,
+               setup = bench["threads_speedup_setup"].number,
+               run = bench["threads_speedup_run"].number;
+  const double printed = 1e-5 * total;  // 6 significant digits
+  EXPECT_GE(total, std::min(setup, run) - printed);
+  EXPECT_LE(total, std::max(setup, run) + printed);
 }
 
 }  // namespace
