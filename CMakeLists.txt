@@ -30,7 +30,7 @@ find_package(LAPACK REQUIRED)
 
 # The core library: physics and I/O. It never includes Ceres or NLopt.
 file(GLOB_RECURSE WHEELTRACK_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
-list(FILTER WHEELTRACK_CORE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cc$")
+list(FILTER WHEELTRACK_CORE_SOURCES EXCLUDE REGEX ".*/src/cli/.*")
 add_library(wheeltrack_core STATIC ${WHEELTRACK_CORE_SOURCES})
 # The modal solver's per-mode loops: vectorised reductions (omp simd, no OpenMP runtime).
 # Clang at the sanitizer builds' -O1 declines some of them and says so (-Wpass-failed).
@@ -70,8 +70,14 @@ add_library(wheeltrack_calibration STATIC ${WHEELTRACK_CALIBRATION_SOURCES})
 target_include_directories(wheeltrack_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/calibration)
 target_link_libraries(wheeltrack_calibration PUBLIC wheeltrack_core Ceres::ceres NLopt::nlopt_cxx)
 
+# The commands (src/cli/): every entry point of the binary, over the core and the calibration.
+file(GLOB WHEELTRACK_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cc)
+list(FILTER WHEELTRACK_CLI_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cc$")
+add_library(wheeltrack_cli STATIC ${WHEELTRACK_CLI_SOURCES})
+target_link_libraries(wheeltrack_cli PUBLIC wheeltrack_core wheeltrack_calibration)
+
 add_executable(wheeltrack src/cli/main.cc)
-target_link_libraries(wheeltrack PRIVATE wheeltrack_core wheeltrack_calibration)
+target_link_libraries(wheeltrack PRIVATE wheeltrack_cli)
 
 if(WHEELTRACK_BUILD_TESTS)
   enable_testing()
@@ -80,7 +86,7 @@ if(WHEELTRACK_BUILD_TESTS)
   file(GLOB_RECURSE WHEELTRACK_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
   add_executable(wheeltrack_tests ${WHEELTRACK_TEST_SOURCES})
   target_include_directories(wheeltrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  target_link_libraries(wheeltrack_tests PRIVATE wheeltrack_core wheeltrack_calibration GTest::gtest
+  target_link_libraries(wheeltrack_tests PRIVATE wheeltrack_cli GTest::gtest
                                                GTest::gtest_main)
   target_compile_definitions(wheeltrack_tests PRIVATE
                              WHEELTRACK_BINARY="$<TARGET_FILE:wheeltrack>")

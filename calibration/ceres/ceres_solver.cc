@@ -8,7 +8,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "io/interrupt.h"
+#include "base/interrupt.h"
 
 namespace wt::calib {
 namespace {

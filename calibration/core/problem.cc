@@ -8,10 +8,10 @@
 #include <set>
 #include <thread>
 
+#include "base/errors.h"
+#include "base/interrupt.h"
 #include "core/sensors.h"
-#include "io/case_io.h"
-#include "io/errors.h"
-#include "io/interrupt.h"
+#include "model/case_io.h"
 #include "post/filters.h"
 
 namespace wt::calib {

@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "core/spec.h"
-#include "io/case.h"
 #include "io/trace_csv.h"
+#include "model/case.h"
 #include "model/simulation.h"
 
 namespace wt::calib {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "io/errors.h"
+#include "base/errors.h"
 #include "post/filters.h"
 
 namespace wt::calib {

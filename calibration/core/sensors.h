@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/spec.h"
-#include "io/case.h"
+#include "model/case.h"
 #include "model/simulation.h"
 
 namespace wt::calib {

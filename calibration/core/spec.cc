@@ -4,8 +4,8 @@
 #include <set>
 #include <sstream>
 
-#include "io/case_io.h"
-#include "io/errors.h"
+#include "base/errors.h"
+#include "model/case_io.h"
 
 namespace wt::calib {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/schema.h"
+#include "base/schema.h"
 
 namespace wt::calib {
 

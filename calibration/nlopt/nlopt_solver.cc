@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/interrupt.h"
+#include "base/interrupt.h"
 
 namespace wt::calib {
 namespace {

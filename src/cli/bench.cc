@@ -9,10 +9,10 @@
 #include <sstream>
 #include <thread>
 
+#include "base/errors.h"
 #include "cli/commands.h"
 #include "integration/dense_eigen.h"
-#include "io/case_io.h"
-#include "io/errors.h"
+#include "model/case_io.h"
 #include "model/simulation.h"
 #include "model/solver_comparison.h"
 

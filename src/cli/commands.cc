@@ -11,10 +11,10 @@
 #include <sstream>
 #include <thread>
 
-#include "io/case_io.h"
-#include "io/errors.h"
-#include "io/interrupt.h"
-#include "io/run_output.h"
+#include "base/errors.h"
+#include "base/interrupt.h"
+#include "model/case_io.h"
+#include "model/run_output.h"
 #include "model/simulation.h"
 
 namespace wt {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "calibrate.h"
+#include "base/errors.h"
+#include "base/interrupt.h"
+#include "cli/calibrate.h"
 #include "cli/commands.h"
-#include "io/case_io.h"
-#include "io/errors.h"
-#include "io/interrupt.h"
+#include "model/case_io.h"
 #include "report/report.h"
 
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 

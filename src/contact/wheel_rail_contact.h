@@ -21,7 +21,7 @@
 
 #include "contact/hertz_law.h"
 #include "integration/second_order_system.h"
-#include "io/case.h"
+#include "model/case.h"
 #include "track/track_model.h"
 #include "wheel/rail_irregularity.h"
 #include "wheel/wheel_profile.h"

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "base/errors.h"
 #include "integration/dense_eigen.h"
-#include "io/errors.h"
 
 namespace wt {
 

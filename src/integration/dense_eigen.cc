@@ -6,7 +6,7 @@
 #include <mutex>
 #include <vector>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 // LAPACK's Fortran interface (column-major; every argument by pointer; character lengths are
 // not passed: each character argument here is a single letter).

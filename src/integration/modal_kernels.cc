@@ -1,6 +1,6 @@
 #include "integration/modal_kernels.h"
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 // GCC builds x86-64-v4 (AVX-512), x86-64-v3 (AVX2, FMA) and baseline clones of each kernel and
 // picks one when the program loads (function multi-versioning). "arch=haswell" would dispatch

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "base/errors.h"
 #include "integration/modal_kernels.h"
-#include "io/errors.h"
 
 namespace wt {
 

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 

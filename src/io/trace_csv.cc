@@ -8,7 +8,7 @@
 #include <fstream>
 #include <system_error>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 

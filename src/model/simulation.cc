@@ -7,11 +7,11 @@
 #include <numbers>
 #include <sstream>
 
+#include "base/errors.h"
+#include "base/interrupt.h"
 #include "integration/generalized_alpha.h"
 #include "integration/modal_trapezoidal.h"
-#include "io/case_io.h"
-#include "io/errors.h"
-#include "io/interrupt.h"
+#include "model/case_io.h"
 #include "post/filters.h"
 
 namespace wt {

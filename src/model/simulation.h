@@ -10,7 +10,7 @@
 #include "integration/complex_modes.h"
 #include "integration/second_order_system.h"
 #include "integration/time_integrator.h"
-#include "io/case.h"
+#include "model/case.h"
 #include "post/events.h"
 #include "track/track_model.h"
 #include "vehicle/vehicle_chain.h"

@@ -4,7 +4,7 @@
 #include <functional>
 #include <limits>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace {

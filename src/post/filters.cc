@@ -7,7 +7,7 @@
 #include <functional>
 #include <numbers>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace {

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt::report {
 

@@ -16,8 +16,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "io/case_io.h"
-#include "io/errors.h"
+#include "base/errors.h"
+#include "model/case_io.h"
 #include "report/assets.h"
 #include "report/csv_table.h"
 #include "report/decimate.h"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 

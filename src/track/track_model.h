@@ -13,7 +13,7 @@
 #include <cmath>
 #include <vector>
 
-#include "io/case.h"
+#include "model/case.h"
 #include "track/beam_element.h"
 
 namespace wt {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "io/case.h"
+#include "model/case.h"
 #include "track/track_model.h"
 
 namespace wt {

@@ -9,7 +9,7 @@
 
 #include "integration/dense_eigen.h"
 #include "integration/modal_kernels.h"
-#include "io/case_io.h"
+#include "model/case_io.h"
 #include "model/simulation.h"
 
 namespace {

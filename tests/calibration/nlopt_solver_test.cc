@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "io/interrupt.h"
+#include "base/interrupt.h"
 
 namespace wt::calib {
 namespace {
@@ -276,8 +276,8 @@ TEST(NloptSolver, InterruptReturnsTheBestPointSoFar) {
     if (++calls == 5) throw Interrupted();
     return Quadratic(u, cost, e);
   };
-  const SolverOutcome r = MinimiseWithNlopt(objective, lower, upper, {}, u0,
-                                            Settings(Method::kBobyqa), Quiet());
+  const SolverOutcome r =
+      MinimiseWithNlopt(objective, lower, upper, {}, u0, Settings(Method::kBobyqa), Quiet());
   EXPECT_EQ(r.termination, "interrupted");
   EXPECT_EQ(r.iterations, 4);
 }
@@ -324,8 +324,7 @@ TEST(NloptSolver, ProgressLinesShowTheBestPointInPhysicalUnits) {
     }
     return Quadratic(u, cost, error);
   };
-  MinimiseWithNlopt(failing, lower, upper, {"k", "c", "m"}, u0, Settings(Method::kBobyqa),
-                    options);
+  MinimiseWithNlopt(failing, lower, upper, {"k", "c", "m"}, u0, Settings(Method::kBobyqa), options);
   EXPECT_NE(out2.str().find("failed: no convergence"), std::string::npos) << out2.str();
   // The heartbeat: with an interval of 0 s every evaluation prints a line.
   std::ostringstream out3;
@@ -378,9 +377,9 @@ TEST(NloptSolver, AFixedParameterIsAllowed) {
   for (Method m : {Method::kBobyqa, Method::kCobyla, Method::kSbplx, Method::kNelderMead,
                    Method::kDirectL, Method::kCrs2, Method::kIsres, Method::kMlsl}) {
     SCOPED_TRACE(NloptMethodName(m));
-    const SolverOutcome r = MinimiseWithNlopt(objective, {-5.0, 0.5, -5.0}, {5.0, 0.5, 5.0}, {},
-                                              std::vector<double>{0.0, 0.5, 0.0},
-                                              Settings(m, 1000), Quiet());
+    const SolverOutcome r =
+        MinimiseWithNlopt(objective, {-5.0, 0.5, -5.0}, {5.0, 0.5, 5.0}, {},
+                          std::vector<double>{0.0, 0.5, 0.0}, Settings(m, 1000), Quiet());
     EXPECT_TRUE(r.success) << r.termination;
     EXPECT_EQ(r.u[1], 0.5);
     EXPECT_NEAR(r.cost, 3.25, m == Method::kIsres ? 2e-2 : 1e-6);
@@ -417,16 +416,19 @@ TEST(NloptSolver, NamesAndArgumentChecks) {
   EXPECT_THROW(MinimiseWithNlopt(Quadratic, lower, upper, {}, u0,
                                  Settings(Method::kCeresLevenbergMarquardt), Quiet()),
                std::invalid_argument);
-  EXPECT_THROW(MinimiseWithNlopt(Quadratic, {-5.0, -5.0}, upper, {}, u0,
-                                 Settings(Method::kBobyqa), Quiet()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      MinimiseWithNlopt(Quadratic, {-5.0, -5.0}, upper, {}, u0, Settings(Method::kBobyqa), Quiet()),
+      std::invalid_argument);
   EXPECT_THROW(MinimiseWithNlopt(Quadratic, lower, {5.0, -6.0, 5.0}, {}, u0,
                                  Settings(Method::kBobyqa), Quiet()),
                std::invalid_argument);
   // No free parameter: one evaluation.
   const SolverOutcome r = MinimiseWithNlopt(
-      [](std::span<const double>, double* c, std::string*) { *c = 2.0; return true; }, {}, {},
-      {}, {}, Settings(Method::kBobyqa), Quiet());
+      [](std::span<const double>, double* c, std::string*) {
+        *c = 2.0;
+        return true;
+      },
+      {}, {}, {}, {}, Settings(Method::kBobyqa), Quiet());
   EXPECT_TRUE(r.success);
   EXPECT_EQ(r.cost, 2.0);
   EXPECT_EQ(r.iterations, 1);

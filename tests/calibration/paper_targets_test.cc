@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "calibrate.h"
+#include "run_calibration.h"
 #include "core/problem.h"
 #include "core/spec.h"
 
@@ -32,11 +32,12 @@ TEST(CalibrationPaperTargets, ReproducesThePapersFigures) {
   // Both parameters are determined (no identifiability warning for the depth).
   ASSERT_EQ(run.analysis.parameters.size(), 2u);
   EXPECT_TRUE(run.analysis.parameters[0].well_determined);
-  std::printf("paper targets: %.3f g, impacts %.4f s and %.4f s; depth %.4g m +- %.2g, angle "
-              "%.4f rad +- %.2g; %zu simulations, %.1f s\n",
-              accel, s.impacts[0].time_s, s.impacts[1].time_s, run.analysis.parameters[0].value,
-              run.analysis.parameters[0].standard_error, run.analysis.parameters[1].value,
-              run.analysis.parameters[1].standard_error, problem.evaluations().size(), run.wall_s);
+  std::printf(
+      "paper targets: %.3f g, impacts %.4f s and %.4f s; depth %.4g m +- %.2g, angle "
+      "%.4f rad +- %.2g; %zu simulations, %.1f s\n",
+      accel, s.impacts[0].time_s, s.impacts[1].time_s, run.analysis.parameters[0].value,
+      run.analysis.parameters[0].standard_error, run.analysis.parameters[1].value,
+      run.analysis.parameters[1].standard_error, problem.evaluations().size(), run.wall_s);
 }
 
 }  // namespace

@@ -1,10 +1,11 @@
+#include "core/spec.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
-#include "core/spec.h"
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt::calib {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "calibrate.h"
+#include "run_calibration.h"
 #include "cli/cli_test_support.h"
 #include "core/analysis.h"
 #include "core/problem.h"

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "calibration/twin_support.h"
-#include "io/case_io.h"
+#include "model/case_io.h"
 
 namespace wt::calib::twin {
 namespace {

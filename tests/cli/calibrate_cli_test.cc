@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "cli/cli_test_support.h"
-#include "io/case_io.h"
+#include "model/case_io.h"
 
 namespace wt::cli_test {
 namespace {

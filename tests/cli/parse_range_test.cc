@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "base/errors.h"
 #include "cli/commands.h"
-#include "io/errors.h"
 
 namespace wt {
 namespace {

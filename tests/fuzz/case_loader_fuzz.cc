@@ -11,9 +11,9 @@
 #include <string_view>
 #include <utility>
 
+#include "base/errors.h"
 #include "fuzz_support.h"
-#include "io/case_io.h"
-#include "io/errors.h"
+#include "model/case_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const wt::fuzz::InTarget in_target;

@@ -10,8 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "base/errors.h"
 #include "fuzz_support.h"
-#include "io/errors.h"
 #include "io/trace_csv.h"
 
 namespace {

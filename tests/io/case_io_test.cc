@@ -1,6 +1,6 @@
 // Case I/O: defaults, the resolved-case round trip, --set overrides, and the errors of
 // decoding and of ValidateCase (file, line, key and reason).
-#include "io/case_io.h"
+#include "model/case_io.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "base/errors.h"
 #include "integration/second_order_system.h"
-#include "io/errors.h"
 #include "model/simulation.h"
 
 namespace wt {

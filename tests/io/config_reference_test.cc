@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/case_io.h"
+#include "model/case_io.h"
 
 namespace wt {
 namespace {

@@ -1,5 +1,5 @@
 // Run folders: staged creation (nothing appears unless complete), --overwrite, CSV layout.
-#include "io/run_output.h"
+#include "model/run_output.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace {

@@ -1,6 +1,6 @@
 // The schema machinery of io/schema.h: ranges, key suggestions, --set paths, and decoding a
 // small owner type.
-#include "io/schema.h"
+#include "base/schema.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace {

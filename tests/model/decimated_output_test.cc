@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "io/case_io.h"
+#include "model/case_io.h"
 #include "model/simulation.h"
 
 namespace wt {

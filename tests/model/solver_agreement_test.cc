@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "io/case_io.h"
+#include "model/case_io.h"
 #include "model/simulation.h"
 #include "model/solver_comparison.h"
 

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "io/case_io.h"
+#include "model/case_io.h"
 #include "model/simulation.h"
 
 namespace wt {

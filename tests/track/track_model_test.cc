@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "io/case.h"
+#include "model/case.h"
 #include "model/simulation.h"
 
 namespace wt {

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "io/case.h"
+#include "model/case.h"
 #include "model/simulation.h"
 #include "verification/analytic_solutions.h"
 

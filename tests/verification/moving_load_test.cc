@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/case.h"
+#include "model/case.h"
 #include "model/simulation.h"
 #include "verification/analytic_solutions.h"
 

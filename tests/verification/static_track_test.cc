@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <numeric>
 
-#include "io/case.h"
+#include "model/case.h"
 #include "model/simulation.h"
 #include "verification/analytic_solutions.h"
 

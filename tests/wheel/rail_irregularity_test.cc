@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "io/case.h"
-#include "io/schema.h"
+#include "base/schema.h"
+#include "model/case.h"
 
 namespace wt {
 

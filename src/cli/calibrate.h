@@ -1,27 +1,10 @@
-// The calibrate and synth commands: optimiser dispatch, multi-start, the run folder.
+// The calibrate and synth commands (cli/calibrate.cc, cli/synth.cc).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "core/analysis.h"
-#include "core/outcome.h"
-#include "core/problem.h"
-
 namespace wt::calib {
-
-struct CalibrationRun {
-  SolverOutcome best;
-  std::vector<SolverOutcome> starts;  // one per start of the design
-  FitAnalysis analysis;
-  double wall_s = 0.0;
-};
-
-// Runs the spec's optimiser from the initial point and, with optimizer.starts > 1, from a
-// Latin-hypercube design of further starts (seeded), keeping the best.
-CalibrationRun RunCalibration(const CalibrationProblem& problem);
-
-std::string MethodName(Method method);
 
 struct CalibrateOptions {
   std::string spec_file;

@@ -1,4 +1,4 @@
-#include "io/interrupt.h"
+#include "base/interrupt.h"
 
 #include <atomic>
 #include <csignal>

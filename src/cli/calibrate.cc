@@ -1,83 +1,18 @@
-#include "calibrate.h"
+#include "cli/calibrate.h"
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <random>
 #include <sstream>
 
-#include "ceres/ceres_solver.h"
-#include "core/sensors.h"
-#include "io/case_io.h"
-#include "io/errors.h"
-#include "io/interrupt.h"
-#include "io/run_output.h"
-#include "nlopt/nlopt_solver.h"
-#include "post/filters.h"
+#include "base/errors.h"
+#include "base/interrupt.h"
+#include "model/case_io.h"
+#include "model/run_output.h"
+#include "run_calibration.h"
 
 namespace wt::calib {
 namespace fs = std::filesystem;
-
-std::string MethodName(Method method) { return NloptMethodName(method); }
-
-namespace {
-
-bool IsCeres(Method m) {
-  return m == Method::kCeresLevenbergMarquardt || m == Method::kCeresDogleg;
-}
-bool IsGlobal(Method m) {
-  return m == Method::kDirectL || m == Method::kCrs2 || m == Method::kIsres || m == Method::kMlsl;
-}
-
-// Latin-hypercube starts in optimiser coordinates; the first is the initial point.
-std::vector<std::vector<double>> DesignStarts(const CalibrationProblem& problem, int starts,
-                                              unsigned seed) {
-  std::vector<std::vector<double>> design{problem.InitialPoint()};
-  const int n = problem.num_parameters(), extra = starts - 1;
-  if (extra <= 0) return design;
-  std::mt19937 random(seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  std::vector<std::vector<double>> columns(n);
-  for (int j = 0; j < n; ++j) {
-    std::vector<int> strata(extra);
-    for (int k = 0; k < extra; ++k) strata[k] = k;
-    std::shuffle(strata.begin(), strata.end(), random);
-    const ParameterInfo& p = problem.parameters()[j];
-    for (int k = 0; k < extra; ++k)
-      columns[j].push_back(p.lower + (strata[k] + uniform(random)) / extra * (p.upper - p.lower));
-  }
-  for (int k = 0; k < extra; ++k) {
-    std::vector<double> u(n);
-    for (int j = 0; j < n; ++j) u[j] = columns[j][k];
-    design.push_back(u);
-  }
-  return design;
-}
-
-}  // namespace
-
-CalibrationRun RunCalibration(const CalibrationProblem& problem) {
-  const auto start = std::chrono::steady_clock::now();
-  const OptimizerSettings& settings = problem.spec().optimizer;
-  CalibrationRun run;
-  const int starts = IsGlobal(settings.method) ? 1 : settings.starts;
-  for (const std::vector<double>& u0 : DesignStarts(problem, starts, settings.seed)) {
-    if (InterruptRequested()) break;
-    SolverOutcome outcome = IsCeres(settings.method) ? SolveWithCeres(problem, u0, settings)
-                                                     : SolveWithNlopt(problem, u0, settings);
-    std::cerr << "calibrate: start " << run.starts.size() + 1 << "/" << starts << ": cost "
-              << outcome.cost << " (" << outcome.termination << ")\n";
-    if (run.starts.empty() || (std::isfinite(outcome.cost) && !(outcome.cost >= run.best.cost)))
-      run.best = outcome;
-    run.starts.push_back(std::move(outcome));
-  }
-  if (!run.best.u.empty()) run.analysis = AnalyzeFit(problem, run.best.u);
-  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return run;
-}
 
 namespace {
 
@@ -247,108 +182,6 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
   std::cout << report.str();
   if (InterruptRequested()) return 130;
   return run.best.success && run.analysis.converged ? 0 : 4;
-}
-
-namespace {
-
-// NAME=OUTPUT[:LOCATION]: rail_accel:node=71, rail_accel:x=3.8, sleeper_displacement:sleeper=8,
-// mass_accel:contact_mass, contact_force.
-ChannelMap ParseChannel(const std::string& text) {
-  const size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--channel", text, "expected NAME=OUTPUT[:LOCATION]");
-  ChannelMap m;
-  m.column = text.substr(0, eq);
-  std::string rest = text.substr(eq + 1), location;
-  if (const size_t colon = rest.find(':'); colon != std::string::npos) {
-    location = rest.substr(colon + 1);
-    rest = rest.substr(0, colon);
-  }
-  const std::vector<std::pair<std::string, OutputKind>> kinds = {
-      {"rail_accel", OutputKind::kRailAccel},
-      {"rail_displacement", OutputKind::kRailDisplacement},
-      {"sleeper_displacement", OutputKind::kSleeperDisplacement},
-      {"mass_accel", OutputKind::kMassAccel},
-      {"mass_displacement", OutputKind::kMassDisplacement},
-      {"contact_force", OutputKind::kContactForce}};
-  bool found = false;
-  for (const auto& [name, kind] : kinds)
-    if (name == rest) {
-      m.output = kind;
-      found = true;
-    }
-  if (!found) throw InputError("--channel", text, "unknown output '" + rest + "'");
-  auto number = [&](const std::string& prefix) {
-    try {
-      return std::stod(location.substr(prefix.size()));
-    } catch (...) {
-      throw InputError("--channel", text, "cannot read the location '" + location + "'");
-    }
-  };
-  if (m.output == OutputKind::kRailAccel || m.output == OutputKind::kRailDisplacement) {
-    if (location.rfind("node=", 0) == 0)
-      m.node = static_cast<int>(number("node="));
-    else if (location.rfind("x=", 0) == 0)
-      m.position = number("x=");
-    else
-      throw InputError("--channel", text, "a rail output needs node=N or x=METRES");
-  } else if (m.output == OutputKind::kSleeperDisplacement) {
-    if (location.rfind("sleeper=", 0) != 0)
-      throw InputError("--channel", text, "a sleeper output needs sleeper=N");
-    m.sleeper = static_cast<int>(number("sleeper="));
-  } else if (m.output != OutputKind::kContactForce) {
-    if (location.empty()) throw InputError("--channel", text, "a mass output needs the mass name");
-    m.mass = location;
-  }
-  return m;
-}
-
-}  // namespace
-
-int RunSynthCommand(const SynthOptions& options) {
-  const Case c = LoadCase(options.case_file, options.overrides);
-  if (options.channels.empty()) throw InputError("--channel", "", "give at least one channel");
-  if (!(options.rate_hz > 0) || options.rate_hz >= 0.5 / c.simulation.time_step)
-    throw InputError("--rate", std::to_string(options.rate_hz),
-                     "must be > 0 and below the model's Nyquist frequency");
-  if (options.out.empty()) throw InputError("--out", "", "give the output CSV file");
-  if (fs::exists(options.out) && !options.overwrite)
-    throw InputError(options.out, "--out", "the file exists; pass --overwrite");
-  std::vector<SensorRequest> requests;
-  for (const std::string& text : options.channels)
-    requests.push_back({ParseChannel(text), 0.4 * options.rate_hz});
-  const SensorSeries series = SimulateSensors(c, requests);
-  // Measured time t_k = k / rate, where the model time t_k + offset lies in the run.
-  std::vector<double> time, shifted;
-  for (long k = 0;; ++k) {
-    const double t = k / options.rate_hz;
-    if (t + options.offset_s > c.simulation.duration) break;
-    if (t + options.offset_s < 0) continue;
-    time.push_back(t);
-    shifted.push_back(t + options.offset_s);
-  }
-  std::mt19937 random(options.seed);
-  std::vector<Channel> channels;
-  for (size_t k = 0; k < requests.size(); ++k) {
-    std::vector<double> values = ResampleLinear(series.time, series.channel[k], shifted);
-    double rms = 0;
-    for (double v : values) rms += v * v;
-    rms = std::sqrt(rms / values.size());
-    const double sd = options.noise + options.noise_fraction * rms;
-    std::normal_distribution<double> noise(0.0, sd > 0 ? sd : 1.0);
-    if (sd > 0)
-      for (double& v : values) v += noise(random);
-    channels.push_back({requests[k].map.column, UnitOf(requests[k].map.output), values});
-    std::cerr << "synth: " << requests[k].map.column << ": rms " << rms << " "
-              << channels.back().unit << ", noise sd " << sd << "\n";
-  }
-  const fs::path target = fs::absolute(options.out);
-  const fs::path partial = target.string() + ".partial";
-  WriteCsv(partial, time, channels);
-  fs::rename(partial, target);
-  std::cout << "synthetic trace: " << target.string() << " (" << time.size() << " rows, "
-            << channels.size() << " channels)\n";
-  return 0;
 }
 
 }  // namespace wt::calib

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "io/errors.h"
+#include "base/errors.h"
 
 namespace wt {
 namespace schema_detail {

@@ -118,4 +118,4 @@ std::string ClosestKey(const std::string& key, const std::vector<std::string>& c
 
 }  // namespace wt
 
-#include "io/schema_impl.h"
+#include "base/schema_impl.h"

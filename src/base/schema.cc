@@ -1,4 +1,4 @@
-#include "io/schema.h"
+#include "base/schema.h"
 
 #include <algorithm>
 #include <charconv>

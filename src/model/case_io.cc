@@ -1,4 +1,4 @@
-#include "io/case_io.h"
+#include "model/case_io.h"
 
 #include <unistd.h>
 
@@ -13,9 +13,9 @@
 #include <set>
 #include <sstream>
 
+#include "base/errors.h"
 #include "contact/hertz_law.h"
 #include "integration/second_order_system.h"
-#include "io/errors.h"
 #include "wheel/rail_irregularity.h"
 #include "wheel/wheel_profile.h"
 

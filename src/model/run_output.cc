@@ -1,4 +1,4 @@
-#include "io/run_output.h"
+#include "model/run_output.h"
 
 #include <charconv>
 #include <chrono>
@@ -8,8 +8,8 @@
 #include <random>
 #include <sstream>
 
-#include "io/case_io.h"
-#include "io/errors.h"
+#include "base/errors.h"
+#include "model/case_io.h"
 
 namespace wt {
 namespace fs = std::filesystem;

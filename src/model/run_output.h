@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/case.h"
+#include "model/case.h"
 #include "model/simulation.h"
 
 namespace wt {
