@@ -39,8 +39,7 @@ set_source_files_properties(src/integration/modal_kernels.cc PROPERTIES COMPILE_
 target_include_directories(wheeltrack_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
                                              Threads::Threads LAPACK::LAPACK ${CMAKE_DL_LIBS})
-target_compile_definitions(wheeltrack_core PUBLIC WHEELTRACK_VERSION="${PROJECT_VERSION}"
-                           WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(wheeltrack_core PUBLIC WHEELTRACK_VERSION="${PROJECT_VERSION}")
 
 # The report's template (report/) and uPlot (third_party/uplot/), embedded into the binary as
 # byte arrays (src/report/assets.h) so that `wheeltrack report` needs no file at run time.
@@ -89,7 +88,8 @@ if(WHEELTRACK_BUILD_TESTS)
   target_link_libraries(wheeltrack_tests PRIVATE wheeltrack_cli GTest::gtest
                                                GTest::gtest_main)
   target_compile_definitions(wheeltrack_tests PRIVATE
-                             WHEELTRACK_BINARY="$<TARGET_FILE:wheeltrack>")
+                             WHEELTRACK_BINARY="$<TARGET_FILE:wheeltrack>"
+                             WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_dependencies(wheeltrack_tests wheeltrack)
   gtest_discover_tests(wheeltrack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endif()
@@ -99,6 +99,8 @@ if(WHEELTRACK_BUILD_BENCHMARKS)
   file(GLOB WHEELTRACK_BENCH_SOURCES CONFIGURE_DEPENDS tests/bench/*.cc)
   add_executable(wheeltrack_bench ${WHEELTRACK_BENCH_SOURCES})
   target_link_libraries(wheeltrack_bench PRIVATE wheeltrack_core benchmark::benchmark)
+  target_compile_definitions(wheeltrack_bench PRIVATE
+                             WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
 
 # libFuzzer targets (tests/fuzz/), Clang only:
