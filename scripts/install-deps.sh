@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev          # Eigen 3.4: linear algebra
   libtomlplusplus-dev      # toml++ 3: case files
   libcli11-dev           # CLI11: command line
+  nlohmann-json3-dev     # nlohmann/json 3: the JSON files of a run folder and the report's data
   liblapack-dev libopenblas0-pthread  # LAPACK, with OpenBLAS's optimised build at run time
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark

@@ -1,0 +1,64 @@
+#include "base/format.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace wt {
+
+namespace {
+
+// Enough for any double in either form (the longest shortest text is 24 bytes).
+constexpr size_t kNumberBuffer = 64;
+
+}  // namespace
+
+void AppendShortest(std::string* out, double value) {
+  char buffer[kNumberBuffer];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, end);
+}
+
+std::string FormatShortest(double value) {
+  std::string text;
+  AppendShortest(&text, value);
+  return text;
+}
+
+void AppendSignificant(std::string* out, double value, int digits) {
+  char buffer[kNumberBuffer];
+  const auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, digits);
+  out->append(buffer, end);
+}
+
+std::string FormatSignificant(double value, int digits) {
+  std::string text;
+  AppendSignificant(&text, value, digits);
+  return text;
+}
+
+std::string FormatWholeOrShortest(double value) {
+  if (value == std::trunc(value) && std::abs(value) <= 1e6)
+    return std::to_string(static_cast<long long>(value));
+  return FormatShortest(value);
+}
+
+double RoundToSignificant(double value, int digits) {
+  if (!std::isfinite(value) || digits <= 0) return value;
+  if (value == 0) return 0.0;  // no -0
+  char buffer[kNumberBuffer];
+  const auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, digits);
+  double rounded = value;
+  std::from_chars(buffer, end, rounded);
+  return rounded;
+}
+
+std::string CsvSafeField(std::string_view text, std::string_view replaced) {
+  std::string field(text);
+  for (char& ch : field)
+    if (replaced.find(ch) != std::string_view::npos) ch = ';';
+  return field;
+}
+
+}  // namespace wt
