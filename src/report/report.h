@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <string>
 
-#include "report/json.h"
+#include "base/json.h"
 
 namespace wt::report {
 

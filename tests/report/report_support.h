@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cli/cli_test_support.h"
-#include "report/json.h"
+#include "base/json.h"
 #include "report/report.h"
 
 namespace wt::report_test {

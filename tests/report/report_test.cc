@@ -14,15 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "base/json.h"
 #include "report/csv_table.h"
 #include "report/decimate.h"
-#include "report/json.h"
+#include "report/folder_data.h"
 #include "report/report_support.h"
 
 namespace wt::report_test {
 namespace {
 
-using report::Json;
+using ::wt::Json;
 
 // ---- decimation -----------------------------------------------------------------------------
 
@@ -121,33 +122,34 @@ TEST(ReportDecimate, IgnoresNanAndRejectsMismatchedLengths) {
 
 TEST(ReportJson, ParsesTheRunFolderFormat) {
   const Json j =
-      Json::Parse(R"({ "a" : [1, -2.5e-3, 1E+2], "b" : { "c" : "x\"y\\z\n\u00e9\ud83d\ude00" },
+      Json::parse(R"({ "a" : [1, -2.5e-3, 1E+2], "b" : { "c" : "x\"y\\z\n\u00e9\ud83d\ude00" },
                                  "t" : true, "f" : false, "n" : null })");
   ASSERT_TRUE(j.is_object());
-  ASSERT_EQ(j["a"].items().size(), 3u);
-  EXPECT_EQ(j["a"].items()[1].number(), -2.5e-3);
-  EXPECT_EQ(j["a"].items()[2].number(), 100.0);
-  EXPECT_EQ(j["b"]["c"].string(), "x\"y\\z\n\xC3\xA9\xF0\x9F\x98\x80");
-  EXPECT_TRUE(j["t"].boolean());
-  EXPECT_FALSE(j["f"].boolean());
+  ASSERT_EQ(j["a"].size(), 3u);
+  EXPECT_EQ(j["a"][1].get<double>(), -2.5e-3);
+  EXPECT_EQ(j["a"][2].get<double>(), 100.0);
+  EXPECT_EQ(j["b"]["c"].get<std::string>(), "x\"y\\z\n\xC3\xA9\xF0\x9F\x98\x80");
+  EXPECT_TRUE(j["t"].get<bool>());
+  EXPECT_FALSE(j["f"].get<bool>());
   EXPECT_TRUE(j["n"].is_null());
-  EXPECT_TRUE(j["missing"].is_null());
+  EXPECT_TRUE(JsonMember(j, "missing").is_null());
   for (const char* bad : {"", "{", "[1,]", "{\"a\" 1}", "01x", "\"open", "[1] 2", "+1"})
-    EXPECT_THROW(Json::Parse(bad), std::runtime_error) << bad;
+    EXPECT_THROW(Json::parse(bad), Json::parse_error) << bad;
 }
 
 TEST(ReportJson, WritesTextThatIsSafeInsideAScriptElement) {
-  Json j = Json::Object();
-  j.Set("text", "</script><!-- & http://example.invalid/x \u2028");
-  j.Set("numbers", Json::Numbers({1.23456789, NAN, -0.0, 1e-300, 12345678}, 6));
-  const std::string text = j.Dump();
+  Json j = Json::object();
+  j["text"] = "</script><!-- & http://example.invalid/x \u2028";
+  j["numbers"] = report::NumberArray({1.23456789, NAN, -0.0, 1e-300, 12345678}, 6);
+  const std::string text = DumpScriptSafe(j);
   EXPECT_EQ(text.find("</"), std::string::npos) << text;
   EXPECT_EQ(text.find("<!--"), std::string::npos) << text;
   EXPECT_EQ(text.find("://"), std::string::npos) << text;
-  EXPECT_NE(text.find("[1.23457,null,0,1e-300,1.23457e+07]"), std::string::npos) << text;
-  const Json back = Json::Parse(text);
-  EXPECT_EQ(back["text"].string(), j["text"].string());
-  EXPECT_EQ(back["numbers"].items().size(), 5u);
+  // nlohmann's number text of the same values (was "[1.23457,null,0,1e-300,1.23457e+07]").
+  EXPECT_NE(text.find("[1.23457,null,0.0,1e-300,12345700.0]"), std::string::npos) << text;
+  const Json back = Json::parse(text);
+  EXPECT_EQ(back["text"].get<std::string>(), j["text"].get<std::string>());
+  EXPECT_EQ(back["numbers"].size(), 5u);
 }
 
 // ---- a simulation folder --------------------------------------------------------------------
@@ -160,7 +162,8 @@ class ReportSimulation : public ::testing::Test {
     folder_ = scratch_->path() / "run";
     const RunResult result = SimulateShortPaper(scratch_->path(), folder_);
     ASSERT_EQ(result.exit_code, 0) << result.err;
-    ASSERT_NE(result.out.find("report: " + (folder_ / "report.html").string()), std::string::npos)
+    ASSERT_NE(result.out.find("report: " + (folder_ / "report.html").get<std::string>()),
+              std::string::npos)
         << result.out;
     html_ = ReadFile(folder_ / "report.html");
     data_ = report::ExtractReportData(html_);
@@ -178,17 +181,14 @@ class ReportSimulation : public ::testing::Test {
 // Max and min of a decimated series (nulls skipped).
 std::pair<double, double> Extremes(const Json& values) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (double v : values.numbers())
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  for (const Json& v : values.items())
-    if (v.is_number()) lo = std::min(lo, v.number()), hi = std::max(hi, v.number());
+  for (const Json& v : values)
+    if (v.is_number()) lo = std::min(lo, v.get<double>()), hi = std::max(hi, v.get<double>());
   return {lo, hi};
 }
 
 // Element i of a number array as parsed back (null: NaN); NaN past the end.
 double At(const Json& array, size_t i) {
-  if (i < array.numbers().size()) return array.numbers()[i];
-  if (i < array.items().size()) return array.items()[i].NumberOr(NAN);
+  if (i < array.size()) return JsonNumberOr(array[i], NAN);
   ADD_FAILURE() << "index " << i << " past the end of an array of " << array.size();
   return NAN;
 }
@@ -208,8 +208,8 @@ TEST_F(ReportSimulation, IsOneSelfContainedPage) {
   EXPECT_NE(html_.find("default-src 'none'"), std::string::npos);
   EXPECT_NE(html_.find("var uPlot="), std::string::npos);   // uPlot, inlined
   EXPECT_NE(html_.find("MIT License"), std::string::npos);  // with its licence
-  EXPECT_EQ(data_["header"]["kind"].string(), "simulation");
-  EXPECT_EQ(data_["summary"]["case"].string(), "paper-60kmh");
+  EXPECT_EQ(data_["header"]["kind"].get<std::string>(), "simulation");
+  EXPECT_EQ(data_["summary"]["case"].get<std::string>(), "paper-60kmh");
   EXPECT_LT(html_.size(), 5u << 20);
 }
 
@@ -220,13 +220,13 @@ TEST_F(ReportSimulation, HasEveryChannelOfEveryCsvWithItsUnit) {
     const Json& group = data_["files"][name];
     ASSERT_TRUE(group.is_object()) << name;
     ++files;
-    EXPECT_EQ(group["rows"].number(), static_cast<double>(table.rows));
-    ASSERT_EQ(group["channels"].items().size(), table.columns.size() - 1) << name;
+    EXPECT_EQ(group["rows"].get<double>(), static_cast<double>(table.rows));
+    ASSERT_EQ(group["channels"].size(), table.columns.size() - 1) << name;
     for (size_t k = 1; k < table.columns.size(); ++k) {
-      const Json& ch = group["channels"].items()[k - 1];
-      EXPECT_EQ(ch["name"].string(), table.columns[k].name);
-      EXPECT_EQ(ch["unit"].string(), table.columns[k].unit);
-      EXPECT_EQ(ch["values"].size(), group["x"]["values"].size()) << ch["name"].string();
+      const Json& ch = group["channels"][k - 1];
+      EXPECT_EQ(ch["name"].get<std::string>(), table.columns[k].name);
+      EXPECT_EQ(ch["unit"].get<std::string>(), table.columns[k].unit);
+      EXPECT_EQ(ch["values"].size(), group["x"]["values"].size()) << ch["name"].get<std::string>();
     }
   }
   EXPECT_EQ(files, 4);
@@ -234,21 +234,21 @@ TEST_F(ReportSimulation, HasEveryChannelOfEveryCsvWithItsUnit) {
   const report::CsvTable load = report::ReadCsvTable(folder_ / "load_distribution.csv");
   const Json& ld = data_["load_distribution"];
   EXPECT_EQ(ld["offsets"].size(), load.columns.size() - 2);  // time, wheel_position, q...
-  ASSERT_EQ(ld["snapshots"].items().size(), 1 + data_["summary"]["impacts"].items().size());
-  for (const Json& s : ld["snapshots"].items()) EXPECT_EQ(s["q"].size(), ld["offsets"].size());
+  ASSERT_EQ(ld["snapshots"].size(), 1 + data_["summary"]["impacts"].size());
+  for (const Json& s : ld["snapshots"]) EXPECT_EQ(s["q"].size(), ld["offsets"].size());
   // R_W(theta): both profiles, every sample.
   const report::CsvTable profile = report::ReadCsvTable(folder_ / "wheel_profile.csv");
   const Json& wp = data_["wheel_profile"];
-  ASSERT_EQ(wp["channels"].items().size(), 2u);
+  ASSERT_EQ(wp["channels"].size(), 2u);
   EXPECT_EQ(wp["theta"].size(), profile.rows);
   EXPECT_TRUE(wp["defect"].is_object());
   // Every case key of the schema, with its unit.
   bool found = false;
-  for (const Json& f : data_["parameters"]["fields"].items())
-    if (f["key"].string() == "track.support.pad_stiffness") {
+  for (const Json& f : data_["parameters"]["fields"])
+    if (f["key"].get<std::string>() == "track.support.pad_stiffness") {
       found = true;
-      EXPECT_EQ(f["unit"].string(), "N/m");
-      EXPECT_EQ(f["value"].number(), 140e6);
+      EXPECT_EQ(f["unit"].get<std::string>(), "N/m");
+      EXPECT_EQ(f["value"].get<double>(), 140e6);
     }
   EXPECT_TRUE(found);
 }
@@ -258,31 +258,31 @@ TEST_F(ReportSimulation, DecimatedTracesKeepTheGlobalMaximumAndMinimum) {
   for (const char* name : {"rail", "track", "vehicle", "contact"}) {
     const report::CsvTable table = report::ReadCsvTable(folder_ / (std::string(name) + ".csv"));
     const Json& group = data_["files"][name];
-    decimated += group["decimated"].boolean();
+    decimated += group["decimated"].get<bool>();
     EXPECT_LT(group["x"]["values"].size(), table.rows);  // 8001 rows -> 4000 points
     for (size_t k = 1; k < table.columns.size(); ++k) {
       const std::vector<double>& v = table.columns[k].values;
       const double hi = *std::max_element(v.begin(), v.end());
       const double lo = *std::min_element(v.begin(), v.end());
-      const Json& ch = group["channels"].items()[k - 1];
+      const Json& ch = group["channels"][k - 1];
       const auto [shown_lo, shown_hi] = Extremes(ch["values"]);
       const std::string what = std::string(name) + "." + table.columns[k].name;
       ExpectSixDigits(shown_hi, hi, what + " max");
       ExpectSixDigits(shown_lo, lo, what + " min");
-      EXPECT_EQ(ch["max"].number(), hi) << what;
-      EXPECT_EQ(ch["min"].number(), lo) << what;
+      EXPECT_EQ(ch["max"].get<double>(), hi) << what;
+      EXPECT_EQ(ch["min"].get<double>(), lo) << what;
     }
   }
   EXPECT_EQ(decimated, 4);
   // The impact windows keep the peak contact force.
-  ASSERT_FALSE(data_["windows"].items().empty());
-  const Json& window = data_["windows"].items()[0];
+  ASSERT_FALSE(data_["windows"].empty());
+  const Json& window = data_["windows"][0];
   const Json* force = nullptr;
-  for (const Json& ch : window["files"]["contact"]["channels"].items())
-    if (ch["name"].string() == "contact_force") force = &ch;
+  for (const Json& ch : window["files"]["contact"]["channels"])
+    if (ch["name"].get<std::string>() == "contact_force") force = &ch;
   ASSERT_NE(force, nullptr);
   ExpectSixDigits(Extremes((*force)["values"]).second,
-                  data_["summary"]["impacts"].items()[0]["peak_force_N"].number(), "window peak");
+                  data_["summary"]["impacts"][0]["peak_force_N"].get<double>(), "window peak");
 }
 
 TEST_F(ReportSimulation, LoadDistributionSnapshotsAreTheNearestToEachImpact) {
@@ -290,31 +290,32 @@ TEST_F(ReportSimulation, LoadDistributionSnapshotsAreTheNearestToEachImpact) {
   const std::vector<double>& time = load.columns[0].values;
   const Json& snapshots = data_["load_distribution"]["snapshots"];
   size_t k = 1;
-  for (const Json& impact : data_["summary"]["impacts"].items()) {
-    const double t = impact["time_s"].number();
+  for (const Json& impact : data_["summary"]["impacts"]) {
+    const double t = impact["time_s"].get<double>();
     double nearest = time[0];
     for (double s : time)
       if (std::abs(s - t) < std::abs(nearest - t)) nearest = s;
-    EXPECT_EQ(snapshots.items()[k]["time"].number(), nearest);
-    EXPECT_EQ(snapshots.items()[k]["kind"].string(), "impact");
+    EXPECT_EQ(snapshots[k]["time"].get<double>(), nearest);
+    EXPECT_EQ(snapshots[k]["kind"].get<std::string>(), "impact");
     ++k;
   }
 }
 
 TEST_F(ReportSimulation, ReportCommandWritesTheSamePageWhereAsked) {
   const fs::path other = scratch_->path() / "elsewhere.html";
-  const RunResult result =
-      RunWheeltrack({"report", folder_.string(), "-o", other.string()}, scratch_->path());
+  const RunResult result = RunWheeltrack(
+      {"report", folder_.get<std::string>(), "-o", other.get<std::string>()}, scratch_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.out.find("report: " + other.string()), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("report: " + other.get<std::string>()), std::string::npos)
+      << result.out;
   Json again = report::ExtractReportData(ReadFile(other));
   Json first = data_;
   Json header = first["header"], header_again = again["header"];
-  header.Set("generated_at", "");
-  header_again.Set("generated_at", "");
-  first.Set("header", header);
-  again.Set("header", header_again);
-  EXPECT_EQ(first.Dump(), again.Dump());
+  header["generated_at"] = "";
+  header_again["generated_at"] = "";
+  first["header"] = header;
+  again["header"] = header_again;
+  EXPECT_EQ(first.dump(), again.dump());
 }
 
 TEST(ReportCommand, RefusesAFolderThatIsNotARun) {
@@ -349,22 +350,22 @@ TEST(ReportSweep, HasEveryRowAndFigureAndTheFailure) {
   EXPECT_EQ(html.find("http://"), std::string::npos);
   EXPECT_EQ(html.find("https://"), std::string::npos);
   const Json data = report::ExtractReportData(html);
-  EXPECT_EQ(data["header"]["kind"].string(), "sweep");
-  EXPECT_EQ(data["key"].string(), "vehicle.speed_kmh");
-  EXPECT_EQ(data["key_unit"].string(), "km/h");
-  ASSERT_EQ(data["values"].items().size(), 2u);
-  EXPECT_EQ(data["status"].items()[0].string(), "ok");
-  EXPECT_EQ(data["status"].items()[1].string(), "failed");
-  EXPECT_FALSE(data["errors"].items()[1].string().empty());
+  EXPECT_EQ(data["header"]["kind"].get<std::string>(), "sweep");
+  EXPECT_EQ(data["key"].get<std::string>(), "vehicle.speed_kmh");
+  EXPECT_EQ(data["key_unit"].get<std::string>(), "km/h");
+  ASSERT_EQ(data["values"].size(), 2u);
+  EXPECT_EQ(data["status"][0].get<std::string>(), "ok");
+  EXPECT_EQ(data["status"][1].get<std::string>(), "failed");
+  EXPECT_FALSE(data["errors"][1].get<std::string>().empty());
   // Every figure of sweep.csv: the metrics and one per mass.
   std::set<std::string> ids;
-  for (const Json& m : data["metrics"].items()) {
-    ids.insert(m["id"].string());
+  for (const Json& m : data["metrics"]) {
+    ids.insert(m["id"].get<std::string>());
     ASSERT_EQ(m["values"].size(), 2u);
     // 0.01 s: no impact yet, so no first impact.
-    const bool defined = m["id"].string().rfind("first_impact", 0) != 0;
-    EXPECT_EQ(std::isfinite(At(m["values"], 0)), defined) << m["id"].string();
-    EXPECT_FALSE(std::isfinite(At(m["values"], 1))) << m["id"].string();
+    const bool defined = m["id"].get<std::string>().rfind("first_impact", 0) != 0;
+    EXPECT_EQ(std::isfinite(At(m["values"], 0)), defined) << m["id"].get<std::string>();
+    EXPECT_FALSE(std::isfinite(At(m["values"], 1))) << m["id"].get<std::string>();
   }
   for (const char* id :
        {"peak_contact_force", "impact_force_ratio", "peak_time", "first_impact_time",
@@ -373,9 +374,9 @@ TEST(ReportSweep, HasEveryRowAndFigureAndTheFailure) {
         "accel_car_body", "wall_time"})
     EXPECT_EQ(ids.count(id), 1u) << id;
   // The peak force is the one of sweep.json.
-  const Json sweep = Json::Parse(ReadFile(folder / "sweep.json"));
-  EXPECT_EQ(At(data["metrics"].items()[0]["values"], 0),
-            sweep["rows"].items()[0]["summary"]["peak"]["contact_force_N"].number());
+  const Json sweep = Json::parse(ReadFile(folder / "sweep.json"));
+  EXPECT_EQ(At(data["metrics"][0]["values"], 0),
+            sweep["rows"][0]["summary"]["peak"]["contact_force_N"].get<double>());
 }
 
 // ---- a calibration folder -------------------------------------------------------------------
@@ -384,42 +385,43 @@ TEST(ReportCalibration, HasParametersWarningsFailuresAndTraces) {
   ScratchDir scratch("report-calibration");
   const fs::path folder = scratch.path() / "fit";
   WriteCalibrationFolder(folder);
-  const RunResult result = RunWheeltrack({"report", folder.string()}, scratch.path());
+  const RunResult result = RunWheeltrack({"report", folder.get<std::string>()}, scratch.path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string html = ReadFile(folder / "report.html");
   // Even the warning that names a web address leaves none in the page's text.
   EXPECT_EQ(html.find("http://"), std::string::npos);
   EXPECT_EQ(html.find("https://"), std::string::npos);
   const Json data = report::ExtractReportData(html);
-  EXPECT_EQ(data["header"]["kind"].string(), "calibration");
+  EXPECT_EQ(data["header"]["kind"].get<std::string>(), "calibration");
   const Json& r = data["result"];
-  ASSERT_EQ(r["warnings"].items().size(), 3u);
-  EXPECT_EQ(r["warnings"].items()[2].string(), "a <b>tag</b> & an address http://example.invalid");
-  ASSERT_EQ(r["parameters"].items().size(), 2u);
-  EXPECT_EQ(r["parameters"].items()[0]["unit"].string(), "N/m");
-  EXPECT_EQ(r["parameters"].items()[0]["prior"]["mean"].number(), 140e6);
-  EXPECT_EQ(r["parameters"].items()[1]["unit"].string(), "s");
-  EXPECT_EQ(r["correlation"].items().size(), 2u);
-  EXPECT_EQ(r["cost_history"].items().size(), 4u);
+  ASSERT_EQ(r["warnings"].size(), 3u);
+  EXPECT_EQ(r["warnings"][2].get<std::string>(),
+            "a <b>tag</b> & an address http://example.invalid");
+  ASSERT_EQ(r["parameters"].size(), 2u);
+  EXPECT_EQ(r["parameters"][0]["unit"].get<std::string>(), "N/m");
+  EXPECT_EQ(r["parameters"][0]["prior"]["mean"].get<double>(), 140e6);
+  EXPECT_EQ(r["parameters"][1]["unit"].get<std::string>(), "s");
+  EXPECT_EQ(r["correlation"].size(), 2u);
+  EXPECT_EQ(r["cost_history"].size(), 4u);
   // The failed evaluation, whole; the costs of the others.
   const Json& ev = data["evaluations"];
-  ASSERT_EQ(ev["failed"].items().size(), 1u);
-  EXPECT_EQ(ev["failed"].items()[0].items()[5].string(), "diverged at step 812 (t = 0.00406 s)");
+  ASSERT_EQ(ev["failed"].size(), 1u);
+  EXPECT_EQ(ev["failed"][0][5].get<std::string>(), "diverged at step 812 (t = 0.00406 s)");
   EXPECT_EQ(ev["cost"].size(), 5u);
   EXPECT_FALSE(std::isfinite(At(ev["cost"], 2)));
   EXPECT_EQ(At(ev["cost"], 4), 12.5);
   // The trace: measured, simulated, residual, decimated with both spikes kept.
-  ASSERT_EQ(data["fitted"].items().size(), 1u);
-  const Json& trace = data["fitted"].items()[0];
-  EXPECT_EQ(trace["column"].string(), "s1");
-  EXPECT_TRUE(trace["decimated"].boolean());
-  ASSERT_EQ(trace["channels"].items().size(), 3u);
-  const Json& measured = trace["channels"].items()[0];
-  EXPECT_EQ(measured["name"].string(), "measured");
-  EXPECT_EQ(measured["unit"].string(), "m/s^2");
+  ASSERT_EQ(data["fitted"].size(), 1u);
+  const Json& trace = data["fitted"][0];
+  EXPECT_EQ(trace["column"].get<std::string>(), "s1");
+  EXPECT_TRUE(trace["decimated"].get<bool>());
+  ASSERT_EQ(trace["channels"].size(), 3u);
+  const Json& measured = trace["channels"][0];
+  EXPECT_EQ(measured["name"].get<std::string>(), "measured");
+  EXPECT_EQ(measured["unit"].get<std::string>(), "m/s^2");
   EXPECT_EQ(Extremes(measured["values"]).second, 987.5);
   EXPECT_EQ(Extremes(measured["values"]).first, -654.25);
-  EXPECT_EQ(trace["channels"].items()[2]["unit"].string(), "sd");
+  EXPECT_EQ(trace["channels"][2]["unit"].get<std::string>(), "sd");
   EXPECT_TRUE(data["parameters"].is_object());  // case.fitted.toml
 }
 
@@ -428,18 +430,18 @@ TEST(ReportCalibration, HasParametersWarningsFailuresAndTraces) {
 TEST(ReportSize, FullPaperCaseStaysUnderFiveMegabytes) {
   ScratchDir scratch("report-size");
   const fs::path folder = scratch.path() / "paper";
-  const RunResult result = RunWheeltrack(
-      {"simulate", kPaperCase.string(), "--report", "--quiet", "--out", folder.string()},
-      scratch.path());
+  const RunResult result = RunWheeltrack({"simulate", kPaperCase.get<std::string>(), "--report",
+                                          "--quiet", "--out", folder.get<std::string>()},
+                                         scratch.path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_TRUE(result.out.empty()) << result.out;  // --quiet
   const auto bytes = fs::file_size(folder / "report.html");
   EXPECT_LT(bytes, 5u * 1000 * 1000) << bytes;
   std::cout << "report of the full paper case: " << bytes << " bytes\n";
   const Json data = report::ExtractReportData(ReadFile(folder / "report.html"));
-  EXPECT_EQ(data["files"]["rail"]["rows"].number(), 80001);
+  EXPECT_EQ(data["files"]["rail"]["rows"].get<double>(), 80001);
   EXPECT_EQ(data["files"]["rail"]["x"]["values"].size(), 4000u);
-  EXPECT_EQ(data["windows"].items().size(), 2u);
+  EXPECT_EQ(data["windows"].size(), 2u);
 }
 
 }  // namespace
