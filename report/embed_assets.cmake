@@ -1,10 +1,12 @@
 # Writes OUTPUT (a .cc file) defining wt::report::EmbeddedAssets() (src/report/assets.h) with the
 # bytes of the report template and of uPlot as arrays, so the wheeltrack binary is
 # self-contained. Run by CMakeLists.txt at build time: cmake -DSOURCE_DIR=... -DOUTPUT=... -P.
+# An asset of several files ("a.js+b.js") is their concatenation, in that order: the report's
+# scripts are top-level functions in one <script> (report/common.js says how they are split).
 cmake_minimum_required(VERSION 3.25)
 set(assets
     template_html report/template.html
-    report_js report/report.js
+    report_js report/common.js+report/simulation.js+report/sweep.js+report/calibration.js+report/main.js
     report_css report/report.css
     uplot_js third_party/uplot/uPlot.iife.min.js
     uplot_css third_party/uplot/uPlot.min.css
@@ -18,7 +20,12 @@ foreach(i RANGE 0 ${last} 2)
   math(EXPR j "${i} + 1")
   list(GET assets ${i} symbol)
   list(GET assets ${j} file)
-  file(READ "${SOURCE_DIR}/${file}" hex HEX)
+  string(REPLACE "+" ";" parts "${file}")
+  set(hex "")
+  foreach(part IN LISTS parts)
+    file(READ "${SOURCE_DIR}/${part}" part_hex HEX)
+    string(APPEND hex "${part_hex}")
+  endforeach()
   string(LENGTH "${hex}" hex_length)
   math(EXPR size "${hex_length} / 2")
   # 0xNN, 0xNN, ... in lines of 32 bytes.

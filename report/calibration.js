@@ -1,0 +1,156 @@
+// wheeltrack report, a calibrate folder: the result, the warnings, the estimates and their
+// correlation, the cost, the fitted traces and the failed simulations.
+// Top-level functions over common.js (see there).
+
+function heatColor(r) {
+  // -1 blue, 0 white, +1 red
+  const t = Math.max(-1, Math.min(1, r));
+  const from = [255, 255, 255], to = t >= 0 ? [196, 60, 44] : [44, 98, 176];
+  const a = Math.abs(t);
+  const c = from.map((f, i) => Math.round(f + (to[i] - f) * a));
+  return "rgb(" + c.join(",") + ")";
+}
+
+// The header card.
+function calibrationHeader() {
+  const R = D.result, h = D.header;
+  const params = R.parameters || [];
+  const ev = D.evaluations;
+  const head = el("section", { class: "card" });
+  root.appendChild(head);
+  head.appendChild(el("h1", { text: R.name || h.folder_name }));
+  head.appendChild(el("p", { class: "subtitle", text: "Calibration report \u00b7 wheeltrack " + h.wheeltrack_version }));
+  head.appendChild(meta([
+    ["Result", el("span", {}, R.success ? tag("converged", "ok") : tag("not converged", "bad"), " ", R.termination || "")],
+    ["Method", R.method],
+    ["Cost", fmt(R.cost, 6) + " (half the sum of squared residuals; " + R.residuals + " residuals)"],
+    ["s\u00b2", R.s2 !== undefined ? fmt(R.s2, 4) + " (residual variance factor; ~1 when the noise levels are right)" : undefined],
+    ["Condition number", R.condition_number !== undefined ? fmt(R.condition_number, 4) : undefined],
+    ["Residual lag-1 autocorrelation", R.residual_lag1_autocorrelation !== undefined ? fmt(R.residual_lag1_autocorrelation, 3) : undefined],
+    ["Iterations", R.iterations],
+    ["Simulations", R.evaluations + " (" + R.failures + " failed)"],
+    ["Starts", (R.starts || []).length],
+    ["Wall time", fmt(R.wall_time_s, 4) + " s"],
+    ["Result folder", el("code", { text: h.folder })],
+    ["Run finished", h.run_at],
+    ["Report generated", h.generated_at],
+  ]));
+}
+
+// Warnings, the parameters and their correlation heat map.
+function calibrationEstimates() {
+  const R = D.result, h = D.header;
+  const params = R.parameters || [];
+  const ev = D.evaluations;
+  // Warnings.
+  const warnings = R.warnings || [];
+  const wcard = section("Identifiability warnings");
+  if (warnings.length) wcard.appendChild(el("ul", { class: "warnings" }, warnings.map((w) => el("li", { text: w }))));
+  else wcard.appendChild(el("p", { class: "note", text: "None: every parameter is well determined, no pair is inseparable, none is at a bound." }));
+
+  // Parameters.
+  const pcard = section("Parameters", "Values in physical units; the standard error is from the Jacobian at the fit (delta method). Sensitivity: RMS residual change per 1 % change.");
+  const prow = (p) => {
+    const u = unitText(p.unit);
+    const status = [p.well_determined ? tag("well determined", "ok") : tag("poorly determined", "warn"), p.at_bound ? tag("at a bound", "bad") : null];
+    return { cells: [el("code", { text: p.name }), u || "\u2013", p.scale, fmt(p.initial, 5), fmt(p.lower, 4), fmt(p.upper, 4),
+      el("strong", { text: fmt(p.value, 6) }), p.standard_error !== undefined ? fmt(p.standard_error, 3) : "\u2013",
+      p.relative_error !== undefined ? fmt(p.relative_error * 100, 3) + " %" : "\u2013", fmt(p.sensitivity, 3),
+      p.prior ? fmt(p.prior.mean, 4) + " \u00b1 " + fmt(p.prior.sd, 3) : "\u2013", el("span", {}, status.filter(Boolean).map((t, i) => [i ? " " : "", t]))] };
+  };
+  pcard.appendChild(table(["parameter", "unit", "scale", "initial", "lower", "upper", "fitted", "std. error", "rel. error", "sensitivity", "prior", ""],
+    params.map(prow), { numeric: [false, false, false, true, true, true, true, true, true, true, true, false] }));
+
+  // Correlation heat map.
+  const ccard = section("Correlation of the estimates", "Correlation matrix of the fitted parameters; |r| > 0.98 means the pair cannot be told apart.");
+  if (R.correlation && R.correlation.length) {
+    const names = params.map((p) => p.name);
+    const rows = [el("tr", {}, el("th", {}), names.map((n, j) => el("th", { class: "col", title: n, text: String(j + 1) })))];
+    R.correlation.forEach((row, i) => rows.push(el("tr", {}, el("th", { class: "row" }, el("code", { text: names[i] || "" }), " " + (i + 1)),
+      row.map((r) => el("td", { style: "background:" + heatColor(r) + ";color:" + (Math.abs(r) > 0.6 ? "#fff" : "#111"), title: fmt(r, 4), text: r.toFixed(2) })))));
+    ccard.appendChild(el("div", { class: "scroll" }, el("table", { class: "heat" }, el("tbody", {}, rows))));
+    ccard.appendChild(el("div", { class: "heat-legend" }, "\u22121", el("span", { class: "bar" }), "+1"));
+  } else {
+    ccard.appendChild(el("p", { class: "note", text: "Not available (the Jacobian at the fit could not be computed)." }));
+  }
+}
+
+// The cost history and the cost of every simulation.
+function calibrationCost() {
+  const R = D.result, h = D.header;
+  const params = R.parameters || [];
+  const ev = D.evaluations;
+  // Cost.
+  const kcard = section("Cost", "The cost after each iteration of the best start, and the cost of every simulation in evaluations.csv (failed ones left out).");
+  const g = grid(kcard, 2);
+  const history = R.cost_history || [];
+  if (history.length) {
+    chart(g, { title: "Cost history", x: history.map((_, i) => i), xLabel: "iteration", yLabel: "cost", yLog: history.every((c) => c > 0),
+      series: [{ label: "cost", values: history, color: "#1f77b4", points: true, width: 2 }] });
+  }
+  if (ev && ev.index && ev.index.length) {
+    const positive = ev.cost.every((c) => c === null || c > 0);
+    const purposes = Array.from(new Set(ev.purpose));
+    chart(g, { title: "Cost of every simulation", sub: ev.rows + " in evaluations.csv", x: ev.index, xLabel: "evaluation", yLabel: "cost", yLog: positive,
+      series: purposes.map((p, i) => ({ label: p, values: ev.cost.map((c, k) => (ev.purpose[k] === p ? c : null)), color: PALETTE[i % PALETTE.length], points: true, width: 0 })) });
+  }
+}
+
+// Measured and simulated traces with their residuals.
+function fittedTraceSections() {
+  const R = D.result, h = D.header;
+  const params = R.parameters || [];
+  const ev = D.evaluations;
+  // Traces.
+  for (const t of D.fitted || []) {
+    const measured = channelOf(t, "measured"), simulated = channelOf(t, "simulated"), residual = channelOf(t, "residual");
+    const unit = measured ? measured.unit : "";
+    const tcard = section("Trace " + t.column, t.file + ": measured and simulated at the fit (the simulated trace low-pass filtered and resampled at the measured times, with the fitted offset and gain), and the residual in standard deviations. " + t.rows + " samples.");
+    const tg = grid(tcard);
+    const series = [];
+    if (measured) series.push({ label: "measured", values: measured.values, color: "#9fb4cc", width: 3 });
+    if (simulated) series.push({ label: "simulated (fit)", values: simulated.values, color: "#c0392b", width: 1.25 });
+    chart(tg, { title: "Measured and simulated: " + t.column, x: t.x.values, xLabel: withUnit(t.x.name, t.x.unit), yLabel: withUnit(t.column, unit),
+      series: series, sync: "trace-" + t.column, height: 280 });
+    if (residual) {
+      let rms = 0, n = 0;
+      for (const v of residual.values) if (v !== null) { rms += v * v; n++; }
+      chart(tg, { title: "Residual: " + t.column, sub: "(model \u2212 measured) / noise sd", x: t.x.values, xLabel: withUnit(t.x.name, t.x.unit),
+        yLabel: "residual [sd]", zeroLine: "y", series: [{ label: "residual", values: residual.values, color: "#1f77b4", width: 1 }], sync: "trace-" + t.column, height: 200 });
+    }
+  }
+}
+
+// The run at the fit, the failed simulations and the fitted case.
+function calibrationAtTheFit() {
+  const R = D.result, h = D.header;
+  const params = R.parameters || [];
+  const ev = D.evaluations;
+  // The run at the fit.
+  if (R.fitted_summary) {
+    const P = parameterLookup(D.parameters);
+    keyResults(section("Results at the fit", "The summary of the simulation with the fitted parameters (fitted_summary in calibration.json)."),
+      R.fitted_summary, P["vehicle.names"] ? P["vehicle.names"].value : null);
+  }
+
+  // Failed evaluations.
+  const fcard = section("Failed simulations", "Rows of evaluations.csv whose status is not ok.");
+  if (ev && ev.failed && ev.failed.length) {
+    fcard.appendChild(table(ev.columns, ev.failed.map((row) => ({ className: "failed", cells: row }))));
+  } else {
+    fcard.appendChild(el("p", { class: "note", text: ev ? "None: all " + ev.rows + " simulations ran." : "evaluations.csv is missing." }));
+  }
+
+  if (D.parameters) {
+    const card = section("Fitted case");
+    card.appendChild(parameterTable(D.parameters, "Case with the fitted values"));
+  }
+}
+
+function buildCalibration() {
+  calibrationHeader();
+  calibrationEstimates();
+  calibrationCost();
+  fittedTraceSections();
+  calibrationAtTheFit();
+}
