@@ -4,12 +4,12 @@
 #include <barrier>
 #include <chrono>
 #include <cmath>
-#include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <thread>
 
 #include "base/errors.h"
+#include "base/format.h"
+#include "base/json.h"
 #include "cli/commands.h"
 #include "integration/dense_eigen.h"
 #include "model/case_io.h"
@@ -49,6 +49,92 @@ Evaluation Evaluate(const Case& c, std::barrier<>* meeting = nullptr) {
   return e;
 }
 
+// The figures are printed to 6 significant digits: timings on a shared machine mean no more.
+constexpr int kBenchDigits = 6;
+
+Json Rounded(double value) { return RoundToSignificant(value, kBenchDigits); }
+
+// Distinct parameter sets throughout, so that no evaluation finds its modes cached: the pad
+// stiffness changed by 0.1 % steps.
+std::vector<Case> ChangedCases(const Case& fast, int count) {
+  std::vector<Case> cases;
+  for (int i = 0; i < count; ++i) {
+    Case c = fast;
+    c.track.support.pad_stiffness *= 1.0 + 1e-3 * (i + 1);
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+// The speed-ups of one throughput round.
+struct ThroughputRound {
+  double total, setup, run;
+};
+
+// Two independent evaluations one after the other, then two more in two threads. The threads
+// meet at a barrier between the setup and the run, so that each phase's speed-up is measured on
+// its own.
+ThroughputRound MeasureThroughput(const Case* cases) {
+  double serial_setup_s = 0.0, serial_s = 0.0;  // from construction to the run's end
+  for (int i = 0; i < 2; ++i) {
+    const Evaluation e = Evaluate(cases[i]);
+    serial_setup_s += e.setup_s();
+    serial_s += e.total_s();
+  }
+  std::array<Evaluation, 2> parallel;
+  std::barrier meeting(2);
+  const auto begin = std::chrono::steady_clock::now();
+  {
+    std::vector<std::thread> workers;
+    for (int w = 0; w < 2; ++w)
+      workers.emplace_back([&, w] { parallel[w] = Evaluate(cases[2 + w], &meeting); });
+    for (std::thread& t : workers) t.join();
+  }
+  const auto setup_end = std::max(parallel[0].setup_done, parallel[1].setup_done);
+  const auto end = std::max(parallel[0].run_done, parallel[1].run_done);
+  const double parallel_setup_s = std::chrono::duration<double>(setup_end - begin).count();
+  const double parallel_run_s = std::chrono::duration<double>(end - setup_end).count();
+  return {serial_s / (parallel_setup_s + parallel_run_s), serial_setup_s / parallel_setup_s,
+          (serial_s - serial_setup_s) / parallel_run_s};
+}
+
+// What the benchmark measured, printed as one JSON object.
+struct BenchFigures {
+  size_t modes = 0;
+  double direct_s = 0, fast_s = 0, setup_s = 0, first_setup_s = 0, changed_s = 0;
+  SolverDeviation deviation;
+  std::vector<double> speedups, setup_speedups, run_speedups;  // one per throughput round
+};
+
+Json BenchJson(const BenchOptions& options, const Case& base, const Case& fast,
+               const SimulationResult& result, const BenchFigures& f) {
+  Json json = Json::object();
+  json["case"] = base.name;
+  json["steps"] = result.summary.steps;
+  json["dofs"] = result.summary.dofs;
+  json["modes"] = f.modes;
+  json["modal_cutoff_hz"] = Rounded(fast.integration.modal_cutoff_hz);
+  json["direct_s"] = Rounded(f.direct_s);
+  json["fast_s"] = Rounded(f.fast_s);
+  json["fast_setup_s"] = Rounded(f.setup_s);
+  json["fast_first_setup_s"] = Rounded(f.first_setup_s);
+  json["fast_changed_s"] = Rounded(f.changed_s);
+  json["ratio"] = Rounded(f.direct_s / f.fast_s);
+  json["max_rel_dev"] = {{"contact_force", Rounded(f.deviation.contact_force)},
+                         {"penetration", Rounded(f.deviation.penetration)},
+                         {"vehicle_accel", Rounded(f.deviation.vehicle_accel)},
+                         {"rail_accel_lp5k", Rounded(f.deviation.rail_accel_lp5k)}};
+  auto throughput = [&](const std::vector<double>& values) {
+    return options.throughput ? Rounded(Median(values)) : Json();
+  };
+  json["threads_speedup"] = throughput(f.speedups);
+  json["threads_speedup_setup"] = throughput(f.setup_speedups);
+  json["threads_speedup_run"] = throughput(f.run_speedups);
+  json["repeat"] = options.repeat;
+  json["blas"] = BlasLibrary();
+  return json;
+}
+
 }  // namespace
 
 int RunBench(const BenchOptions& options) {
@@ -63,18 +149,19 @@ int RunBench(const BenchOptions& options) {
   fast.integration.solver = SolverKind::kModal;
   ValidateCase(fast, options.case_file);
   const bool log = !options.quiet;
+  BenchFigures figures;
 
   if (log) std::cerr << "bench: direct reference run...\n";
   auto start = std::chrono::steady_clock::now();
   Simulation direct_simulation(direct);
   const SimulationResult reference = direct_simulation.Run();
-  const double direct_s = Seconds(start);
+  figures.direct_s = Seconds(start);
 
   if (log) std::cerr << "bench: modal setup and " << options.repeat << " runs...\n";
   start = std::chrono::steady_clock::now();
   Simulation fast_simulation(fast);
   fast_simulation.PrepareSolver();
-  const double first_setup_s = Seconds(start);  // with the process's one-off warm-up
+  figures.first_setup_s = Seconds(start);  // with the process's one-off warm-up
   std::vector<double> run_times;
   SimulationResult result;
   for (int i = 0; i < options.repeat; ++i) {
@@ -82,85 +169,34 @@ int RunBench(const BenchOptions& options) {
     result = fast_simulation.Run();
     run_times.push_back(Seconds(start));
   }
-  const double fast_s = Median(run_times);
-  const SolverDeviation deviation = CompareRuns(reference, result);
+  figures.fast_s = Median(run_times);
+  figures.deviation = CompareRuns(reference, result);
+  figures.modes = fast_simulation.modes() ? fast_simulation.modes()->size() : 0;
 
   // After a track parameter changes: a new model, its modes and a run.
   if (log) std::cerr << "bench: " << options.repeat << " runs after a parameter change...\n";
+  const std::vector<Case> changed_cases = ChangedCases(fast, 5 * options.repeat);
   std::vector<double> changed_times, setup_times;
-  // Distinct parameter sets throughout, so that no evaluation finds its modes cached.
-  std::vector<Case> changed_cases;
-  for (int i = 0; i < 5 * options.repeat; ++i) {
-    Case c = fast;
-    c.track.support.pad_stiffness *= 1.0 + 1e-3 * (i + 1);
-    changed_cases.push_back(c);
-  }
   for (int i = 0; i < options.repeat; ++i) {
     const Evaluation e = Evaluate(changed_cases[i]);
     setup_times.push_back(e.setup_s());
     changed_times.push_back(e.total_s());
   }
-  const double changed_s = Median(changed_times), setup_s = Median(setup_times);
+  figures.changed_s = Median(changed_times);
+  figures.setup_s = Median(setup_times);
 
-  // Throughput: two independent evaluations one after the other, then two more in two threads;
-  // `repeat` rounds, the median of the rounds' ratios (a ratio within one round is robust to
-  // the drift of a shared machine's speed). The threads meet at a barrier between the setup and
-  // the run, so that each phase's speed-up is measured on its own.
-  std::vector<double> speedups, setup_speedups, run_speedups;
+  // Throughput: `repeat` rounds, the median of the rounds' ratios (a ratio within one round is
+  // robust to the drift of a shared machine's speed).
   if (options.throughput) {
     if (log) std::cerr << "bench: throughput in two threads...\n";
     for (int round = 0; round < options.repeat; ++round) {
-      const Case* cases = &changed_cases[options.repeat + 4 * round];
-      double serial_setup_s = 0.0, serial_s = 0.0;  // from construction to the run's end
-      for (int i = 0; i < 2; ++i) {
-        const Evaluation e = Evaluate(cases[i]);
-        serial_setup_s += e.setup_s();
-        serial_s += e.total_s();
-      }
-      std::array<Evaluation, 2> parallel;
-      std::barrier meeting(2);
-      const auto begin = std::chrono::steady_clock::now();
-      {
-        std::vector<std::thread> workers;
-        for (int w = 0; w < 2; ++w)
-          workers.emplace_back([&, w] { parallel[w] = Evaluate(cases[2 + w], &meeting); });
-        for (std::thread& t : workers) t.join();
-      }
-      const auto setup_end = std::max(parallel[0].setup_done, parallel[1].setup_done);
-      const auto end = std::max(parallel[0].run_done, parallel[1].run_done);
-      const double parallel_setup_s = std::chrono::duration<double>(setup_end - begin).count();
-      const double parallel_run_s = std::chrono::duration<double>(end - setup_end).count();
-      speedups.push_back(serial_s / (parallel_setup_s + parallel_run_s));
-      setup_speedups.push_back(serial_setup_s / parallel_setup_s);
-      run_speedups.push_back((serial_s - serial_setup_s) / parallel_run_s);
+      const ThroughputRound r = MeasureThroughput(&changed_cases[options.repeat + 4 * round]);
+      figures.speedups.push_back(r.total);
+      figures.setup_speedups.push_back(r.setup);
+      figures.run_speedups.push_back(r.run);
     }
   }
-
-  std::ostringstream json;
-  json << std::setprecision(6);
-  json << "{\"case\": \"" << base.name << "\", \"steps\": " << result.summary.steps
-       << ", \"dofs\": " << result.summary.dofs
-       << ", \"modes\": " << (fast_simulation.modes() ? fast_simulation.modes()->size() : 0)
-       << ", \"modal_cutoff_hz\": " << fast.integration.modal_cutoff_hz
-       << ", \"direct_s\": " << direct_s << ", \"fast_s\": " << fast_s
-       << ", \"fast_setup_s\": " << setup_s << ", \"fast_first_setup_s\": " << first_setup_s
-       << ", \"fast_changed_s\": " << changed_s << ", \"ratio\": " << direct_s / fast_s
-       << ", \"max_rel_dev\": {\"contact_force\": " << deviation.contact_force
-       << ", \"penetration\": " << deviation.penetration
-       << ", \"vehicle_accel\": " << deviation.vehicle_accel
-       << ", \"rail_accel_lp5k\": " << deviation.rail_accel_lp5k << "}";
-  auto throughput = [&](const char* key, const std::vector<double>& values) {
-    json << ", \"" << key << "\": ";
-    if (options.throughput)
-      json << Median(values);
-    else
-      json << "null";
-  };
-  throughput("threads_speedup", speedups);
-  throughput("threads_speedup_setup", setup_speedups);
-  throughput("threads_speedup_run", run_speedups);
-  json << ", \"repeat\": " << options.repeat << ", \"blas\": \"" << BlasLibrary() << "\"}";
-  std::cout << json.str() << "\n";
+  std::cout << BenchJson(options, base, fast, result, figures).dump() << "\n";
   return 0;
 }
 

@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "base/interrupt.h"
+#include "base/json.h"
 #include "model/case_io.h"
 #include "model/run_output.h"
 #include "run_calibration.h"
@@ -16,110 +18,123 @@ namespace fs = std::filesystem;
 
 namespace {
 
-toml::array ToArray(const std::vector<double>& v) {
-  toml::array a;
-  for (double x : v) a.push_back(std::isfinite(x) ? x : 0.0);
-  return a;
+// A cost or condition number for the file: a non-finite value would be null.
+double FiniteOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
+
+Json FiniteArray(const std::vector<double>& values) {
+  Json array = Json::array();
+  for (double x : values) array.push_back(FiniteOr(x, 0.0));
+  return array;
 }
 
-toml::table ResultTable(const CalibrationProblem& problem, const CalibrationRun& run) {
-  const FitAnalysis& a = run.analysis;
-  toml::table t;
-  t.insert("name", problem.spec().name);
-  t.insert("method", MethodName(problem.spec().optimizer.method));
-  t.insert("termination", run.best.termination);
-  t.insert("success", run.best.success && run.analysis.converged);
-  t.insert("converged", run.analysis.converged);
-  t.insert("cost", std::isfinite(run.best.cost) ? run.best.cost : -1.0);
-  t.insert("residuals", problem.num_residuals());
-  t.insert("iterations", run.best.iterations);
-  t.insert("wall_time_s", run.wall_s);
-  const auto evaluations = problem.evaluations();
-  t.insert("evaluations", static_cast<int64_t>(evaluations.size()));
-  t.insert("failures", static_cast<int64_t>(problem.failures()));
-  t.insert("cost_history", ToArray(run.best.cost_history));
-  toml::array parameters;
+// Each estimate with its bounds, standard error and prior.
+Json ParametersJson(const CalibrationProblem& problem, const FitAnalysis& a) {
+  Json parameters = Json::array();
   for (const ParameterEstimate& e : a.parameters) {
-    toml::table p{{"name", e.name},
-                  {"scale", e.log ? "log" : "linear"},
-                  {"initial", e.initial},
-                  {"lower", e.lower},
-                  {"upper", e.upper},
-                  {"value", e.value},
-                  {"well_determined", e.well_determined},
-                  {"at_bound", e.at_bound},
-                  {"sensitivity", e.sensitivity}};
+    Json p = {{"name", e.name},
+              {"scale", e.log ? "log" : "linear"},
+              {"initial", e.initial},
+              {"lower", e.lower},
+              {"upper", e.upper},
+              {"value", e.value},
+              {"well_determined", e.well_determined},
+              {"at_bound", e.at_bound},
+              {"sensitivity", e.sensitivity}};
     if (std::isfinite(e.standard_error)) {
-      p.insert("standard_error", e.standard_error);
-      p.insert("relative_error", e.relative_error);
+      p["standard_error"] = e.standard_error;
+      p["relative_error"] = e.relative_error;
     }
     for (const FreeParameter& f : problem.spec().parameters) {
       if (f.key == e.name && f.prior_mean)
-        p.insert("prior", toml::table{{"mean", *f.prior_mean}, {"sd", *f.prior_sd}});
+        p["prior"] = {{"mean", *f.prior_mean}, {"sd", *f.prior_sd}};
     }
-    parameters.push_back(p);
+    parameters.push_back(std::move(p));
   }
-  t.insert("parameters", parameters);
-  if (a.jacobian_ok) {
-    toml::array correlation;
-    for (int i = 0; i < a.correlation.rows(); ++i) {
-      toml::array row;
-      for (int j = 0; j < a.correlation.cols(); ++j) row.push_back(a.correlation(i, j));
-      correlation.push_back(row);
-    }
-    t.insert("correlation", correlation);
-    t.insert("condition_number", std::isfinite(a.condition_number) ? a.condition_number : 1e300);
-    t.insert("s2", a.s2);
-    if (std::isfinite(a.residual_lag1_autocorrelation))
-      t.insert("residual_lag1_autocorrelation", a.residual_lag1_autocorrelation);
+  return parameters;
+}
+
+// The correlation matrix and the figures of the Jacobian at the fit, into `t`.
+void AddJacobianFigures(const FitAnalysis& a, Json* t) {
+  Json correlation = Json::array();
+  for (int i = 0; i < a.correlation.rows(); ++i) {
+    Json row = Json::array();
+    for (int j = 0; j < a.correlation.cols(); ++j) row.push_back(a.correlation(i, j));
+    correlation.push_back(std::move(row));
   }
-  toml::array warnings;
-  for (const std::string& w : a.warnings) warnings.push_back(w);
-  t.insert("warnings", warnings);
-  toml::array starts;
+  (*t)["correlation"] = std::move(correlation);
+  (*t)["condition_number"] = FiniteOr(a.condition_number, 1e300);
+  (*t)["s2"] = a.s2;
+  if (std::isfinite(a.residual_lag1_autocorrelation))
+    (*t)["residual_lag1_autocorrelation"] = a.residual_lag1_autocorrelation;
+}
+
+// The model's value of `target` in the summary at the fit (NaN when it has none).
+double FittedValue(const Target& target, const RunSummary& s) {
+  switch (target.kind) {
+    case TargetKind::kMaxAccelG:
+      for (const MassPeak& m : s.accelerations)
+        if (m.name == target.mass) return m.max_abs_accel / 9.81;
+      return NAN;
+    case TargetKind::kImpactTime:
+      return target.index < static_cast<int>(s.impacts.size()) ? s.impacts[target.index].time_s
+                                                               : NAN;
+    case TargetKind::kPeakForce:
+      return s.peak_force;
+    case TargetKind::kContactLossDuration:
+      return target.index < static_cast<int>(s.contact_loss.size())
+                 ? s.contact_loss[target.index].end_s - s.contact_loss[target.index].start_s
+                 : 0.0;
+  }
+  return NAN;
+}
+
+// Each target with the model's value at the fit.
+Json TargetsJson(const CalibrationProblem& problem, const RunSummary& s) {
+  Json targets = Json::array();
+  const std::vector<std::string> kinds = {"max_accel_g", "impact_time", "peak_force",
+                                          "contact_loss_duration"};
+  for (const Target& target : problem.spec().targets) {
+    const double fitted = FittedValue(target, s);
+    Json entry = {
+        {"kind", kinds[static_cast<int>(target.kind)]}, {"value", target.value}, {"sd", target.sd}};
+    if (!target.mass.empty()) entry["mass"] = target.mass;
+    if (target.kind == TargetKind::kImpactTime || target.kind == TargetKind::kContactLossDuration)
+      entry["index"] = target.index;
+    if (std::isfinite(fitted)) entry["fitted"] = fitted;
+    targets.push_back(std::move(entry));
+  }
+  return targets;
+}
+
+// calibration.json: the outcome, the estimates, the analysis of the fit and the targets.
+Json ResultJson(const CalibrationProblem& problem, const CalibrationRun& run) {
+  const FitAnalysis& a = run.analysis;
+  Json t = Json::object();
+  t["name"] = problem.spec().name;
+  t["method"] = MethodName(problem.spec().optimizer.method);
+  t["termination"] = run.best.termination;
+  t["success"] = run.best.success && run.analysis.converged;
+  t["converged"] = run.analysis.converged;
+  t["cost"] = FiniteOr(run.best.cost, -1.0);
+  t["residuals"] = problem.num_residuals();
+  t["iterations"] = run.best.iterations;
+  t["wall_time_s"] = run.wall_s;
+  t["evaluations"] = static_cast<int64_t>(problem.evaluations().size());
+  t["failures"] = static_cast<int64_t>(problem.failures());
+  t["cost_history"] = FiniteArray(run.best.cost_history);
+  t["parameters"] = ParametersJson(problem, a);
+  if (a.jacobian_ok) AddJacobianFigures(a, &t);
+  t["warnings"] = a.warnings;
+  Json starts = Json::array();
   for (const SolverOutcome& s : run.starts)
-    starts.push_back(toml::table{{"cost", std::isfinite(s.cost) ? s.cost : -1.0},
-                                 {"termination", s.termination},
-                                 {"iterations", s.iterations}});
-  t.insert("starts", starts);
-  // Targets at the fit.
+    starts.push_back(Json{{"cost", FiniteOr(s.cost, -1.0)},
+                          {"termination", s.termination},
+                          {"iterations", s.iterations}});
+  t["starts"] = std::move(starts);
   if (!problem.spec().targets.empty() && !run.best.u.empty()) {
     const RunSummary s = problem.SummaryAt(run.best.u);
-    t.insert("fitted_summary", SummaryTable(problem.CaseAt(run.best.u), s));
-    // Each target with the model's value at the fit.
-    toml::array targets;
-    const std::vector<std::string> kinds = {"max_accel_g", "impact_time", "peak_force",
-                                            "contact_loss_duration"};
-    for (const Target& target : problem.spec().targets) {
-      double fitted = NAN;
-      switch (target.kind) {
-        case TargetKind::kMaxAccelG:
-          for (const MassPeak& m : s.accelerations)
-            if (m.name == target.mass) fitted = m.max_abs_accel / 9.81;
-          break;
-        case TargetKind::kImpactTime:
-          if (target.index < static_cast<int>(s.impacts.size()))
-            fitted = s.impacts[target.index].time_s;
-          break;
-        case TargetKind::kPeakForce:
-          fitted = s.peak_force;
-          break;
-        case TargetKind::kContactLossDuration:
-          fitted = target.index < static_cast<int>(s.contact_loss.size())
-                       ? s.contact_loss[target.index].end_s - s.contact_loss[target.index].start_s
-                       : 0.0;
-          break;
-      }
-      toml::table entry{{"kind", kinds[static_cast<int>(target.kind)]},
-                        {"value", target.value},
-                        {"sd", target.sd}};
-      if (!target.mass.empty()) entry.insert("mass", target.mass);
-      if (target.kind == TargetKind::kImpactTime || target.kind == TargetKind::kContactLossDuration)
-        entry.insert("index", target.index);
-      if (std::isfinite(fitted)) entry.insert("fitted", fitted);
-      targets.push_back(entry);
-    }
-    t.insert("targets", targets);
+    t["fitted_summary"] = TomlToJson(SummaryTable(problem.CaseAt(run.best.u), s));
+    t["targets"] = TargetsJson(problem, s);
   }
   return t;
 }
@@ -132,15 +147,14 @@ void WriteEvaluations(const fs::path& path, const CalibrationProblem& problem) {
     text += std::to_string(r.index) + "," + r.purpose;
     for (double x : r.physical) {
       text += ",";
-      AppendNumber(&text, x);
+      AppendSignificant(&text, x, kCsvDigits);
     }
     text += ",";
-    if (std::isfinite(r.cost)) AppendNumber(&text, r.cost);
-    std::string status = r.status;
-    for (char& c : status)
-      if (c == ',' || c == '\n' || c == '"') c = ';';
-    text += "," + status + ",";
-    AppendNumber(&text, r.wall_s);
+    if (std::isfinite(r.cost)) AppendSignificant(&text, r.cost, kCsvDigits);
+    text += ',';
+    text += CsvSafeField(r.status);
+    text += ',';
+    AppendSignificant(&text, r.wall_s, kCsvDigits);
     text += "\n";
   }
   WriteText(path, text);
@@ -157,7 +171,7 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
             << problem.num_residuals() << " residuals, method "
             << MethodName(problem.spec().optimizer.method) << "\n";
   const CalibrationRun run = RunCalibration(problem);
-  WriteText(staged.path() / "calibration.json", ToJson(ResultTable(problem, run)));
+  WriteText(staged.path() / "calibration.json", ResultJson(problem, run).dump(4) + "\n");
   WriteEvaluations(staged.path() / "evaluations.csv", problem);
   if (!run.best.u.empty()) {
     for (const FittedChannel& f : problem.FittedTraces(run.best.u)) {
