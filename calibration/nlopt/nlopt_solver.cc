@@ -281,14 +281,12 @@ std::string NloptAlgorithmName(Method method) {
   return "";
 }
 
-SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vector<double>& lower,
-                                const std::vector<double>& upper,
-                                const std::vector<std::string>& names, std::span<const double> u0,
-                                const OptimizerSettings& settings, const NloptOptions& options) {
-  const size_t n = u0.size();
-  if (!IsNloptMethod(settings.method))
-    throw std::invalid_argument("'" + NloptMethodName(settings.method) +
-                                "' is not an NLopt method");
+namespace {
+
+void CheckArguments(const std::vector<double>& lower, const std::vector<double>& upper,
+                    const std::vector<std::string>& names, size_t n, Method method) {
+  if (!IsNloptMethod(method))
+    throw std::invalid_argument("'" + NloptMethodName(method) + "' is not an NLopt method");
   if (lower.size() != n || upper.size() != n)
     throw std::invalid_argument("NLopt: bounds and starting point differ in size");
   if (!names.empty() && names.size() != n)
@@ -297,7 +295,102 @@ SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vect
     if (!std::isfinite(lower[i]) || !std::isfinite(upper[i]) || lower[i] > upper[i])
       throw std::invalid_argument("NLopt: bounds of parameter " + std::to_string(i) +
                                   " are not finite and ordered");
+}
 
+// The stopping rules and the method's own settings (population, MLSL's local optimiser).
+void Configure(nlopt::opt& opt, const std::vector<double>& lower, const std::vector<double>& upper,
+               const OptimizerSettings& settings, int max_calls) {
+  const size_t n = lower.size();
+  opt.set_lower_bounds(lower);
+  opt.set_upper_bounds(upper);
+  opt.set_maxeval(max_calls);  // 0 would mean "no limit"
+  // The relative cost tolerance ends the local methods (and MLSL's local searches). The
+  // global methods run to their budget: NLopt tests ftol on every improvement of the best
+  // point, so a tiny gain inside a local basin would end the global search (DIRECT-L on a
+  // 2-D Rastrigin stopped after 325 of 3000 evaluations in a local minimum).
+  const bool global = settings.method == Method::kDirectL || settings.method == Method::kCrs2 ||
+                      settings.method == Method::kIsres || settings.method == Method::kMlsl;
+  if (!global) opt.set_ftol_rel(settings.relative_tolerance);
+  switch (settings.method) {
+    case Method::kCrs2:
+      opt.set_population(static_cast<unsigned>(10 * (n + 1)));  // NLopt's default, explicit
+      break;
+    case Method::kIsres:
+      opt.set_population(static_cast<unsigned>(20 * (n + 1)));  // NLopt's default, explicit
+      break;
+    case Method::kMlsl: {
+      // 4 low-discrepancy samples per iteration (NLopt's default); each local BOBYQA runs to
+      // ftol_rel, a step of 1e-8 of the range, or the evaluations left. MLSL itself only stops
+      // on maxeval -- or on any negative result of a local run (mlsl.c): BOBYQA's
+      // ROUNDOFF_LIMITED, its usual end without an x tolerance, ended a 2-D Rastrigin search
+      // after 67-2335 of 3000 evaluations; with the x tolerance it runs the full budget.
+      nlopt::opt local(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
+      local.set_ftol_rel(settings.relative_tolerance);
+      std::vector<double> xtol(n);
+      for (size_t i = 0; i < n; ++i) xtol[i] = 1e-8 * (upper[i] - lower[i]);
+      local.set_xtol_abs(xtol);
+      opt.set_local_optimizer(local);  // copied by NLopt
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+// Runs the optimiser from `start` (or evaluates the single point when there is nothing to
+// optimise, which NLopt rejects); NLopt's result, with its error message in *nlopt_error.
+nlopt::result Optimize(State& s, const std::vector<double>& lower, const std::vector<double>& upper,
+                       const std::vector<double>& start, const OptimizerSettings& settings,
+                       std::string* nlopt_error) {
+  const size_t n = start.size();
+  if (n == 0) {
+    try {
+      Objective(0, nullptr, nullptr, &s);
+      return nlopt::SUCCESS;
+    } catch (const nlopt::forced_stop&) {
+      return nlopt::FORCED_STOP;
+    }
+  }
+  // The C++ wrapper keeps a pointer to the opt object in the objective's data: no copies or
+  // moves of `opt` after set_min_objective.
+  nlopt::opt opt(Algorithm(settings.method), static_cast<unsigned>(n));
+  opt.set_min_objective(Objective, &s);
+  Configure(opt, lower, upper, settings, s.max_calls);
+  nlopt::srand(static_cast<unsigned long>(settings.seed));
+  std::vector<double> x = start;  // NLopt overwrites it; the adapter keeps its own best
+  double f = NAN;
+  try {
+    return opt.optimize(x, f);
+  } catch (const nlopt::forced_stop&) {
+    return s.budget_exhausted ? nlopt::MAXEVAL_REACHED : nlopt::FORCED_STOP;
+  } catch (const nlopt::roundoff_limited&) {
+    return nlopt::ROUNDOFF_LIMITED;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    *nlopt_error = e.what();
+    return opt.last_optimize_result();
+  }
+}
+
+// Why the run ended, in words.
+std::string Termination(const State& s, nlopt::result result, const std::string& nlopt_error) {
+  if (s.exception) return "failure: " + s.exception_message;
+  if (s.interrupted) return "interrupted";
+  if (!nlopt_error.empty()) return "failure: " + nlopt_error + " (" + ResultName(result) + ")";
+  if (!s.have_best && s.calls > 0)
+    return "failure: every evaluation failed (first: " + s.first_error + ")";
+  return ResultName(result);
+}
+
+}  // namespace
+
+SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vector<double>& lower,
+                                const std::vector<double>& upper,
+                                const std::vector<std::string>& names, std::span<const double> u0,
+                                const OptimizerSettings& settings, const NloptOptions& options) {
+  const size_t n = u0.size();
+  CheckArguments(lower, upper, names, n, settings.method);
   State s;
   s.objective = &objective;
   s.lower = &lower;
@@ -313,72 +406,8 @@ SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vect
 
   std::vector<double> start(n);
   for (size_t i = 0; i < n; ++i) start[i] = std::clamp(u0[i], lower[i], upper[i]);
-
-  nlopt::result result = nlopt::FAILURE;
   std::string nlopt_error;
-  if (n == 0) {
-    // Nothing to optimise (NLopt rejects dimension 0): evaluate the single point.
-    try {
-      Objective(0, nullptr, nullptr, &s);
-      result = nlopt::SUCCESS;
-    } catch (const nlopt::forced_stop&) {
-      result = nlopt::FORCED_STOP;
-    }
-  } else {
-    // The C++ wrapper keeps a pointer to the opt object in the objective's data: no copies or
-    // moves of `opt` after set_min_objective.
-    nlopt::opt opt(Algorithm(settings.method), static_cast<unsigned>(n));
-    opt.set_lower_bounds(lower);
-    opt.set_upper_bounds(upper);
-    opt.set_min_objective(Objective, &s);
-    opt.set_maxeval(s.max_calls);  // 0 would mean "no limit"
-    // The relative cost tolerance ends the local methods (and MLSL's local searches). The
-    // global methods run to their budget: NLopt tests ftol on every improvement of the best
-    // point, so a tiny gain inside a local basin would end the global search (DIRECT-L on a
-    // 2-D Rastrigin stopped after 325 of 3000 evaluations in a local minimum).
-    const bool global = settings.method == Method::kDirectL || settings.method == Method::kCrs2 ||
-                        settings.method == Method::kIsres || settings.method == Method::kMlsl;
-    if (!global) opt.set_ftol_rel(settings.relative_tolerance);
-    switch (settings.method) {
-      case Method::kCrs2:
-        opt.set_population(static_cast<unsigned>(10 * (n + 1)));  // NLopt's default, explicit
-        break;
-      case Method::kIsres:
-        opt.set_population(static_cast<unsigned>(20 * (n + 1)));  // NLopt's default, explicit
-        break;
-      case Method::kMlsl: {
-        // 4 low-discrepancy samples per iteration (NLopt's default); each local BOBYQA runs to
-        // ftol_rel, a step of 1e-8 of the range, or the evaluations left. MLSL itself only stops
-        // on maxeval -- or on any negative result of a local run (mlsl.c): BOBYQA's
-        // ROUNDOFF_LIMITED, its usual end without an x tolerance, ended a 2-D Rastrigin search
-        // after 67-2335 of 3000 evaluations; with the x tolerance it runs the full budget.
-        nlopt::opt local(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
-        local.set_ftol_rel(settings.relative_tolerance);
-        std::vector<double> xtol(n);
-        for (size_t i = 0; i < n; ++i) xtol[i] = 1e-8 * (upper[i] - lower[i]);
-        local.set_xtol_abs(xtol);
-        opt.set_local_optimizer(local);  // copied by NLopt
-        break;
-      }
-      default:
-        break;
-    }
-    nlopt::srand(static_cast<unsigned long>(settings.seed));
-    std::vector<double> x = start;  // NLopt overwrites it; the adapter keeps its own best
-    double f = NAN;
-    try {
-      result = opt.optimize(x, f);
-    } catch (const nlopt::forced_stop&) {
-      result = s.budget_exhausted ? nlopt::MAXEVAL_REACHED : nlopt::FORCED_STOP;
-    } catch (const nlopt::roundoff_limited&) {
-      result = nlopt::ROUNDOFF_LIMITED;
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception& e) {
-      result = opt.last_optimize_result();
-      nlopt_error = e.what();
-    }
-  }
+  const nlopt::result result = Optimize(s, lower, upper, start, settings, &nlopt_error);
 
   SolverOutcome outcome;
   outcome.u = s.have_best ? s.best_u : start;
@@ -387,17 +416,7 @@ SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vect
   outcome.evaluations =
       options.simulations ? options.simulations() - simulations_before : static_cast<long>(s.calls);
   outcome.cost_history = std::move(s.history);
-  if (s.exception) {
-    outcome.termination = "failure: " + s.exception_message;
-  } else if (s.interrupted) {
-    outcome.termination = "interrupted";
-  } else if (!nlopt_error.empty()) {
-    outcome.termination = "failure: " + nlopt_error + " (" + ResultName(result) + ")";
-  } else if (!s.have_best && s.calls > 0) {
-    outcome.termination = "failure: every evaluation failed (first: " + s.first_error + ")";
-  } else {
-    outcome.termination = ResultName(result);
-  }
+  outcome.termination = Termination(s, result, nlopt_error);
   outcome.success = s.have_best && !s.exception && !s.interrupted && nlopt_error.empty() &&
                     (result > 0 || result == nlopt::ROUNDOFF_LIMITED);
 
