@@ -162,8 +162,7 @@ class ReportSimulation : public ::testing::Test {
     folder_ = scratch_->path() / "run";
     const RunResult result = SimulateShortPaper(scratch_->path(), folder_);
     ASSERT_EQ(result.exit_code, 0) << result.err;
-    ASSERT_NE(result.out.find("report: " + (folder_ / "report.html").get<std::string>()),
-              std::string::npos)
+    ASSERT_NE(result.out.find("report: " + (folder_ / "report.html").string()), std::string::npos)
         << result.out;
     html_ = ReadFile(folder_ / "report.html");
     data_ = report::ExtractReportData(html_);
@@ -303,11 +302,10 @@ TEST_F(ReportSimulation, LoadDistributionSnapshotsAreTheNearestToEachImpact) {
 
 TEST_F(ReportSimulation, ReportCommandWritesTheSamePageWhereAsked) {
   const fs::path other = scratch_->path() / "elsewhere.html";
-  const RunResult result = RunWheeltrack(
-      {"report", folder_.get<std::string>(), "-o", other.get<std::string>()}, scratch_->path());
+  const RunResult result =
+      RunWheeltrack({"report", folder_.string(), "-o", other.string()}, scratch_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.out.find("report: " + other.get<std::string>()), std::string::npos)
-      << result.out;
+  EXPECT_NE(result.out.find("report: " + other.string()), std::string::npos) << result.out;
   Json again = report::ExtractReportData(ReadFile(other));
   Json first = data_;
   Json header = first["header"], header_again = again["header"];
@@ -385,7 +383,7 @@ TEST(ReportCalibration, HasParametersWarningsFailuresAndTraces) {
   ScratchDir scratch("report-calibration");
   const fs::path folder = scratch.path() / "fit";
   WriteCalibrationFolder(folder);
-  const RunResult result = RunWheeltrack({"report", folder.get<std::string>()}, scratch.path());
+  const RunResult result = RunWheeltrack({"report", folder.string()}, scratch.path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string html = ReadFile(folder / "report.html");
   // Even the warning that names a web address leaves none in the page's text.
@@ -430,9 +428,9 @@ TEST(ReportCalibration, HasParametersWarningsFailuresAndTraces) {
 TEST(ReportSize, FullPaperCaseStaysUnderFiveMegabytes) {
   ScratchDir scratch("report-size");
   const fs::path folder = scratch.path() / "paper";
-  const RunResult result = RunWheeltrack({"simulate", kPaperCase.get<std::string>(), "--report",
-                                          "--quiet", "--out", folder.get<std::string>()},
-                                         scratch.path());
+  const RunResult result = RunWheeltrack(
+      {"simulate", kPaperCase.string(), "--report", "--quiet", "--out", folder.string()},
+      scratch.path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_TRUE(result.out.empty()) << result.out;  // --quiet
   const auto bytes = fs::file_size(folder / "report.html");
