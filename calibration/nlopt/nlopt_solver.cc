@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/format.h"
 #include "base/interrupt.h"
 
 namespace wt::calib {
@@ -89,12 +90,6 @@ std::string ResultName(nlopt::result result) {
   return "NLOPT_RESULT_" + std::to_string(static_cast<int>(result));
 }
 
-std::string Format(double value, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*g", digits, value);
-  return text;
-}
-
 // Everything the C callback needs; lives on MinimiseWithNlopt's stack for one optimize call.
 struct State {
   const NloptObjective* objective = nullptr;
@@ -137,7 +132,7 @@ struct State {
   void Progress(std::chrono::steady_clock::time_point now) {
     std::ostringstream line;
     line << "nlopt " << method << " eval " << calls << " cost "
-         << (have_best ? Format(best_cost, 8) : std::string("none")) << " best [";
+         << (have_best ? FormatSignificant(best_cost, 8) : std::string("none")) << " best [";
     const std::vector<double>& u = have_best ? best_u : x;
     for (size_t i = 0; i < u.size(); ++i) {
       const double value =
@@ -147,7 +142,7 @@ struct State {
         line << (*names)[i];
       else
         line << 'p' << i;
-      line << "=" << Format(value, 6);
+      line << "=" << FormatSignificant(value, 6);
     }
     char t[32];
     std::snprintf(t, sizeof t, "%.1f", Seconds(now));
@@ -201,7 +196,7 @@ double Objective(unsigned n, const double* x, double* grad, void* data) {
   ++s.calls;
   if (ok && !std::isfinite(cost)) {
     ok = false;
-    error = "non-finite cost " + Format(cost, 6);
+    error = "non-finite cost " + FormatSignificant(cost, 6);
   }
   const auto now = std::chrono::steady_clock::now();
   bool improved = false;
@@ -424,7 +419,8 @@ SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vect
   report << "NLopt " << NloptAlgorithmName(settings.method) << ": " << s.calls << " evaluations ("
          << s.failures << " failed), ";
   if (s.have_best)
-    report << "first cost " << Format(s.first_cost, 6) << ", best cost " << Format(s.best_cost, 6);
+    report << "first cost " << FormatSignificant(s.first_cost, 6) << ", best cost "
+           << FormatSignificant(s.best_cost, 6);
   else
     report << "no successful evaluation";
   report << ", termination: " << outcome.termination;

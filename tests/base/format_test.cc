@@ -7,6 +7,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -62,6 +63,23 @@ TEST(FormatSignificant, WritesTheTextsOfTheCsvColumns) {
   std::string row = "1,";
   AppendSignificant(&row, 2.0 / 3.0, kCsvDigits);
   EXPECT_EQ(row, "1,0.666666667");
+}
+
+// The NLopt adapter's progress lines were printf's %.*g: the same text for every precision.
+TEST(FormatSignificant, IsPrintfsGeneralFormat) {
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> exponent(-310, 310);
+  char expected[64];
+  for (int i = 0; i < 20000; ++i) {
+    const double value = (i % 2 ? -1 : 1) * std::pow(10.0, exponent(random));
+    const int digits = 1 + i % 17;
+    std::snprintf(expected, sizeof(expected), "%.*g", digits, value);
+    ASSERT_EQ(FormatSignificant(value, digits), expected) << digits;
+  }
+  for (double special : {0.0, -0.0, std::numeric_limits<double>::infinity(), 1e-320}) {
+    std::snprintf(expected, sizeof(expected), "%.*g", 6, special);
+    EXPECT_EQ(FormatSignificant(special, 6), expected);
+  }
 }
 
 TEST(FormatWholeOrShortest, WritesTheSchemaRanges) {
