@@ -1,8 +1,9 @@
 // `wheeltrack report`: one self-contained HTML file for a simulate, sweep or calibrate folder.
 //
-// The C++ side reads the folder and writes data only: a JSON document (BuildReportData) that
-// the template (report/template.html, report/report.js, report/report.css, embedded at build
-// time) turns into tables and uPlot charts in the browser. The HTML has the template's scripts
+// The C++ side reads the folder and writes data only: a JSON document (BuildReportData; one
+// source file per folder kind, over folder_data.h) that the template (report/template.html,
+// report/report.css and the scripts report/{common,simulation,sweep,calibration,main}.js,
+// embedded at build time) turns into tables and uPlot charts in the browser. The HTML has the template's scripts
 // and styles, uPlot and the data inlined, and makes no network request. Time histories are
 // min/max decimated for display (DecimateMinMax), so no peak disappears; the CSVs keep the full
 // resolution. docs/report.md describes every section.
@@ -40,7 +41,7 @@ std::filesystem::path WriteReport(const std::filesystem::path& folder,
                                   const ReportOptions& options = {});
 
 // The data document of a report page (the inverse of RenderReportHtml, for tests and tools).
-// Throws std::runtime_error when the page has none.
+// Throws std::runtime_error when the page has none, Json::parse_error when it is not JSON.
 Json ExtractReportData(const std::string& html);
 
 }  // namespace wt::report
