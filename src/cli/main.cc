@@ -10,6 +10,7 @@
 
 #include "base/errors.h"
 #include "base/interrupt.h"
+#include "core/spec.h"  // calibration/
 #include "cli/calibrate.h"
 #include "cli/commands.h"
 #include "model/case_io.h"

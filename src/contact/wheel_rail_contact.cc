@@ -8,31 +8,31 @@
 
 namespace wt {
 
-WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int wheel_dof,
-                                   const WheelProfile& profile,
+WheelRailContact::WheelRailContact(const WheelRailContactParams& params, const TrackModel& track,
+                                   int wheel_dof, const WheelProfile& profile,
                                    const RailIrregularity& irregularity)
-    : case_(c),
+    : params_(params),
       track_(track),
       profile_(profile),
       irregularity_(irregularity),
-      model_(c.contact.model),
+      model_(params.contact.model),
       wheel_dof_(wheel_dof) {
-  const ContactParams& p = c.contact;
-  radius_ = c.wheel.radius;
+  const ContactParams& p = params_.contact;
+  const WheelParams& wheel = params_.wheel;
+  radius_ = wheel.radius;
   law_.exponent = p.exponent;
   law_.damping_slope = 0.75 * (1 - p.restitution * p.restitution) / p.max_penetration_rate;
   hertz_constant_ = p.hertz_constant_mode == HertzConstantMode::kFixed
                         ? p.hertz_constant
-                        : HertzConstant(c.rail.youngs_modulus, c.rail.poisson_ratio,
-                                        c.wheel.youngs_modulus, c.wheel.poisson_ratio, radius_);
+                        : HertzConstant(params_.rail.youngs_modulus, params_.rail.poisson_ratio,
+                                        wheel.youngs_modulus, wheel.poisson_ratio, radius_);
   const double bed_power = p.exponent - 0.5;
   bed_constant_ = hertz_constant_ / (std::sqrt(2 * radius_) * BedIntegral(bed_power));
   power_ = model_ == ContactModel::kDistributed ? bed_power : p.exponent;
-  speed_ = c.vehicle.speed_kmh / 3.6;
-  start_position_ = c.vehicle.start_position;
-  initial_bottom_angle_ = -c.wheel.defect_angle;
-  contact_damping_ =
-      c.vehicle.contact_damper == ContactDamperMode::kContact ? c.vehicle.contact_damping : 0.0;
+  speed_ = params_.speed;
+  start_position_ = params_.start_position;
+  initial_bottom_angle_ = -wheel.defect_angle;
+  contact_damping_ = params_.contact_damping;
 
   const int count = model_ == ContactModel::kPoint ? 1 : p.points;
   const double half_width = p.zone_half_width;
@@ -54,7 +54,7 @@ WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int w
   accepted_rays_.reserve(rays_.size());
   dofs_.reserve(kMaxDofs);
   // gap = dz - (R_W0 - R cos psi) <= -(R_W0 - R_max cos psi) without an irregularity.
-  const double max_radius = profile_.max_radius(c.wheel.profile);
+  const double max_radius = profile_.max_radius(wheel.profile);
   for (Ray& ray : rays_) ray.gap_bound = -(radius_ - max_radius * ray.cos_psi);
   order_.resize(rays_.size());
   for (size_t k = 0; k < rays_.size(); ++k) order_[k] = static_cast<int>(k);
@@ -65,9 +65,9 @@ WheelRailContact::WheelRailContact(const Case& c, const TrackModel& track, int w
 }
 
 std::vector<int> WheelRailContact::PotentialDofs() const {
-  const double margin = case_.contact.zone_half_width + track_.element_length();
+  const double margin = params_.contact.zone_half_width + track_.element_length();
   const double x_min = start_position_ - margin;
-  const double x_max = wheel_position(case_.simulation.duration) + margin;
+  const double x_max = wheel_position(params_.duration) + margin;
   std::vector<int> result{wheel_dof_};
   int first, last;
   double xi;
@@ -127,7 +127,7 @@ void WheelRailContact::ComputeGeometry(Ray* ray_pointer) {
   const double angular_rate = speed_ / radius_;
   const bool point_law = model_ != ContactModel::kDistributed;
   double r, r_slope;
-  profile_.Evaluate(case_.wheel.profile, theta_bottom_ + ray.psi, &r, &r_slope);
+  profile_.Evaluate(params_.wheel.profile, theta_bottom_ + ray.psi, &r, &r_slope);
   const double sin_psi = ray.sin_psi, cos_psi = ray.cos_psi;
   ray.x = x_wheel_ + r * sin_psi;
   ray.x_rate = speed_ + r_slope * angular_rate * sin_psi;
@@ -137,12 +137,13 @@ void WheelRailContact::ComputeGeometry(Ray* ray_pointer) {
     const IrregularitySample sample = irregularity_.Evaluate(ray.x);
     height = sample.height;
     slope = sample.slope;
-    if (point_law && case_.contact.hertz_constant_mode == HertzConstantMode::kFromRadius) {
+    if (point_law && params_.contact.hertz_constant_mode == HertzConstantMode::kFromRadius) {
       // 1/R = 1/R_R + 1/R_W (eq. 8), kept within [R_W/10, 10 R_W] (conformal dips).
       const double inverse =
           std::clamp(irregularity_.InverseRadius(ray.x) + 1 / radius_, 0.1 / radius_, 10 / radius_);
-      stiffness = HertzConstant(case_.rail.youngs_modulus, case_.rail.poisson_ratio,
-                                case_.wheel.youngs_modulus, case_.wheel.poisson_ratio, 1 / inverse);
+      stiffness =
+          HertzConstant(params_.rail.youngs_modulus, params_.rail.poisson_ratio,
+                        params_.wheel.youngs_modulus, params_.wheel.poisson_ratio, 1 / inverse);
     }
   }
   ray.stiffness = stiffness;
@@ -160,70 +161,73 @@ void WheelRailContact::ComputeGeometry(Ray* ray_pointer) {
   for (int i = 0; i < 4; ++i) ray.local[i] = element_local_[slot][i];
 }
 
-void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
-                                LocalMatrix* dforce_du, LocalMatrix* dforce_dv) {
-  const int m = static_cast<int>(dofs_.size());
-  const double z = u(wheel_local_), z_rate = v(wheel_local_);
-  double max_delta = -1e300, max_rate = 0.0;
-  int max_ray = 0;
-  // Penetrations first; the rates only where they are used (active rays and the deepest).
-  auto rate_of = [&](const Ray& ray) {
-    if (static_) return 0.0;
-    double w_rate = 0.0, w_slope = 0.0;
-    for (int i = 0; i < 4; ++i) {
-      if (ray.local[i] < 0) continue;
-      w_rate += ray.shape[i] * v(ray.local[i]);
-      w_slope += ray.shape_slope[i] * u(ray.local[i]);
-    }
-    return z_rate - w_rate - ray.x_rate * w_slope + ray.gap_rate;
-  };
-  // A lower bound of the rail deflection over the zone: on a Hermite element
-  // |w - (the nodal values' hull)| <= 4/27 l (|theta_1| + |theta_2|).
-  double w_low = 0.0;
-  if (cull_) {
-    double w_min = 1e300, theta_max = 0.0;
-    for (const auto& local : element_local_) {
-      for (int i : {0, 2}) w_min = std::min(w_min, local[i] >= 0 ? u(local[i]) : 0.0);
-      for (int i : {1, 3})
-        theta_max = std::max(theta_max, local[i] >= 0 ? std::abs(u(local[i])) : 0.0);
-    }
-    w_low = w_min - 8.0 / 27.0 * track_.element_length() * theta_max;
+double WheelRailContact::PenetrationRate(const Ray& ray, const LocalVector& u,
+                                         const LocalVector& v) const {
+  if (static_) return 0.0;
+  double w_rate = 0.0, w_slope = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    if (ray.local[i] < 0) continue;
+    w_rate += ray.shape[i] * v(ray.local[i]);
+    w_slope += ray.shape_slope[i] * u(ray.local[i]);
   }
+  return v(wheel_local_) - w_rate - ray.x_rate * w_slope + ray.gap_rate;
+}
+
+double WheelRailContact::RailDeflectionLowerBound(const LocalVector& u) const {
+  // On a Hermite element |w - (the nodal values' hull)| <= 4/27 l (|theta_1| + |theta_2|).
+  double w_min = 1e300, theta_max = 0.0;
+  for (const auto& local : element_local_) {
+    for (int i : {0, 2}) w_min = std::min(w_min, local[i] >= 0 ? u(local[i]) : 0.0);
+    for (int i : {1, 3})
+      theta_max = std::max(theta_max, local[i] >= 0 ? std::abs(u(local[i])) : 0.0);
+  }
+  return w_min - 8.0 / 27.0 * track_.element_length() * theta_max;
+}
+
+WheelRailContact::Deepest WheelRailContact::Penetrations(const LocalVector& u,
+                                                         const LocalVector& v) {
+  const double z = u(wheel_local_);
+  Deepest deepest;
+  // A lower bound of the rail deflection over the zone, for the culling.
+  const double w_low = cull_ ? RailDeflectionLowerBound(u) : 0.0;
   for (int k : evaluated_) rays_[k].force = rays_[k].total = 0.0;
   evaluated_.clear();
+  // Penetrations (eq. 7) first; the rates only where they are used (active rays and the
+  // deepest).
   for (const int k : order_) {
     Ray& ray = rays_[k];
     // delta_k <= z - w_low + gap_bound: stop when no ray left can touch or be the deepest.
-    if (cull_ && z - w_low + ray.gap_bound <= std::min(0.0, max_delta)) break;
+    if (cull_ && z - w_low + ray.gap_bound <= std::min(0.0, deepest.delta)) break;
     ComputeGeometry(&ray);
     evaluated_.push_back(k);
     double w = 0.0;
     for (int i = 0; i < 4; ++i)
       if (ray.local[i] >= 0) w += ray.shape[i] * u(ray.local[i]);
     ray.delta = z - w + ray.gap;
-    if (ray.delta > max_delta) {
-      max_delta = ray.delta;
-      max_ray = k;
+    if (ray.delta > deepest.delta) {
+      deepest.delta = ray.delta;
+      deepest.ray = k;
     }
-    ray.delta_rate = ray.delta > 0.0 ? rate_of(ray) : 0.0;
+    ray.delta_rate = ray.delta > 0.0 ? PenetrationRate(ray, u, v) : 0.0;
   }
   if (!rays_.empty()) {
-    Ray& deepest = rays_[max_ray];
-    if (deepest.delta <= 0.0) deepest.delta_rate = rate_of(deepest);
-    max_rate = deepest.delta_rate;
+    Ray& ray = rays_[deepest.ray];
+    if (ray.delta <= 0.0) ray.delta_rate = PenetrationRate(ray, u, v);
+    deepest.rate = ray.delta_rate;
   }
-  if (force) force->setZero(m);
-  if (dforce_du) dforce_du->setZero(m, m);
-  if (dforce_dv) dforce_dv->setZero(m, m);
+  return deepest;
+}
 
+double WheelRailContact::ElasticForces(int deepest_ray, double* weighted_rate) {
   // Elastic (eq. 8 with D) force of each active ray, and the force-weighted rate.
-  double elastic_total = 0.0, weighted_rate = 0.0;
+  double elastic_total = 0.0;
+  *weighted_rate = 0.0;
   const bool single = model_ != ContactModel::kDistributed;
   for (const int k : evaluated_) {
     Ray& ray = rays_[k];
     ray.force = 0.0;
     ray.total = 0.0;
-    if (single && k != max_ray) continue;
+    if (single && k != deepest_ray) continue;
     if (ray.delta <= 0.0) continue;
     double d_delta, d_rate;
     ray.force = ray.weight *
@@ -231,19 +235,16 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
     ray.d_delta = ray.weight * d_delta;
     ray.d_rate = static_ ? 0.0 : ray.weight * d_rate;
     elastic_total += ray.force;
-    weighted_rate += ray.force * ray.delta_rate;
+    *weighted_rate += ray.force * ray.delta_rate;
   }
-  double damper = 0.0, scale = 1.0;
-  if (elastic_total > 0.0 && contact_damping_ > 0.0 && !static_) {
-    weighted_rate /= elastic_total;
-    damper = contact_damping_ * weighted_rate;
-    if (elastic_total + damper <= 0.0) scale = 0.0;  // the damper would pull: no force
-  }
-  current_.force = 0.0;
-  current_.penetration = max_delta;
-  current_.penetration_rate = max_rate;
-  double extent_min = 1e300, extent_max = -1e300, moment = 0.0;
+  return elastic_total;
+}
 
+void WheelRailContact::Assemble(double elastic_total, double damper, double scale,
+                                LocalVector* force, LocalMatrix* dforce_du,
+                                LocalMatrix* dforce_dv) {
+  const int m = static_cast<int>(dofs_.size());
+  double extent_min = 1e300, extent_max = -1e300, moment = 0.0;
   // Local load vector b_k of a ray: +N on the rail DOFs, -1 on the wheel; delta = -b.u + gap.
   // Each b_k and d_k (d rate / du = -d) has at most five non-zeros: the Jacobians are assembled
   // entry by entry, not as m x m outer products.
@@ -297,6 +298,27 @@ void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, Loca
   }
   current_.contact_length = current_.force > 0.0 ? extent_max - extent_min : 0.0;
   current_.position = current_.force > 0.0 ? moment / current_.force : current_.wheel_position;
+}
+
+void WheelRailContact::Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
+                                LocalMatrix* dforce_du, LocalMatrix* dforce_dv) {
+  const int m = static_cast<int>(dofs_.size());
+  const Deepest deepest = Penetrations(u, v);
+  if (force) force->setZero(m);
+  if (dforce_du) dforce_du->setZero(m, m);
+  if (dforce_dv) dforce_dv->setZero(m, m);
+  double weighted_rate;
+  const double elastic_total = ElasticForces(deepest.ray, &weighted_rate);
+  double damper = 0.0, scale = 1.0;
+  if (elastic_total > 0.0 && contact_damping_ > 0.0 && !static_) {
+    weighted_rate /= elastic_total;
+    damper = contact_damping_ * weighted_rate;
+    if (elastic_total + damper <= 0.0) scale = 0.0;  // the damper would pull: no force
+  }
+  current_.force = 0.0;
+  current_.penetration = deepest.delta;
+  current_.penetration_rate = deepest.rate;
+  Assemble(elastic_total, damper, scale, force, dforce_du, dforce_dv);
   if (scale == 0.0) current_.force = 0.0;
 }
 

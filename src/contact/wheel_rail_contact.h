@@ -19,11 +19,13 @@
 #include <span>
 #include <vector>
 
+#include "contact/contact_params.h"
 #include "contact/hertz_law.h"
 #include "integration/second_order_system.h"
-#include "model/case.h"
 #include "track/track_model.h"
+#include "track/track_params.h"
 #include "wheel/rail_irregularity.h"
+#include "wheel/wheel_params.h"
 #include "wheel/wheel_profile.h"
 
 namespace wt {
@@ -38,9 +40,21 @@ struct ContactState {
   double wheel_position = 0.0;    // m, x of the wheel centre
 };
 
+// What the contact needs of the case; the contact keeps its own copy.
+struct WheelRailContactParams {
+  ContactParams contact;
+  WheelParams wheel;
+  RailParams rail;               // E_R and nu_R, for the Hertz constant (eq. 8)
+  double speed = 0.0;            // m/s, V of the wheel centre
+  double start_position = 0.0;   // m, x of the wheel centre at t = 0
+  double contact_damping = 0.0;  // N s/m, C_bg1 in parallel with the spring; 0: none
+  double duration = 0.0;         // s, of the run: the rail the wheel passes (PotentialDofs)
+};
+
 class WheelRailContact final : public LocalNonlinearity {
  public:
-  WheelRailContact(const Case& c, const TrackModel& track, int wheel_dof,
+  // `track`, `profile` and `irregularity` must outlive the contact.
+  WheelRailContact(const WheelRailContactParams& params, const TrackModel& track, int wheel_dof,
                    const WheelProfile& profile, const RailIrregularity& irregularity);
 
   std::vector<int> PotentialDofs() const override;
@@ -80,7 +94,22 @@ class WheelRailContact final : public LocalNonlinearity {
     double d_delta, d_rate;                  // of the elastic force (weighted)
   };
 
-  const Case& case_;
+  // The deepest ray of an evaluation: its penetration and penetration rate.
+  struct Deepest {
+    double delta = -1e300, rate = 0.0;
+    int ray = 0;
+  };
+  // Evaluate in its parts: the penetrations of the rays that can touch (culling), the elastic
+  // forces of eq. (8), and the assembly of the load and its Jacobians (with the damper).
+  Deepest Penetrations(const LocalVector& u, const LocalVector& v);
+  double PenetrationRate(const Ray& ray, const LocalVector& u, const LocalVector& v) const;
+  double RailDeflectionLowerBound(const LocalVector& u) const;
+  // Returns the total elastic force; `weighted_rate` = sum of force x penetration rate.
+  double ElasticForces(int deepest_ray, double* weighted_rate);
+  void Assemble(double elastic_total, double damper, double scale, LocalVector* force,
+                LocalMatrix* dforce_du, LocalMatrix* dforce_dv);
+
+  WheelRailContactParams params_;
   const TrackModel& track_;
   const WheelProfile& profile_;
   const RailIrregularity& irregularity_;

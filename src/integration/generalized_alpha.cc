@@ -9,10 +9,6 @@
 
 namespace wt {
 
-namespace {
-constexpr int kCycling = 12;  // iterations before the contact steps are halved
-}  // namespace
-
 GeneralizedAlphaOptions GeneralizedAlphaOptions::Newmark(double dt) {
   GeneralizedAlphaOptions o;
   o.time_step = dt;
@@ -51,14 +47,17 @@ bool GeneralizedAlphaOptions::IsValid(std::string* error) const {
   if (!(beta >= 0.25 + 0.5 * (alpha_f - alpha_m) - 1e-12))
     return fail("unconditional stability needs beta >= 1/4 + (alpha_f - alpha_m)/2");
   if (!(gamma > 0)) return fail("gamma must be > 0");
-  if (!(newton_tolerance > 0)) return fail("newton_tolerance must be > 0");
-  if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
-  return true;
+  return newton.IsValid(error);
 }
 
-GeneralizedAlpha::GeneralizedAlpha(const SecondOrderSystem& system, LocalNonlinearity* nonlinearity,
+GeneralizedAlpha::GeneralizedAlpha(const SecondOrderSystem& system,
+                                   std::span<LocalNonlinearity* const> nonlinearities,
                                    const GeneralizedAlphaOptions& options)
-    : system_(system), nonlinearity_(nonlinearity), options_(options) {
+    : system_(system),
+      local_set_(nonlinearities),
+      nonlinearity_(local_set_.empty() ? nullptr : &local_set_),
+      options_(options),
+      newton_(options.newton) {
   std::string error;
   WT_CHECK(options_.IsValid(&error), error);
   const double dt = options_.time_step, b = options_.beta, g = options_.gamma;
@@ -100,19 +99,16 @@ void GeneralizedAlpha::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   u_ = u0;
   v_ = v0;
   a_ = a0;
-  force_history_.Clear();
+  newton_.Reset();
   if (!nonlinearity_) return;
   const LocalVector force = nonlinearity_->AcceptStateAt(t0, u_, v_);
-  force_history_.Push(nonlinearity_->dofs(), force);
+  newton_.Record(nonlinearity_->dofs(), force);
 }
 
-void GeneralizedAlpha::Step() {
+void GeneralizedAlpha::Predict() {
   const double dt = options_.time_step, b = options_.beta, g = options_.gamma;
   const double am = options_.alpha_m, af = options_.alpha_f;
   const double c0 = 1.0 / (b * dt * dt), c1 = g / (b * dt);
-  const long step_index = stats_.steps + 1;
-  const double t_next = time_ + dt;
-
   // Affine parts of a(u) = c0 u + a_bar and v(u) = c1 u + v_bar.
   a_bar_ = -c0 * u_ - (c0 * dt) * v_ - (0.5 / b - 1.0) * a_;
   v_bar_ = -c1 * u_ + (1.0 - g / b) * v_ + (dt * (1.0 - 0.5 * g / b)) * a_;
@@ -124,75 +120,53 @@ void GeneralizedAlpha::Step() {
   if (af != 0.0) {
     work_.noalias() = system_.stiffness * u_;
     rhs_ -= af * work_;
-    const std::vector<int>& last_dofs = force_history_.last_dofs();
+    const LocalForceHistory& history = newton_.history();
+    const std::vector<int>& last_dofs = history.last_dofs();
     for (size_t i = 0; i < last_dofs.size(); ++i)
-      rhs_(last_dofs[i]) += af * force_history_.last_force()(static_cast<Eigen::Index>(i));
+      rhs_(last_dofs[i]) += af * history.last_force()(static_cast<Eigen::Index>(i));
   }
   predicted_ = factor_.solve(rhs_);
+}
 
+void GeneralizedAlpha::SolveLocal(std::span<const int> dofs, long step_index, double t_next) {
+  const double af = options_.alpha_f;
+  const int m = static_cast<int>(dofs.size());
+  LocalLinearization& linear = newton_.Linearization(m);
+  // H = (1 - alpha_f) K_eff^-1 restricted to S; v_S = c1 u_S + v_bar.
+  for (int j = 0; j < m; ++j) {
+    const int column = response_column_[dofs[j]];
+    WT_CHECK(column >= 0, "local DOF outside the precomputed set");
+    for (int i = 0; i < m; ++i) linear.flexibility(i, j) = (1 - af) * responses_(dofs[i], column);
+  }
+  for (int i = 0; i < m; ++i) {
+    linear.predicted(i) = predicted_(dofs[i]);
+    linear.velocity_offset(i) = v_bar_(dofs[i]);
+  }
+  linear.rate = options_.gamma / (options_.beta * options_.time_step);
+  const LocalNewtonResult result = newton_.Solve(nonlinearity_, dofs);
+  if (!result.converged())
+    ThrowContactNotConverged(step_index, t_next, options_.newton.max_iterations);
+  const LocalVector& force = newton_.force();
+  for (int j = 0; j < m; ++j)
+    predicted_.noalias() += ((1 - af) * force(j)) * responses_.col(response_column_[dofs[j]]);
+  stats_.newton_iterations += result.iterations;
+  stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, result.iterations);
+}
+
+void GeneralizedAlpha::Step() {
+  const double dt = options_.time_step, b = options_.beta, g = options_.gamma;
+  const double c0 = 1.0 / (b * dt * dt), c1 = g / (b * dt);
+  const long step_index = stats_.steps + 1;
+  const double t_next = time_ + dt;
+
+  Predict();
   std::span<const int> dofs;
-  LocalVector force;
   if (nonlinearity_) {
     nonlinearity_->BeginStep(t_next);
     dofs = nonlinearity_->dofs();
   }
   const int m = static_cast<int>(dofs.size());
-  if (m > 0) {
-    WT_CHECK(m <= LocalNonlinearity::kMaxDofs, "too many local DOFs");
-    // H = (1 - alpha_f) K_eff^-1 restricted to S.
-    LocalMatrix flexibility(m, m);
-    for (int j = 0; j < m; ++j) {
-      const int column = response_column_[dofs[j]];
-      WT_CHECK(column >= 0, "local DOF outside the precomputed set");
-      for (int i = 0; i < m; ++i) flexibility(i, j) = (1 - af) * responses_(dofs[i], column);
-    }
-    LocalVector u_pred(m), v_bar(m), u_local(m), v_local(m), residual(m), correction(m);
-    LocalMatrix dforce_du(m, m), dforce_dv(m, m), jacobian(m, m);
-    for (int i = 0; i < m; ++i) {
-      u_pred(i) = predicted_(dofs[i]);
-      v_bar(i) = v_bar_(dofs[i]);
-    }
-    // Warm start: the accepted force extrapolated over the last steps.
-    u_local = u_pred + flexibility * force_history_.Extrapolate(dofs);
-    int iteration = 0;
-    bool converged = false, last_evaluated = false;
-    for (; iteration < options_.max_newton_iterations; ++iteration) {
-      v_local = c1 * u_local + v_bar;
-      nonlinearity_->Evaluate(u_local, v_local, &force, &dforce_du, &dforce_dv);
-      residual = u_local - u_pred - flexibility * force;
-      // Coefficient-based product: these matrices are at most 32 x 32, GEMM would cost more.
-      jacobian = LocalMatrix::Identity(m, m) - flexibility.lazyProduct(dforce_du + c1 * dforce_dv);
-      correction = jacobian.partialPivLu().solve(residual);
-      if (correction.allFinite() && correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {
-        // Converged at the point just evaluated: it is the accepted state.
-        converged = last_evaluated = true;
-        ++iteration;
-        break;
-      }
-      // Cycling across a jump of the contact law (the damper engages at first touch): after
-      // kCycling iterations the steps are halved, which bisects to the jump.
-      if (iteration >= kCycling) correction *= std::ldexp(1.0, kCycling - iteration);
-      u_local -= correction;
-      if (!correction.allFinite()) break;
-      if (correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {
-        converged = true;
-        ++iteration;
-        break;
-      }
-    }
-    if (!converged) {
-      ThrowContactNotConverged(step_index, t_next, options_.max_newton_iterations);
-    }
-    if (!last_evaluated) {
-      // Stopped after a (bisected) correction: the accepted state is the corrected point.
-      v_local = c1 * u_local + v_bar;
-      nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
-    }
-    for (int j = 0; j < m; ++j)
-      predicted_.noalias() += ((1 - af) * force(j)) * responses_.col(response_column_[dofs[j]]);
-    stats_.newton_iterations += iteration;
-    stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, iteration);
-  }
+  if (m > 0) SolveLocal(dofs, step_index, t_next);
   if (nonlinearity_) nonlinearity_->AcceptStep();
 
   // Newmark updates from the new displacement.
@@ -201,7 +175,7 @@ void GeneralizedAlpha::Step() {
   u_.swap(predicted_);
   a_.swap(a_bar_);
   v_.swap(v_bar_);
-  force_history_.Push(dofs, force);
+  newton_.Record(dofs, m > 0 ? newton_.force() : LocalVector());
   time_ = t_next;
   ++stats_.steps;
   if ((stats_.steps & 63) == 0 || m == 0) {

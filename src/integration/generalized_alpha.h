@@ -7,9 +7,10 @@
 //   u_{n+1} = u_n + dt v_n + dt^2 ((1/2 - beta) a_n + beta a_{n+1}),
 //   v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1}).
 //
-// The effective matrix is factored once (sparse LDL^T). The local nonlinearity is solved inside
-// each step by Newton's method on its own DOFs S, using precomputed responses of the factored
-// system to unit loads on S; nothing is lagged by a step.
+// The effective matrix is factored once (sparse LDL^T). The local nonlinearities are solved
+// inside each step by LocalNewton on their DOFs S, with u_S = u_pred + H f_S,
+// H = (1 - alpha_f) K_eff^-1 on S from precomputed responses of the factored system to unit
+// loads on S, and v_S = gamma / (beta dt) u_S + v_bar; nothing is lagged by a step.
 #pragma once
 
 #include <Eigen/SparseCholesky>
@@ -17,7 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "integration/local_force_history.h"
+#include "integration/local_newton.h"
+#include "integration/local_nonlinearity_set.h"
 #include "integration/second_order_system.h"
 #include "integration/time_integrator.h"
 
@@ -28,9 +30,10 @@ struct GeneralizedAlphaOptions {
   double alpha_f = 0.0;  // weight of the old state in the other terms
   double beta = 0.25;
   double gamma = 0.5;
-  double time_step = 5e-6;          // s
-  double newton_tolerance = 1e-13;  // m, max |correction| of the local displacements
-  int max_newton_iterations = 50;
+  double time_step = 5e-6;  // s
+  // The local Newton solve of each step (full Newton: the Jacobian is refreshed every
+  // iteration).
+  LocalNewtonOptions newton;
 
   static GeneralizedAlphaOptions Newmark(double dt);
   // Chung-Hulbert optimal parameters for spectral radius rho_inf in [0, 1].
@@ -42,9 +45,14 @@ struct GeneralizedAlphaOptions {
 
 class GeneralizedAlpha final : public TimeIntegrator {
  public:
-  // `system` and `nonlinearity` must outlive the integrator.
-  GeneralizedAlpha(const SecondOrderSystem& system, LocalNonlinearity* nonlinearity,
+  // `system` and the nonlinearities must outlive the integrator. Several nonlinearities are
+  // solved together in each step (LocalNonlinearitySet); null entries are skipped.
+  GeneralizedAlpha(const SecondOrderSystem& system,
+                   std::span<LocalNonlinearity* const> nonlinearities,
                    const GeneralizedAlphaOptions& options);
+  GeneralizedAlpha(const SecondOrderSystem& system, LocalNonlinearity* nonlinearity,
+                   const GeneralizedAlphaOptions& options)
+      : GeneralizedAlpha(system, std::span<LocalNonlinearity* const>(&nonlinearity, 1), options) {}
 
   void Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
                   const Eigen::VectorXd& a0) override;
@@ -60,9 +68,16 @@ class GeneralizedAlpha final : public TimeIntegrator {
  private:
   using LocalVector = LocalNonlinearity::LocalVector;
   using LocalMatrix = LocalNonlinearity::LocalMatrix;
+  // predicted_ = K_eff^-1 (the step's load with f_local,n+1 = 0).
+  void Predict();
+  // Solves the local nonlinearities on `dofs` and adds their response to predicted_.
+  void SolveLocal(std::span<const int> dofs, long step_index, double t_next);
+
   const SecondOrderSystem& system_;
-  LocalNonlinearity* nonlinearity_;
+  LocalNonlinearitySet local_set_;
+  LocalNonlinearity* nonlinearity_;  // &local_set_, or null without nonlinearities
   GeneralizedAlphaOptions options_;
+  LocalNewton newton_;
   Eigen::SimplicialLDLT<SparseMatrix> factor_;
   // Responses K_eff^-1 e_p for every potential local DOF p (one column each).
   Eigen::MatrixXd responses_;
@@ -71,8 +86,6 @@ class GeneralizedAlpha final : public TimeIntegrator {
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;
   Eigen::VectorXd rhs_, work_, predicted_, a_bar_, v_bar_;
-  // Accepted local forces: the Newton start, and the last one for the alpha_f weighting.
-  LocalForceHistory force_history_;
   IntegratorStats stats_;
 };
 

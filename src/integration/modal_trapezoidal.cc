@@ -11,30 +11,26 @@
 
 namespace wt {
 
-namespace {
-constexpr int kCycling = 12;  // iterations before the contact steps are halved
-}  // namespace
-
 bool ModalTrapezoidalOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* message) {
     if (error) *error = message;
     return false;
   };
   if (!(time_step > 0) || !std::isfinite(time_step)) return fail("time_step must be > 0");
-  if (!(newton_tolerance > 0)) return fail("newton_tolerance must be > 0");
-  if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
-  return true;
+  return newton.IsValid(error);
 }
 
 ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_dofs,
                                    std::shared_ptr<const ComplexModes> modes,
-                                   LocalNonlinearity* nonlinearity,
+                                   std::span<LocalNonlinearity* const> nonlinearities,
                                    const ModalTrapezoidalOptions& options)
     : system_(system),
       modal_dofs_(modal_dofs),
       modes_(std::move(modes)),
-      nonlinearity_(nonlinearity),
-      options_(options) {
+      local_set_(nonlinearities),
+      nonlinearity_(local_set_.empty() ? nullptr : &local_set_),
+      options_(options),
+      newton_(options.newton) {
   std::string error;
   WT_CHECK(options_.IsValid(&error), error);
   const int n = system_.size();
@@ -209,18 +205,17 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   v_ = v0;
   a_ = a0;
   stats_ = IntegratorStats{};
-  jacobian_valid_ = false;
   local_dofs_.clear();
   local_.dofs.clear();
   modal_local_.clear();
   local_force_.resize(0);
-  force_history_.Clear();
+  newton_.Reset();
   if (nonlinearity_) {
     // The contact's own state at t0 (its outputs), as in GeneralizedAlpha.
     const LocalVector force = nonlinearity_->AcceptStateAt(t0, u_, v_);
     const auto dofs = nonlinearity_->dofs();
     SetLocalDofs(dofs);
-    force_history_.Push(dofs, force);
+    newton_.Record(dofs, force);
   }
   // The local load that holds the track in the given state, K u0 - f_const: Newmark's
   // equilibrium at t0 with a0 = v0 = 0. Anywhere but on the contact's DOFs it must vanish.
@@ -262,10 +257,8 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
 }
 
 void ModalTrapezoidal::Step() {
-  const double h = options_.time_step;
-  const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
   const long step_index = stats_.steps + 1;
-  const double t_next = time_ + h;
+  const double t_next = time_ + options_.time_step;
 
   std::span<const int> dofs;
   if (nonlinearity_) {
@@ -273,11 +266,21 @@ void ModalTrapezoidal::Step() {
     dofs = nonlinearity_->dofs();
     SetLocalDofs(dofs);
   }
-  const int m = static_cast<int>(dofs.size());
-  WT_CHECK(m <= LocalNonlinearity::kMaxDofs, "too many local DOFs");
-  const int count = static_cast<int>(local_.dofs.size());
+  WT_CHECK(dofs.size() <= static_cast<size_t>(LocalNonlinearity::kMaxDofs), "too many local DOFs");
+  PredictFree();
+  if (!dofs.empty()) SolveLocal(dofs, step_index, t_next);
+  if (nonlinearity_) nonlinearity_->AcceptStep();
+  UpdateModes();
+  UpdateObserved();
+  UpdatePhysical();
+  time_ = t_next;
+  ++stats_.steps;
+}
 
-  // Free responses: the modal predictor on L, Newmark's on the physical block.
+void ModalTrapezoidal::PredictFree() {
+  const double h = options_.time_step;
+  const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
+  const int count = static_cast<int>(local_.dofs.size());
   {
     const modal_kernels::ComplexSpan vectors[] = {{state_re_.data(), state_im_.data()},
                                                   {state_rate_re_.data(), state_rate_im_.data()}};
@@ -297,129 +300,88 @@ void ModalTrapezoidal::Step() {
     physical_rhs_.noalias() -= physical_damping_ * physical_vbar_;
     physical_pred_.noalias() = physical_flexibility_ * physical_rhs_;
   }
+}
 
-  if (m > 0) {
-    // Local system: u = u_pred + H f, v = V u + v_bar (H, V block diagonal).
-    LocalVector u_pred(m), v_bar(m), u_local(m), v_local(m), force(m), residual(m), correction(m);
-    LocalMatrix flexibility = LocalMatrix::Zero(m, m), rate_map = LocalMatrix::Zero(m, m);
-    LocalMatrix dforce_du(m, m), dforce_dv(m, m), jacobian(m, m);
-    std::array<int, LocalNonlinearity::kMaxDofs> modal_position, physical_position;
-    for (int i = 0; i < m; ++i) modal_position[i] = physical_position[i] = -1;
-    for (int k = 0; k < count; ++k) modal_position[modal_local_[k]] = k;
-    work_local_.noalias() = free_v_ - local_rate_map_ * free_u_;
-    for (int i = 0; i < m; ++i) {
-      if (const int k = modal_position[i]; k >= 0) {
-        u_pred(i) = free_u_(k);
-        v_bar(i) = work_local_(k);
-      } else {
-        const int p = physical_index_[dofs[i]];
-        WT_CHECK(p >= 0, "local DOF in neither block");
-        physical_position[i] = p;
-        u_pred(i) = physical_pred_(p);
-        v_bar(i) = physical_vbar_(p);
-      }
+void ModalTrapezoidal::Linearize(std::span<const int> dofs) {
+  const double c1 = 2.0 / options_.time_step;
+  const int m = static_cast<int>(dofs.size());
+  const int count = static_cast<int>(local_.dofs.size());
+  // u = u_pred + H f, v = V u + v_bar (H, V block diagonal: modal L, physical block).
+  LocalLinearization& linear = newton_.Linearization(m);
+  linear.use_rate_map = true;
+  linear.flexibility.setZero();
+  linear.rate_map.setZero();
+  for (int i = 0; i < m; ++i) modal_position_[i] = physical_position_[i] = -1;
+  for (int k = 0; k < count; ++k) modal_position_[modal_local_[k]] = k;
+  work_local_.noalias() = free_v_ - local_rate_map_ * free_u_;
+  for (int i = 0; i < m; ++i) {
+    if (const int k = modal_position_[i]; k >= 0) {
+      linear.predicted(i) = free_u_(k);
+      linear.velocity_offset(i) = work_local_(k);
+    } else {
+      const int p = physical_index_[dofs[i]];
+      WT_CHECK(p >= 0, "local DOF in neither block");
+      physical_position_[i] = p;
+      linear.predicted(i) = physical_pred_(p);
+      linear.velocity_offset(i) = physical_vbar_(p);
     }
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; j < m; ++j) {
-        if (modal_position[i] >= 0 && modal_position[j] >= 0) {
-          flexibility(i, j) = local_flexibility_(modal_position[i], modal_position[j]);
-          rate_map(i, j) = local_rate_map_(modal_position[i], modal_position[j]);
-        } else if (physical_position[i] >= 0 && physical_position[j] >= 0) {
-          flexibility(i, j) = physical_flexibility_(physical_position[i], physical_position[j]);
-          rate_map(i, j) = i == j ? c1 : 0.0;
-        }
-      }
-    // Warm start: the accepted force extrapolated over the last steps.
-    const LocalVector warm = force_history_.Extrapolate(dofs);
-    u_local = u_pred + flexibility * warm;
-    // Modified Newton: the factored Jacobian is kept across steps while the contact's DOFs stay
-    // the same and the iteration contracts fast; it is refreshed otherwise. The converged
-    // state is the same to the tolerance; only the path to it differs.
-    bool refresh = !jacobian_valid_ || !std::equal(dofs.begin(), dofs.end(), jacobian_dofs_.begin(),
-                                                   jacobian_dofs_.end());
-    int iteration = 0;
-    bool converged = false, last_evaluated = false;
-    double previous_size = INFINITY;
-    for (; iteration < options_.max_newton_iterations; ++iteration) {
-      v_local.noalias() = rate_map * u_local;
-      v_local += v_bar;
-      nonlinearity_->Evaluate(u_local, v_local, &force, refresh ? &dforce_du : nullptr,
-                              refresh ? &dforce_dv : nullptr);
-      residual = u_local - u_pred - flexibility * force;
-      if (refresh) {
-        // Coefficient-based products: these matrices are at most 32 x 32.
-        jacobian = dforce_du;
-        jacobian.noalias() += dforce_dv.lazyProduct(rate_map);
-        jacobian = LocalMatrix::Identity(m, m) - flexibility.lazyProduct(jacobian);
-        jacobian_lu_.compute(jacobian);
-        jacobian_dofs_.assign(dofs.begin(), dofs.end());
-        jacobian_valid_ = true;
-        ++stats_jacobians_;
-        refresh = false;
-      }
-      correction = jacobian_lu_.solve(residual);
-      if (correction.allFinite() && correction.cwiseAbs().maxCoeff() <= options_.newton_tolerance) {
-        // Converged at the point just evaluated: keep it, so that the force, the contact's
-        // accepted state and u agree exactly (the correction is below the tolerance).
-        converged = last_evaluated = true;
-        ++iteration;
-        break;
-      }
-      // Cycling across a jump of the contact law (the damper engages at first touch): after
-      // kCycling iterations the steps are halved, which bisects to the jump.
-      if (iteration >= kCycling) correction *= std::ldexp(1.0, kCycling - iteration);
-      u_local -= correction;
-      if (!correction.allFinite()) break;
-      const double size = correction.cwiseAbs().maxCoeff();
-      // Converged; or stalled within 100 tolerances (the damper's frozen weights make the
-      // Jacobian approximate, so the last digits may not contract).
-      if (size <= options_.newton_tolerance ||
-          (iteration >= 4 && size <= 100 * options_.newton_tolerance && size >= previous_size)) {
-        converged = true;
-        ++iteration;
-        break;
-      }
-      // Slow contraction (the contact opened or closed): a fresh Jacobian next time; after a
-      // few iterations, full Newton.
-      if (size > 0.1 * previous_size || iteration >= 4) refresh = true;
-      previous_size = size;
-    }
-    if (!converged) {
-      ThrowContactNotConverged(step_index, t_next, options_.max_newton_iterations);
-    }
-    if (!last_evaluated) {
-      // Stopped after a correction (stalled or bisected): evaluate the final point.
-      v_local.noalias() = rate_map * u_local;
-      v_local += v_bar;
-      nonlinearity_->Evaluate(u_local, v_local, &force, nullptr, nullptr);
-    }
-    stats_.newton_iterations += iteration;
-    stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, iteration);
-    const double size = u_local.cwiseAbs().maxCoeff();
-    if (!std::isfinite(size) || size > 1.0 || !force.allFinite() || !v_local.allFinite()) {
-      ThrowDiverged(step_index, t_next, size);
-    }
-    physical_force_.setZero();
-    for (int i = 0; i < m; ++i) {
-      u_(dofs[i]) = u_local(i);
-      v_(dofs[i]) = v_local(i);
-      if (modal_position[i] >= 0) local_force_(modal_position[i]) = force(i);
-      if (physical_position[i] >= 0) physical_force_(physical_position[i]) += force(i);
-    }
-    if (!physical_.empty()) physical_pred_.noalias() += physical_flexibility_ * physical_force_;
-    force_history_.Push(dofs, force);
   }
-  if (nonlinearity_) nonlinearity_->AcceptStep();
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) {
+      const int mi = modal_position_[i], mj = modal_position_[j];
+      const int pi = physical_position_[i], pj = physical_position_[j];
+      if (mi >= 0 && mj >= 0) {
+        linear.flexibility(i, j) = local_flexibility_(mi, mj);
+        linear.rate_map(i, j) = local_rate_map_(mi, mj);
+      } else if (pi >= 0 && pj >= 0) {
+        linear.flexibility(i, j) = physical_flexibility_(pi, pj);
+        linear.rate_map(i, j) = i == j ? c1 : 0.0;
+      }
+    }
+}
 
-  // Modal update with the accepted force: eta_{n+1} and its rate.
+void ModalTrapezoidal::SolveLocal(std::span<const int> dofs, long step_index, double t_next) {
+  const int m = static_cast<int>(dofs.size());
+  Linearize(dofs);
+  const LocalNewtonResult result = newton_.Solve(nonlinearity_, dofs);
+  if (!result.converged())
+    ThrowContactNotConverged(step_index, t_next, options_.newton.max_iterations);
+  const LocalVector& u_local = newton_.displacement();
+  const LocalVector& v_local = newton_.velocity();
+  const LocalVector& force = newton_.force();
+  stats_.newton_iterations += result.iterations;
+  stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, result.iterations);
+  const double size = u_local.cwiseAbs().maxCoeff();
+  if (!std::isfinite(size) || size > 1.0 || !force.allFinite() || !v_local.allFinite()) {
+    ThrowDiverged(step_index, t_next, size);
+  }
+  physical_force_.setZero();
+  for (int i = 0; i < m; ++i) {
+    u_(dofs[i]) = u_local(i);
+    v_(dofs[i]) = v_local(i);
+    if (modal_position_[i] >= 0) local_force_(modal_position_[i]) = force(i);
+    if (physical_position_[i] >= 0) physical_force_(physical_position_[i]) += force(i);
+  }
+  if (!physical_.empty()) physical_pred_.noalias() += physical_flexibility_ * physical_force_;
+  newton_.Record(dofs, force);
+}
+
+void ModalTrapezoidal::UpdateModes() {
+  // eta_{n+1} and its rate with the accepted force.
   static_assert(modal_kernels::kMaxUpdateRows >= LocalNonlinearity::kMaxDofs);
+  const int count = static_cast<int>(local_.dofs.size());
   modal_kernels::TrapezoidalUpdate(
       mode_count_, count, local_.shape_re.data(), local_.shape_im.data(), local_force_.data(),
       decay_re_.data(), decay_im_.data(), input_re_.data(), input_im_.data(), lambda_re_.data(),
       lambda_im_.data(), weight_.data(), state_re_.data(), state_im_.data(), state_rate_re_.data(),
       state_rate_im_.data(), eta_re_.data(), eta_im_.data(), eta_rate_re_.data(),
       eta_rate_im_.data(), accel_re_.data(), accel_im_.data());
-  // Observed DOFs: kept modes plus the residual flexibility.
+}
+
+void ModalTrapezoidal::UpdateObserved() {
+  // Kept modes plus the residual flexibility.
+  const double h = options_.time_step;
+  const int count = static_cast<int>(local_.dofs.size());
   if (const int rows = static_cast<int>(displacement_rows_.dofs.size()); rows > 0) {
     const modal_kernels::ComplexSpan vectors[] = {{eta_re_.data(), eta_im_.data()}};
     double* const out[] = {displacement_work_.data()};
@@ -453,19 +415,21 @@ void ModalTrapezoidal::Step() {
       a_(dof) = motion_a_(o) + residual_a;
     }
   }
-  // Physical block: Newmark updates.
-  if (!physical_.empty()) {
-    physical_a_ = physical_abar_ + c0 * physical_pred_;
-    physical_v_ = physical_vbar_ + c1 * physical_pred_;
-    physical_u_ = physical_pred_;
-    for (size_t i = 0; i < physical_.size(); ++i) {
-      u_(physical_[i]) = physical_u_(i);
-      v_(physical_[i]) = physical_v_(i);
-      a_(physical_[i]) = physical_a_(i);
-    }
+}
+
+void ModalTrapezoidal::UpdatePhysical() {
+  // Newmark updates.
+  if (physical_.empty()) return;
+  const double h = options_.time_step;
+  const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
+  physical_a_ = physical_abar_ + c0 * physical_pred_;
+  physical_v_ = physical_vbar_ + c1 * physical_pred_;
+  physical_u_ = physical_pred_;
+  for (size_t i = 0; i < physical_.size(); ++i) {
+    u_(physical_[i]) = physical_u_(i);
+    v_(physical_[i]) = physical_v_(i);
+    a_(physical_[i]) = physical_a_(i);
   }
-  time_ = t_next;
-  ++stats_.steps;
 }
 
 }  // namespace wt

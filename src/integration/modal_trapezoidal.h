@@ -13,41 +13,53 @@
 // replaced by their static residual flexibility R at the contact and at the observed DOFs
 // (Craig & Kurdila, Fundamentals of Structural Dynamics, 2nd ed., 2006, sec. 14.6): u_res = R f,
 // with v_res and a_res its backward differences. The physical block is integrated by Newmark
-// directly, and the contact is solved by Newton inside each step on its local DOFs, as in
-// GeneralizedAlpha, with the local displacements and velocities affine in the local force:
+// directly, and the local nonlinearities are solved inside each step by LocalNewton (modified
+// Newton) on their DOFs, with the local displacements and velocities affine in the local force:
 //
-//   u_L = u_free + H_u f_L,  v_L = v_free + H_v f_L.
+//   u_L = u_free + H_u f_L,  v_L = v_free + H_v f_L,  so  v_L = V u_L + (v_free - V u_free),
+//   V = H_v H_u^-1 (and c1 = 2/h on the physical block).
 //
 // Only the DOFs given to Observe(), the contact's DOFs and the physical block are kept current
 // in displacement()/velocity()/acceleration(); that is where the speed comes from.
 #pragma once
 
 #include <Eigen/LU>
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "integration/complex_modes.h"
-#include "integration/local_force_history.h"
+#include "integration/local_newton.h"
+#include "integration/local_nonlinearity_set.h"
 #include "integration/second_order_system.h"
 #include "integration/time_integrator.h"
 
 namespace wt {
 
 struct ModalTrapezoidalOptions {
-  double time_step = 5e-6;          // s
-  double newton_tolerance = 1e-13;  // m, max |correction| of the local displacements
-  int max_newton_iterations = 50;
+  double time_step = 5e-6;  // s
+  // The local Newton solve of each step; modified Newton (the factored Jacobian is kept while
+  // the local DOFs stay the same): the local flexibility is cheap, the Evaluate with Jacobians
+  // is not.
+  LocalNewtonOptions newton{.reuse_jacobian = true};
   bool IsValid(std::string* error) const;
 };
 
 class ModalTrapezoidal final : public TimeIntegrator {
  public:
-  // `system` and `nonlinearity` must outlive the integrator; `modes` are those of the leading
-  // modal_dofs x modal_dofs block of `system`.
+  // `system` and the nonlinearities must outlive the integrator; `modes` are those of the
+  // leading modal_dofs x modal_dofs block of `system`. Several nonlinearities are solved
+  // together in each step (LocalNonlinearitySet); null entries are skipped.
+  ModalTrapezoidal(const SecondOrderSystem& system, int modal_dofs,
+                   std::shared_ptr<const ComplexModes> modes,
+                   std::span<LocalNonlinearity* const> nonlinearities,
+                   const ModalTrapezoidalOptions& options);
   ModalTrapezoidal(const SecondOrderSystem& system, int modal_dofs,
                    std::shared_ptr<const ComplexModes> modes, LocalNonlinearity* nonlinearity,
-                   const ModalTrapezoidalOptions& options);
+                   const ModalTrapezoidalOptions& options)
+      : ModalTrapezoidal(system, modal_dofs, std::move(modes),
+                         std::span<LocalNonlinearity* const>(&nonlinearity, 1), options) {}
 
   void Observe(std::span<const int> displacement_dofs, std::span<const int> motion_dofs) override;
   // The modal block must start at rest in static equilibrium (v0 = a0 = 0 there).
@@ -74,12 +86,24 @@ class ModalTrapezoidal final : public TimeIntegrator {
   void Gather(Rows* rows) const;
   // Re-gathers the mode shapes and flexibilities when the contact's modal DOFs change.
   void SetLocalDofs(std::span<const int> dofs);
+  // The step in its parts: the free responses (modal predictor on L, Newmark's predictor of
+  // the physical block); the local solve, which writes the accepted local state and force;
+  // the modal update and the observed DOFs; the physical block's Newmark update.
+  void PredictFree();
+  void SolveLocal(std::span<const int> dofs, long step_index, double t_next);
+  // Fills the solve's linearisation on `dofs` from the free responses and the flexibilities.
+  void Linearize(std::span<const int> dofs);
+  void UpdateModes();
+  void UpdateObserved();
+  void UpdatePhysical();
 
   const SecondOrderSystem& system_;
   const int modal_dofs_;
   std::shared_ptr<const ComplexModes> modes_;
-  LocalNonlinearity* nonlinearity_;
+  LocalNonlinearitySet local_set_;
+  LocalNonlinearity* nonlinearity_;  // &local_set_, or null without nonlinearities
   ModalTrapezoidalOptions options_;
+  LocalNewton newton_;
   int mode_count_ = 0;
 
   // Per-mode constants and state (structure of arrays).
@@ -115,13 +139,8 @@ class ModalTrapezoidal final : public TimeIntegrator {
   Eigen::VectorXd physical_load_, physical_u_, physical_v_, physical_a_, physical_pred_;
   Eigen::VectorXd physical_abar_, physical_vbar_, physical_rhs_, physical_force_;
 
-  // The factored contact Jacobian of the modified Newton iteration.
-  Eigen::PartialPivLU<LocalMatrix> jacobian_lu_;
-  std::vector<int> jacobian_dofs_;
-  bool jacobian_valid_ = false;
-  long stats_jacobians_ = 0;
-  // The last accepted local force, for the warm start of the contact iteration.
-  LocalForceHistory force_history_;
+  // Position of each entry of dofs() in L (modal) or in the physical block; -1 if not there.
+  std::array<int, LocalNonlinearity::kMaxDofs> modal_position_, physical_position_;
 
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;

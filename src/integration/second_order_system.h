@@ -3,7 +3,8 @@
 //   M a + C v + K u = f_const + f_local(t, u_S, v_S)
 //
 // M, C, K are constant and sparse; f_local acts on a small, time-dependent set S of DOFs (the
-// contact) and is the only nonlinearity. The integrator knows nothing else about the physics.
+// contact, nonlinear supports: LocalNonlinearitySet concatenates several) and is the only
+// nonlinearity. The integrator knows nothing else about the physics.
 #pragma once
 
 #include <Eigen/Dense>
@@ -34,7 +35,11 @@ class LocalNonlinearity {
   virtual void BeginStep(double t) = 0;
   virtual std::span<const int> dofs() const = 0;
   // Load on the DOFs of S (same sign as f_const) at local displacements u and velocities v, and
-  // its Jacobians. Any of the output pointers may be null.
+  // its Jacobians. Any of the output pointers may be null. Entry i of u, v and force belongs
+  // to dofs()[i]; dforce_du(i, j) = d force(i) / d u(j), row i the loaded DOF dofs()[i], column
+  // j the displaced DOF dofs()[j] (likewise dforce_dv). Same sign as the force: a spring to
+  // ground on DOF i, force(i) = -k u(i), has dforce_du(i, i) = -k; the integrators' Jacobian is
+  // I - H (dforce_du + dforce_dv V) (local_newton.h). The outputs are resized to |S|.
   virtual void Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
                         LocalMatrix* dforce_du, LocalMatrix* dforce_dv) = 0;
   // The last Evaluate is the accepted state of the step.

@@ -16,14 +16,31 @@
 
 namespace wt {
 
+namespace {
+
+WheelRailContactParams ContactParamsOf(const Case& c) {
+  WheelRailContactParams p;
+  p.contact = c.contact;
+  p.wheel = c.wheel;
+  p.rail = c.rail;
+  p.speed = c.vehicle.speed_kmh / 3.6;
+  p.start_position = c.vehicle.start_position;
+  p.contact_damping =
+      c.vehicle.contact_damper == ContactDamperMode::kContact ? c.vehicle.contact_damping : 0.0;
+  p.duration = c.simulation.duration;
+  return p;
+}
+
+}  // namespace
+
 Simulation::Simulation(const Case& c) : case_(c) {
-  track_ = std::make_unique<TrackModel>(case_);
+  track_ = std::make_unique<TrackModel>(case_.rail, case_.track);
   vehicle_ = std::make_unique<VehicleChain>(case_.vehicle, track_->dof_count());
   profile_ =
       std::make_unique<WheelProfile>(case_.wheel.radius, case_.wheel.defect, case_.wheel.harmonics);
   irregularity_ = std::make_unique<RailIrregularity>(case_.irregularity);
-  contact_ = std::make_unique<WheelRailContact>(case_, *track_, vehicle_->contact_dof(), *profile_,
-                                                *irregularity_);
+  contact_ = std::make_unique<WheelRailContact>(ContactParamsOf(case_), *track_,
+                                                vehicle_->contact_dof(), *profile_, *irregularity_);
   const int n = track_->dof_count() + vehicle_->size();
   Triplets m, c_, k;
   track_->Assemble(&m, &c_, &k);
@@ -52,141 +69,6 @@ double Simulation::RailDeflection(const Eigen::VectorXd& state, double x) const 
   return w;
 }
 
-StaticState Simulation::SolveStatic() {
-  // Track alone under its self-weight and the wheel load; the vehicle chain follows from
-  // equilibrium (each spring carries the weight above it).
-  const int nt = track_->dof_count();
-  const double gravity = case_.simulation.gravity;
-  const double weight = vehicle_->total_weight(gravity);
-  SparseMatrix k_track = system_.stiffness.topLeftCorner(nt, nt);
-  Eigen::SimplicialLDLT<SparseMatrix> factor(k_track);
-  if (factor.info() != Eigen::Success)
-    throw SimulationError("the track stiffness matrix is singular: the track is not supported");
-  const Eigen::VectorXd track_load = system_.constant_load.head(nt);
-  const Eigen::VectorXd u_track = factor.solve(track_load);
-
-  contact_->set_static(true);
-  contact_->BeginStep(0.0);
-  const auto dofs = contact_->dofs();
-  const int m = static_cast<int>(dofs.size());
-  const int wheel = contact_->wheel_local_index();
-  // Responses of the track to unit loads on the local rail DOFs.
-  Eigen::MatrixXd responses = Eigen::MatrixXd::Zero(nt, m);
-  Eigen::VectorXd unit = Eigen::VectorXd::Zero(nt);
-  for (int j = 0; j < m; ++j) {
-    if (j == wheel) continue;
-    unit(dofs[j]) = 1.0;
-    responses.col(j) = factor.solve(unit);
-    unit(dofs[j]) = 0.0;
-  }
-  using LocalVector = LocalNonlinearity::LocalVector;
-  using LocalMatrix = LocalNonlinearity::LocalMatrix;
-  LocalMatrix flexibility = LocalMatrix::Zero(m, m);
-  LocalVector u_lin(m);
-  for (int i = 0; i < m; ++i) {
-    u_lin(i) = i == wheel ? 0.0 : u_track(dofs[i]);
-    if (i == wheel) continue;
-    for (int j = 0; j < m; ++j)
-      if (j != wheel) flexibility(i, j) = responses(dofs[i], j);
-  }
-
-  // Initial guess: the rail deflected by the wheel load at the wheel centre, the wheel pressed
-  // in by 1.5 times the Hertz penetration at the deepest ray.
-  LocalVector u = u_lin, v = LocalVector::Zero(m), force(m);
-  LocalMatrix dforce_du(m, m), dforce_dv(m, m);
-  {
-    const double x = contact_->wheel_position(0.0);
-    // Wheel load at the element of the wheel centre, lumped by the shape functions.
-    int element;
-    double xi;
-    track_->Locate(x, &element, &xi);
-    const HermiteShape shape = EvaluateHermite(xi, track_->element_length());
-    const auto element_dofs = track_->element_dofs(element);
-    for (int i = 0; i < m; ++i) {
-      if (i == wheel) continue;
-      for (int e = 0; e < 4; ++e) {
-        if (element_dofs[e] < 0) continue;
-        for (int j = 0; j < m; ++j)
-          if (dofs[j] == element_dofs[e]) u(i) += flexibility(i, j) * weight * shape.value[e];
-      }
-    }
-    u(wheel) = -1.0;  // far above the rail: all gaps negative
-    contact_->Evaluate(u, v, &force, nullptr, nullptr);
-  }
-  // Largest penetration at u(wheel) = -1 gives the offset to the deepest ray.
-  contact_->AcceptStep();
-  const double gap_at_minus_one = contact_->accepted().penetration;
-  const double hertz_penetration =
-      std::pow(weight / contact_->hertz_constant(), 1.0 / case_.contact.exponent);
-  u(wheel) = -1.0 + (1.5 * hertz_penetration - gap_at_minus_one);
-
-  LocalVector residual(m), correction(m);
-  LocalMatrix jacobian(m, m);
-  auto evaluate_residual = [&](const LocalVector& x, LocalVector* r, LocalMatrix* j) {
-    contact_->Evaluate(x, v, &force, j ? &dforce_du : nullptr, nullptr);
-    *r = x - u_lin - flexibility * force;
-    (*r)(wheel) = (force(wheel) + weight) / weight;  // force on the wheel balances its weight
-    if (j) {
-      *j = LocalMatrix::Identity(m, m) - flexibility * dforce_du;
-      j->row(wheel) = dforce_du.row(wheel) / weight;
-    }
-  };
-  bool converged = false;
-  for (int iteration = 0; iteration < 200 && !converged; ++iteration) {
-    evaluate_residual(u, &residual, &jacobian);
-    correction = jacobian.partialPivLu().solve(residual);
-    if (!correction.allFinite()) break;
-    // Keep the wheel in contact: halve a step that would lift it off entirely.
-    double step = 1.0;
-    LocalVector trial = u - correction;
-    for (int halving = 0; halving < 30; ++halving) {
-      contact_->Evaluate(trial, v, &force, nullptr, nullptr);
-      if (force(wheel) < 0.0) break;
-      step *= 0.5;
-      trial = u - step * correction;
-    }
-    u = trial;
-    converged = (step * correction).cwiseAbs().maxCoeff() <= 1e-15 + 1e-12 * hertz_penetration;
-  }
-  evaluate_residual(u, &residual, nullptr);
-  if (!converged || std::abs(residual(wheel)) > 1e-9)
-    throw SimulationError("the static equilibrium of the wheel on the rail did not converge");
-  contact_->AcceptStep();
-  contact_->set_static(false);
-
-  StaticState s;
-  s.displacement = Eigen::VectorXd::Zero(system_.size());
-  s.displacement.head(nt) = u_track;
-  for (int j = 0; j < m; ++j)
-    if (j != wheel) s.displacement.head(nt) += force(j) * responses.col(j);
-  vehicle_->StaticDisplacements(gravity, u(wheel), &s.displacement);
-  s.wheel_load = contact_->accepted().force;
-  s.penetration = contact_->accepted().penetration;
-  s.contact_displacement = u(wheel);
-  s.rail_deflection = RailDeflection(s.displacement, contact_->wheel_position(0.0));
-  return s;
-}
-
-std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderSystem& system,
-                                               LocalNonlinearity* nonlinearity) {
-  const double dt = c.simulation.time_step;
-  GeneralizedAlphaOptions options;
-  switch (c.integration.scheme) {
-    case SchemeKind::kNewmark:
-      options = GeneralizedAlphaOptions::Newmark(dt);
-      break;
-    case SchemeKind::kGeneralizedAlpha:
-      options = GeneralizedAlphaOptions::ChungHulbert(dt, c.integration.rho_infinity);
-      break;
-    case SchemeKind::kHht:
-      options = GeneralizedAlphaOptions::Hht(dt, c.integration.hht_alpha);
-      break;
-  }
-  options.newton_tolerance = c.contact.newton_tolerance;
-  options.max_newton_iterations = c.contact.max_iterations;
-  return std::make_unique<GeneralizedAlpha>(system, nonlinearity, options);
-}
-
 void Simulation::PrepareSolver() {
   if (case_.integration.solver != SolverKind::kModal || modes_) return;
   const int nt = track_->dof_count();
@@ -196,18 +78,6 @@ void Simulation::PrepareSolver() {
   modes_ = ComplexModes::Shared(system_.mass.topLeftCorner(nt, nt),
                                 system_.damping.topLeftCorner(nt, nt),
                                 system_.stiffness.topLeftCorner(nt, nt), options);
-}
-
-std::unique_ptr<TimeIntegrator> Simulation::MakeIntegrator() {
-  if (case_.integration.solver == SolverKind::kDirect)
-    return wt::MakeIntegrator(case_, system_, contact_.get());
-  PrepareSolver();
-  ModalTrapezoidalOptions options;
-  options.time_step = case_.simulation.time_step;
-  options.newton_tolerance = case_.contact.newton_tolerance;
-  options.max_newton_iterations = case_.contact.max_iterations;
-  return std::make_unique<ModalTrapezoidal>(system_, track_->dof_count(), modes_, contact_.get(),
-                                            options);
 }
 
 namespace {

@@ -24,8 +24,9 @@ SupportParams SupportAt(const TrackParams& track, int sleeper_index) {
   return s;
 }
 
-TrackModel::TrackModel(const Case& c) : case_(c) {
-  const TrackParams& t = c.track;
+TrackModel::TrackModel(const RailParams& rail, const TrackParams& track)
+    : rail_(rail), track_(track) {
+  const TrackParams& t = track_;
   sleepers_ = t.discrete_supports ? t.sleepers : 0;
   layers_ = static_cast<int>(t.support.ballast_mass.size());
   elements_per_bay_ = t.elements_per_bay;
@@ -35,7 +36,7 @@ TrackModel::TrackModel(const Case& c) : case_(c) {
 
   rail_dofs_.assign(2 * rail_nodes_, -1);
   support_dofs_.assign(std::max(sleepers_, 0) * (layers_ + 1), -1);
-  const RailEnd end = c.rail.end_condition;
+  const RailEnd end = rail_.end_condition;
   int next = 0;
   for (int node = 0; node < rail_nodes_; ++node) {
     const bool is_end = node == 0 || node == rail_nodes_ - 1;
@@ -78,7 +79,7 @@ void AddElement(Triplets* list, const std::array<int, 4>& dofs, const Eigen::Mat
 }  // namespace
 
 void TrackModel::Assemble(Triplets* mass, Triplets* damping, Triplets* stiffness) const {
-  const RailParams& r = case_.rail;
+  const RailParams& r = rail_;
   const double le = element_length_;
   const Eigen::Matrix4d k_e = BendingStiffness(r.youngs_modulus * r.second_moment, le) +
                               GeometricStiffness(r.axial_force, le) +
@@ -92,7 +93,7 @@ void TrackModel::Assemble(Triplets* mass, Triplets* damping, Triplets* stiffness
     if (r.foundation_damping != 0.0) AddElement(damping, dofs, c_e);
   }
   for (int s = 0; s < sleepers_; ++s) {
-    const SupportParams p = SupportAt(case_.track, s);
+    const SupportParams p = SupportAt(track_, s);
     const int rail = rail_deflection_dof(sleeper_node(s));
     const int sleeper = sleeper_dof(s);
     mass->emplace_back(sleeper, sleeper, p.sleeper_mass);
@@ -116,9 +117,9 @@ void TrackModel::Assemble(Triplets* mass, Triplets* damping, Triplets* stiffness
 }
 
 void TrackModel::AddSelfWeight(double gravity, Eigen::VectorXd* load) const {
-  if (!case_.track.self_weight) return;
+  if (!track_.self_weight) return;
   const double le = element_length_;
-  const double w = case_.rail.mass_per_length * gravity;
+  const double w = rail_.mass_per_length * gravity;
   // Consistent load of a uniform weight: [1/2, l/12, 1/2, -l/12] * w * l.
   for (int e = 0; e < elements(); ++e) {
     const auto dofs = element_dofs(e);
@@ -127,7 +128,7 @@ void TrackModel::AddSelfWeight(double gravity, Eigen::VectorXd* load) const {
       if (dofs[i] >= 0) (*load)(dofs[i]) += f[i];
   }
   for (int s = 0; s < sleepers_; ++s) {
-    const SupportParams p = SupportAt(case_.track, s);
+    const SupportParams p = SupportAt(track_, s);
     (*load)(sleeper_dof(s)) += p.sleeper_mass * gravity;
     for (int j = 0; j < layers_; ++j) (*load)(ballast_dof(s, j)) += p.ballast_mass[j] * gravity;
   }

@@ -13,8 +13,8 @@
 #include <cmath>
 #include <vector>
 
-#include "model/case.h"
 #include "track/beam_element.h"
+#include "track/track_params.h"
 
 namespace wt {
 
@@ -25,8 +25,11 @@ SupportParams SupportAt(const TrackParams& track, int sleeper_index /* 0-based *
 
 class TrackModel {
  public:
-  explicit TrackModel(const Case& c);
+  // Keeps its own copies of the parameters.
+  TrackModel(const RailParams& rail, const TrackParams& track);
 
+  const RailParams& rail_params() const { return rail_; }
+  const TrackParams& track_params() const { return track_; }
   int dof_count() const { return dof_count_; }
   int rail_nodes() const { return rail_nodes_; }
   int elements() const { return rail_nodes_ - 1; }
@@ -62,7 +65,8 @@ class TrackModel {
   void AddSelfWeight(double gravity, Eigen::VectorXd* load) const;
 
  private:
-  const Case& case_;
+  RailParams rail_;
+  TrackParams track_;
   int rail_nodes_ = 0, sleepers_ = 0, layers_ = 0, elements_per_bay_ = 1, dof_count_ = 0;
   double element_length_ = 0.0;
   bool discrete_supports_ = true;

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "model/case.h"
 #include "track/track_model.h"
+#include "vehicle/vehicle_params.h"
 
 namespace wt {
 

@@ -121,7 +121,7 @@ TEST(ModalTrapezoidal, AllModesReproduceNewmarkToRoundOff) {
   Bumper direct_bumper(2, 5, 5e7, 2e3), modal_bumper(2, 5, 5e7, 2e3);
   const Model model = MakeModel(&direct_bumper);
   GeneralizedAlphaOptions direct_options = GeneralizedAlphaOptions::Newmark(dt);
-  direct_options.newton_tolerance = 1e-15;
+  direct_options.newton.tolerance = 1e-15;
   GeneralizedAlpha direct(model.system, &direct_bumper, direct_options);
   const Histories expected = Integrate(&direct, model.static_state, steps);
 
@@ -135,7 +135,7 @@ TEST(ModalTrapezoidal, AllModesReproduceNewmarkToRoundOff) {
   ASSERT_EQ(modes->size(), 5);
   ModalTrapezoidalOptions options;
   options.time_step = dt;
-  options.newton_tolerance = 1e-15;
+  options.newton.tolerance = 1e-15;
   ModalTrapezoidal modal(model.system, 5, modes, &modal_bumper, options);
   const Histories got = Integrate(&modal, model.static_state, steps);
 

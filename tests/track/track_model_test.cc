@@ -29,7 +29,7 @@ SparseMatrix Assemble(const TrackModel& track, int which) {
 
 TEST(TrackModelTopology, PaperCaseHas726TrackDofsAnd730InAll) {
   const Case c;  // defaults = the paper case
-  const TrackModel track(c);
+  const TrackModel track(c.rail, c.track);
   // 31 sleepers, 30 bays x 10 elements: 301 nodes x 2 + 31 x (sleeper + 3 layers) = 726.
   EXPECT_EQ(track.rail_nodes(), 301);
   EXPECT_EQ(track.elements(), 300);
@@ -42,7 +42,7 @@ TEST(TrackModelTopology, PaperCaseHas726TrackDofsAnd730InAll) {
 
 TEST(TrackModelTopology, Node31IsAtSleeper4) {
   const Case c;
-  const TrackModel track(c);
+  const TrackModel track(c.rail, c.track);
   // Node 31 (1-based) = index 30; sleeper 4 = index 3.
   EXPECT_EQ(track.sleeper_node(3), 30);
   EXPECT_NEAR(track.node_position(30), 3 * 0.5435, kPositionTolerance);
@@ -63,10 +63,10 @@ TEST(TrackModelTopology, Node31IsAtSleeper4) {
 
 TEST(TrackModelTopology, EndConditionsRemoveTwoOrFourDofs) {
   Case c;
-  const int free_dofs = TrackModel(c).dof_count();
+  const int free_dofs = TrackModel(c.rail, c.track).dof_count();
   c.rail.end_condition = RailEnd::kPinned;
   {
-    const TrackModel pinned(c);
+    const TrackModel pinned(c.rail, c.track);
     EXPECT_EQ(pinned.dof_count(), free_dofs - 2);
     EXPECT_EQ(pinned.rail_deflection_dof(0), -1);
     EXPECT_EQ(pinned.rail_deflection_dof(300), -1);
@@ -75,7 +75,7 @@ TEST(TrackModelTopology, EndConditionsRemoveTwoOrFourDofs) {
   }
   c.rail.end_condition = RailEnd::kClamped;
   {
-    const TrackModel clamped(c);
+    const TrackModel clamped(c.rail, c.track);
     EXPECT_EQ(clamped.dof_count(), free_dofs - 4);
     EXPECT_EQ(clamped.rail_rotation_dof(0), -1);
     EXPECT_EQ(clamped.rail_rotation_dof(300), -1);
@@ -87,7 +87,7 @@ TEST(TrackModelTopology, EndConditionsRemoveTwoOrFourDofs) {
 // unstrained).
 TEST(TrackModelAssembly, RigidTranslationGivesTotalMassAndGroundSprings) {
   const Case c;
-  const TrackModel track(c);
+  const TrackModel track(c.rail, c.track);
   Eigen::VectorXd one = Eigen::VectorXd::Zero(track.dof_count());
   for (int node = 0; node < track.rail_nodes(); ++node) one(track.rail_deflection_dof(node)) = 1;
   for (int s = 0; s < track.sleepers(); ++s) {

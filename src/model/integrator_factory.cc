@@ -1,0 +1,40 @@
+// The integrators a case selects: MakeIntegrator (free and Simulation's).
+#include "integration/generalized_alpha.h"
+#include "integration/modal_trapezoidal.h"
+#include "model/simulation.h"
+
+namespace wt {
+
+std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderSystem& system,
+                                               LocalNonlinearity* nonlinearity) {
+  const double dt = c.simulation.time_step;
+  GeneralizedAlphaOptions options;
+  switch (c.integration.scheme) {
+    case SchemeKind::kNewmark:
+      options = GeneralizedAlphaOptions::Newmark(dt);
+      break;
+    case SchemeKind::kGeneralizedAlpha:
+      options = GeneralizedAlphaOptions::ChungHulbert(dt, c.integration.rho_infinity);
+      break;
+    case SchemeKind::kHht:
+      options = GeneralizedAlphaOptions::Hht(dt, c.integration.hht_alpha);
+      break;
+  }
+  options.newton.tolerance = c.contact.newton_tolerance;
+  options.newton.max_iterations = c.contact.max_iterations;
+  return std::make_unique<GeneralizedAlpha>(system, nonlinearity, options);
+}
+
+std::unique_ptr<TimeIntegrator> Simulation::MakeIntegrator() {
+  if (case_.integration.solver == SolverKind::kDirect)
+    return wt::MakeIntegrator(case_, system_, contact_.get());
+  PrepareSolver();
+  ModalTrapezoidalOptions options;
+  options.time_step = case_.simulation.time_step;
+  options.newton.tolerance = case_.contact.newton_tolerance;
+  options.newton.max_iterations = case_.contact.max_iterations;
+  return std::make_unique<ModalTrapezoidal>(system_, track_->dof_count(), modes_, contact_.get(),
+                                            options);
+}
+
+}  // namespace wt

@@ -1,0 +1,169 @@
+// Simulation::SolveStatic: the track alone under its self-weight and the wheel load; the
+// vehicle chain follows from equilibrium (each spring carries the weight above it). The
+// contact is solved by its own Newton iteration, not LocalNewton: its unknowns are the rail
+// DOFs and the wheel's position, whose equation is the balance of the contact force with the
+// vehicle's weight (no wheel row in the flexibility), and its steps are line-searched to keep
+// the wheel on the rail.
+#include <Eigen/LU>
+#include <Eigen/SparseCholesky>
+#include <cmath>
+
+#include "base/errors.h"
+#include "model/simulation.h"
+
+namespace wt {
+
+namespace {
+
+using LocalVector = LocalNonlinearity::LocalVector;
+using LocalMatrix = LocalNonlinearity::LocalMatrix;
+
+// The track's linear response on the contact's DOFs S: u_S = u_lin + F f_S, with the wheel's
+// row and column of F zero (the wheel is not a track DOF).
+struct TrackResponse {
+  Eigen::VectorXd u_track;    // the track under f_const alone
+  Eigen::MatrixXd responses;  // K^-1 e_j for each rail DOF j of S (column j; the wheel's zero)
+  LocalMatrix flexibility;    // F
+  LocalVector u_lin;          // u_track on S (0 at the wheel)
+};
+
+TrackResponse SolveTrack(const SparseMatrix& stiffness, const Eigen::VectorXd& load,
+                         std::span<const int> dofs, int wheel) {
+  const int nt = static_cast<int>(load.size());
+  const int m = static_cast<int>(dofs.size());
+  SparseMatrix k_track = stiffness.topLeftCorner(nt, nt);
+  Eigen::SimplicialLDLT<SparseMatrix> factor(k_track);
+  if (factor.info() != Eigen::Success)
+    throw SimulationError("the track stiffness matrix is singular: the track is not supported");
+  TrackResponse r;
+  r.u_track = factor.solve(load);
+  // Responses of the track to unit loads on the local rail DOFs.
+  r.responses = Eigen::MatrixXd::Zero(nt, m);
+  Eigen::VectorXd unit = Eigen::VectorXd::Zero(nt);
+  for (int j = 0; j < m; ++j) {
+    if (j == wheel) continue;
+    unit(dofs[j]) = 1.0;
+    r.responses.col(j) = factor.solve(unit);
+    unit(dofs[j]) = 0.0;
+  }
+  r.flexibility = LocalMatrix::Zero(m, m);
+  r.u_lin.resize(m);
+  for (int i = 0; i < m; ++i) {
+    r.u_lin(i) = i == wheel ? 0.0 : r.u_track(dofs[i]);
+    if (i == wheel) continue;
+    for (int j = 0; j < m; ++j)
+      if (j != wheel) r.flexibility(i, j) = r.responses(dofs[i], j);
+  }
+  return r;
+}
+
+// The contact's equilibrium: u on S with the rail at u_lin + F f(u) and the contact force on
+// the wheel balancing `weight`. Starts from `u`; returns the force on S at the solution.
+LocalVector SolveContact(WheelRailContact* contact, const TrackResponse& track, double weight,
+                         double hertz_penetration, LocalVector* u_pointer) {
+  LocalVector& u = *u_pointer;
+  const int m = static_cast<int>(u.size());
+  const int wheel = contact->wheel_local_index();
+  const LocalVector v = LocalVector::Zero(m);
+  LocalVector force(m), residual(m), correction(m);
+  LocalMatrix dforce_du(m, m), jacobian(m, m);
+  auto evaluate_residual = [&](const LocalVector& x, LocalVector* r, LocalMatrix* j) {
+    contact->Evaluate(x, v, &force, j ? &dforce_du : nullptr, nullptr);
+    *r = x - track.u_lin - track.flexibility * force;
+    (*r)(wheel) = (force(wheel) + weight) / weight;  // force on the wheel balances its weight
+    if (j) {
+      *j = LocalMatrix::Identity(m, m) - track.flexibility * dforce_du;
+      j->row(wheel) = dforce_du.row(wheel) / weight;
+    }
+  };
+  bool converged = false;
+  for (int iteration = 0; iteration < 200 && !converged; ++iteration) {
+    evaluate_residual(u, &residual, &jacobian);
+    correction = jacobian.partialPivLu().solve(residual);
+    if (!correction.allFinite()) break;
+    // Keep the wheel in contact: halve a step that would lift it off entirely.
+    double step = 1.0;
+    LocalVector trial = u - correction;
+    for (int halving = 0; halving < 30; ++halving) {
+      contact->Evaluate(trial, v, &force, nullptr, nullptr);
+      if (force(wheel) < 0.0) break;
+      step *= 0.5;
+      trial = u - step * correction;
+    }
+    u = trial;
+    converged = (step * correction).cwiseAbs().maxCoeff() <= 1e-15 + 1e-12 * hertz_penetration;
+  }
+  evaluate_residual(u, &residual, nullptr);
+  if (!converged || std::abs(residual(wheel)) > 1e-9)
+    throw SimulationError("the static equilibrium of the wheel on the rail did not converge");
+  return force;
+}
+
+// The start of SolveContact: the rail deflected by the wheel load at the wheel centre, the
+// wheel pressed in by 1.5 times the Hertz penetration at the deepest ray.
+LocalVector StaticInitialGuess(WheelRailContact* contact, const TrackModel& track_model,
+                               const TrackResponse& track, double weight,
+                               double hertz_penetration) {
+  const auto dofs = contact->dofs();
+  const int m = static_cast<int>(dofs.size());
+  const int wheel = contact->wheel_local_index();
+  LocalVector u = track.u_lin, v = LocalVector::Zero(m), force(m);
+  const double x = contact->wheel_position(0.0);
+  // Wheel load at the element of the wheel centre, lumped by the shape functions.
+  int element;
+  double xi;
+  track_model.Locate(x, &element, &xi);
+  const HermiteShape shape = EvaluateHermite(xi, track_model.element_length());
+  const auto element_dofs = track_model.element_dofs(element);
+  for (int i = 0; i < m; ++i) {
+    if (i == wheel) continue;
+    for (int e = 0; e < 4; ++e) {
+      if (element_dofs[e] < 0) continue;
+      for (int j = 0; j < m; ++j)
+        if (dofs[j] == element_dofs[e]) u(i) += track.flexibility(i, j) * weight * shape.value[e];
+    }
+  }
+  u(wheel) = -1.0;  // far above the rail: all gaps negative
+  contact->Evaluate(u, v, &force, nullptr, nullptr);
+  // Largest penetration at u(wheel) = -1 gives the offset to the deepest ray.
+  contact->AcceptStep();
+  const double gap_at_minus_one = contact->accepted().penetration;
+  u(wheel) = -1.0 + (1.5 * hertz_penetration - gap_at_minus_one);
+  return u;
+}
+
+}  // namespace
+
+StaticState Simulation::SolveStatic() {
+  const int nt = track_->dof_count();
+  const double gravity = case_.simulation.gravity;
+  const double weight = vehicle_->total_weight(gravity);
+  const Eigen::VectorXd track_load = system_.constant_load.head(nt);
+  contact_->set_static(true);
+  contact_->BeginStep(0.0);
+  const auto dofs = contact_->dofs();
+  const int m = static_cast<int>(dofs.size());
+  const int wheel = contact_->wheel_local_index();
+  const TrackResponse track = SolveTrack(system_.stiffness, track_load, dofs, wheel);
+
+  const double hertz_penetration =
+      std::pow(weight / contact_->hertz_constant(), 1.0 / case_.contact.exponent);
+  LocalVector u = StaticInitialGuess(contact_.get(), *track_, track, weight, hertz_penetration);
+  const LocalVector force = SolveContact(contact_.get(), track, weight, hertz_penetration, &u);
+  contact_->AcceptStep();
+  contact_->set_static(false);
+
+  StaticState s;
+  s.displacement = Eigen::VectorXd::Zero(system_.size());
+  s.displacement.head(nt) = track.u_track;
+  for (int j = 0; j < m; ++j)
+    if (j != wheel) s.displacement.head(nt) += force(j) * track.responses.col(j);
+  vehicle_->StaticDisplacements(gravity, u(wheel), &s.displacement);
+  s.wheel_load = contact_->accepted().force;
+  s.penetration = contact_->accepted().penetration;
+  s.contact_displacement = u(wheel);
+  s.rail_deflection = RailDeflection(s.displacement, contact_->wheel_position(0.0));
+  return s;
+}
+
+}  // namespace wt
