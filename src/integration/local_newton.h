@@ -22,7 +22,8 @@
 // evaluated (it is then the accepted state) or after the correction that brought it there
 // (the corrected point is evaluated once more). Across a jump of the force law (the contact
 // damper engaging at first touch) Newton cycles; after `bisect_after` iterations each
-// correction is halved once more than the one before, which bisects to the jump. With
+// correction is halved once more than the one before, so that the iteration settles near the
+// jump (within a small fraction of the cycle) instead of cycling, and stops there. With
 // `reuse_jacobian` (modified Newton) the factored J is kept across iterations and steps while
 // S stays the same and the iteration contracts fast; a stall within 100 tolerances after four
 // iterations then also counts as converged (frozen Jacobians need not contract the last
