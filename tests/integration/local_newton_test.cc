@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -378,6 +379,9 @@ TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   EXPECT_LT(MaxRelative(expected.a3, got_modal.a3), 1e-6);
   EXPECT_EQ(modal_a->closed_steps(), ref_a->closed_steps());
   EXPECT_EQ(modal_b->closed_steps(), ref_b->closed_steps());
+  std::printf("[two supports] closed %d and %d of %d steps; set vs one law %.2e, modal %.2e\n",
+              ref_a->closed_steps(), ref_b->closed_steps(), steps,
+              MaxRelative(expected.u3, got_direct.u3), MaxRelative(expected.u3, got_modal.u3));
 }
 
 TEST(LocalNewtonInIntegrators, ANonFiniteLawIsASimulationError) {
