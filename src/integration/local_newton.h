@@ -93,9 +93,9 @@ class LocalNewton {
   // The linearisation the next Solve uses, its vectors and matrices resized to m local DOFs
   // (contents unspecified; `rate` and `use_rate_map` keep their last values).
   LocalLinearization& Linearization(int m);
-  // Solves the step on `dofs` (nonlinearity->dofs(), after BeginStep). On return,
-  // displacement(), velocity() and force() are the last evaluated state, which is the accepted
-  // one when converged; the nonlinearity's last Evaluate was at that state.
+  // Solves the step on `dofs` (nonlinearity->dofs(), after BeginStep). When it converged,
+  // displacement(), velocity() and force() are the accepted state, and the nonlinearity's last
+  // Evaluate was at it; otherwise they are the last iterate (for diagnostics only).
   LocalNewtonResult Solve(LocalNonlinearity* nonlinearity, std::span<const int> dofs);
   const LocalVector& displacement() const { return u_; }
   const LocalVector& velocity() const { return v_; }

@@ -85,6 +85,35 @@ TEST(LocalNewton, ConvergesQuadraticallyOnASmoothLaw) {
   for (double ratio : ratios) EXPECT_NEAR(ratio, 1.0 / 3.0, kAsymptoticSpread / 3.0);
 }
 
+TEST(LocalNewton, ModifiedNewtonKeepsTheJacobianAndFindsTheSameRoot) {
+  // The smooth law of ConvergesQuadraticallyOnASmoothLaw, solved twice on the same DOF: with
+  // reuse_jacobian the second solve starts from the recorded force and needs no new Jacobian
+  // while it contracts fast.
+  auto law_function = [](double u, double* slope) {
+    *slope = -2 * u;
+    return -u * u;
+  };
+  LocalNewtonOptions options;
+  options.reuse_jacobian = true;
+  ScalarLaw law(0, law_function);
+  LocalNewton modified(options);
+  SetScalarProblem(&modified, 2.0, 1.0);
+  const LocalNewtonResult first = modified.Solve(&law, law.dofs());
+  ASSERT_TRUE(first.converged());
+  EXPECT_LT(modified.jacobian_factorizations(), first.iterations);
+  modified.Record(law.dofs(), modified.force());
+  const long factorizations = modified.jacobian_factorizations();
+  SetScalarProblem(&modified, 2.0 + 1e-6, 1.0);
+  const LocalNewtonResult second = modified.Solve(&law, law.dofs());
+  ASSERT_TRUE(second.converged());
+  EXPECT_EQ(modified.jacobian_factorizations(), factorizations);
+  // Root of u = p - u^2: (-1 + sqrt(1 + 4 p)) / 2. Stopped within the tolerance, or stalled
+  // within 100 tolerances (modified Newton's stall test).
+  const double p = 2.0 + 1e-6, root = (-1 + std::sqrt(1 + 4 * p)) / 2;
+  constexpr double kStallBand = 100 * 1e-13;
+  EXPECT_NEAR(modified.displacement()(0), root, kStallBand);
+}
+
 // A law with a jump at u = 0 (like the contact damper engaging at first touch): f = -u - 0.3
 // for u > 0, -u otherwise. With p = 0.1, h = 1 no u solves u = p + h f(u): plain Newton cycles
 // between -0.1 and 0.05 for ever (ReportsMaxIterationsWhenItCannotConverge), and the halved
