@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "base/errors.h"
-#include "model/case_io.h"
+#include "io/toml_file.h"
 
 namespace wt::calib {
 namespace {

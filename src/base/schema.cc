@@ -1,6 +1,7 @@
 #include "base/schema.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 
@@ -28,6 +29,26 @@ std::string SourceOf(const std::string& file, const toml::node& node) {
   const auto& begin = node.source().begin;
   if (begin.line == 0) return file;
   return file + ":" + std::to_string(begin.line);
+}
+
+SchemaStats& schema_stats() {
+  static SchemaStats stats;
+  return stats;
+}
+
+void RequirePlainName(const std::string& name, const std::string& source, const std::string& key,
+                      bool allow_dots_and_spaces) {
+  if (name.empty()) throw InputError(source, key, "must not be empty");
+  for (const char ch : name) {
+    const bool plain = std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
+                       (allow_dots_and_spaces && (ch == '.' || ch == ' '));
+    if (!plain)
+      throw InputError(source, key,
+                       "'" + name + "' may only contain letters, digits, " +
+                           (allow_dots_and_spaces ? "'_', '-', '.' and spaces" : "'_' and '-'"));
+  }
+  if (name.front() == '.' || name.front() == ' ')
+    throw InputError(source, key, "'" + name + "' must not start with '.' or a space");
 }
 
 namespace schema_detail {
@@ -168,6 +189,7 @@ std::vector<PathPart> ParsePath(const std::string& path, const std::string& sour
 void SetByPath(toml::table& doc, const std::string& path, const std::string& value_text,
                const std::string& source) {
   // Parse the value as TOML; fall back to a bare string so that --set contact.model=point works.
+  ++schema_stats().parses;
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value_text);

@@ -1,6 +1,7 @@
-// Template definitions of io/schema.h. Not to be included directly.
+// Template definitions of base/schema.h. Not to be included directly.
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -54,6 +55,10 @@ void Schema<Owner>::Real(std::string key, std::string unit, Range range, std::st
   f.to_text = [ref](const Owner& o) {
     return schema_detail::FormatReal(ref(const_cast<Owner&>(o)));
   };
+  f.real_ref = [ref](Owner& o, std::optional<size_t> index) -> double* {
+    return index ? nullptr : &ref(o);
+  };
+  f.value_range = range;
   fields_.push_back(std::move(f));
 }
 
@@ -73,6 +78,11 @@ void Schema<Owner>::OptionalReal(std::string key, std::string unit, Range range,
     const auto& v = ref(const_cast<Owner&>(o));
     return v ? schema_detail::FormatReal(*v) : std::string("(inherited)");
   };
+  f.real_ref = [ref](Owner& o, std::optional<size_t> index) -> double* {
+    std::optional<double>& v = ref(o);
+    return index || !v ? nullptr : &*v;
+  };
+  f.value_range = range;
   fields_.push_back(std::move(f));
 }
 
@@ -175,6 +185,11 @@ void Schema<Owner>::RealList(std::string key, std::string unit, Range range, std
   f.to_text = [ref](const Owner& o) {
     return schema_detail::FormatRealList(ref(const_cast<Owner&>(o)));
   };
+  f.real_ref = [ref](Owner& o, std::optional<size_t> index) -> double* {
+    std::vector<double>& v = ref(o);
+    return index && *index < v.size() ? &v[*index] : nullptr;
+  };
+  f.value_range = range;
   fields_.push_back(std::move(f));
 }
 
@@ -195,6 +210,11 @@ void Schema<Owner>::OptionalRealList(
     const auto& v = ref(const_cast<Owner&>(o));
     return v ? schema_detail::FormatRealList(*v) : std::string("(inherited)");
   };
+  f.real_ref = [ref](Owner& o, std::optional<size_t> index) -> double* {
+    std::optional<std::vector<double>>& v = ref(o);
+    return v && index && *index < v->size() ? &(*v)[*index] : nullptr;
+  };
+  f.value_range = range;
   fields_.push_back(std::move(f));
 }
 
@@ -268,15 +288,16 @@ void Schema<Owner>::Tables(std::string key, std::string doc,
   TableArray t;
   t.key = key;
   t.doc = doc;
-  t.decode = [ref, element, key](const toml::array& array, Owner& o, const std::string& file) {
+  t.decode = [ref, element](const toml::array& array, Owner& o, const std::string& file,
+                            const std::string& where) {
     std::vector<Element> values;
     for (size_t i = 0; i < array.size(); ++i) {
       const toml::table* table = array[i].as_table();
       if (!table)
-        schema_detail::ThrowAt(file, array[i], key + "[" + std::to_string(i) + "]",
+        schema_detail::ThrowAt(file, array[i], where + "[" + std::to_string(i) + "]",
                                "expected a table");
       Element e;
-      element->Decode(*table, e, file, {}, key + "[" + std::to_string(i) + "].");
+      element->Decode(*table, e, file, {}, where + "[" + std::to_string(i) + "].");
       values.push_back(std::move(e));
     }
     ref(o) = std::move(values);
@@ -288,6 +309,134 @@ void Schema<Owner>::Tables(std::string key, std::string doc,
   };
   t.reference = [element]() { return element->Reference(Element{}); };
   table_arrays_.push_back(std::move(t));
+}
+
+template <class Owner>
+template <class Section>
+void Schema<Owner>::Mount(const std::string& prefix, const Schema<Section>& section,
+                          std::function<Section&(Owner&)> access) {
+  for (const auto& inner : section.fields()) {
+    Field f = DescribedField(prefix + inner.key, inner.kind, inner.unit, inner.doc, inner.range,
+                             inner.optional);
+    f.decode = [decode = inner.decode, access](const toml::node& n, Owner& o,
+                                               const std::string& file, const std::string& where) {
+      decode(n, access(o), file, where);
+    };
+    // The section writes its key into a table of its own; the node moves under the full key.
+    f.encode = [encode = inner.encode, access, inner_key = inner.key, key = f.key](const Owner& o,
+                                                                                   toml::table& t) {
+      toml::table local;
+      encode(access(const_cast<Owner&>(o)), local);
+      if (toml::node* node = local.at_path(inner_key).node())
+        schema_detail::InsertDotted(t, key, std::move(*node));
+    };
+    f.to_text = [to_text = inner.to_text, access](const Owner& o) {
+      return to_text(access(const_cast<Owner&>(o)));
+    };
+    if (inner.real_ref) {
+      f.real_ref = [real_ref = inner.real_ref, access](Owner& o, std::optional<size_t> index) {
+        return real_ref(access(o), index);
+      };
+    }
+    f.value_range = inner.value_range;
+    fields_.push_back(std::move(f));
+  }
+  for (const auto& inner : section.table_arrays()) {
+    TableArray t;
+    t.key = prefix + inner.key;
+    t.doc = inner.doc;
+    t.decode = [decode = inner.decode, access](const toml::array& array, Owner& o,
+                                               const std::string& file, const std::string& where) {
+      decode(array, access(o), file, where);
+    };
+    t.encode = [encode = inner.encode, access, inner_key = inner.key, key = t.key](
+                   const Owner& o, toml::table& table) {
+      toml::table local;
+      encode(access(const_cast<Owner&>(o)), local);
+      if (toml::node* node = local.at_path(inner_key).node())
+        schema_detail::InsertDotted(table, key, std::move(*node));
+    };
+    t.reference = inner.reference;
+    table_arrays_.push_back(std::move(t));
+  }
+  for (const auto& inner : section.rules()) {
+    std::vector<std::string> keys;
+    for (const std::string& key : inner.keys) keys.push_back(prefix + key);
+    AddRule(inner.name, std::move(keys),
+            [check = inner.check, access](const Owner& o, const std::string& source) {
+              check(access(const_cast<Owner&>(o)), source);
+            });
+  }
+}
+
+template <class Owner>
+void Schema<Owner>::AddRule(std::string name, std::vector<std::string> keys,
+                            std::function<void(const Owner&, const std::string&)> check) {
+  rules_.push_back({std::move(name), std::move(keys), std::move(check)});
+}
+
+template <class Owner>
+std::optional<typename Schema<Owner>::RealSlot> Schema<Owner>::FindReal(
+    const std::string& path) const {
+  RealSlot slot;
+  slot.path = path;
+  const size_t bracket = path.find('[');
+  if (bracket != std::string::npos) {
+    if (path.back() != ']') return std::nullopt;
+    size_t index = 0;
+    const char* first = path.data() + bracket + 1;
+    const char* last = path.data() + path.size() - 1;
+    auto [end, ec] = std::from_chars(first, last, index);
+    if (ec != std::errc() || end != last || first == last) return std::nullopt;
+    slot.index = index;
+  }
+  slot.field = Find(path.substr(0, bracket));
+  if (!slot.field || !slot.field->real_ref) return std::nullopt;
+  return slot;
+}
+
+template <class Owner>
+void Schema<Owner>::RealSlot::Set(Owner& owner, double value, const std::string& source) const {
+  double* target = In(owner);
+  WT_CHECK(target != nullptr, "a typed edit of a value the case does not have");
+  if (!std::isfinite(value))
+    throw InputError(source, path, "must be finite, got " + schema_detail::FormatReal(value));
+  if (!field->value_range.Contains(value))
+    throw InputError(
+        source, path,
+        "must be " + field->value_range.Describe() + ", got " + schema_detail::FormatReal(value));
+  *target = value;
+}
+
+template <class Owner>
+void Schema<Owner>::CheckRules(const Owner& owner, const std::string& source) const {
+  for (const Rule& rule : rules_) rule.check(owner, source);
+}
+
+template <class Owner>
+void Schema<Owner>::CheckRulesFor(const Owner& owner, const std::vector<std::string>& changed_paths,
+                                  const std::string& source) const {
+  auto covers = [](const std::string& rule_key, const std::string& path) {
+    const std::string key = path.substr(0, path.find('['));
+    return key == rule_key ||
+           (key.size() > rule_key.size() && key.compare(0, rule_key.size(), rule_key) == 0 &&
+            key[rule_key.size()] == '.');
+  };
+  for (const Rule& rule : rules_) {
+    bool concerned = false;
+    for (const std::string& rule_key : rule.keys)
+      for (const std::string& path : changed_paths) concerned = concerned || covers(rule_key, path);
+    if (concerned) rule.check(owner, source);
+  }
+}
+
+template <class T>
+void RequireListSize(const std::vector<T>& values, size_t size, const std::string& source,
+                     const std::string& key, const std::string& why) {
+  if (values.size() != size)
+    throw InputError(source, key,
+                     "expected " + std::to_string(size) + " values (" + why + "), got " +
+                         std::to_string(values.size()));
 }
 
 template <class Owner>
@@ -308,6 +457,7 @@ template <class Owner>
 void Schema<Owner>::Decode(const toml::table& doc, Owner& owner, const std::string& file,
                            const std::vector<std::string>& required,
                            const std::string& where_prefix) const {
+  ++schema_stats().decodes;
   std::vector<std::string> seen;
   std::function<void(const toml::table&, const std::string&)> walk =
       [&](const toml::table& table, const std::string& prefix) {
@@ -323,7 +473,7 @@ void Schema<Owner>::Decode(const toml::table& doc, Owner& owner, const std::stri
               schema_detail::ThrowAt(file, node, where_prefix + key,
                                      "expected an array of tables ([[" + key + "]])");
             for (const TableArray& t : table_arrays_)
-              if (t.key == key) t.decode(*array, owner, file);
+              if (t.key == key) t.decode(*array, owner, file, where_prefix + key);
             continue;
           }
           const Field* field = Find(key);
@@ -350,6 +500,7 @@ void Schema<Owner>::Decode(const toml::table& doc, Owner& owner, const std::stri
 
 template <class Owner>
 toml::table Schema<Owner>::Encode(const Owner& owner) const {
+  ++schema_stats().encodes;
   toml::table table;
   for (const Field& f : fields_) f.encode(owner, table);
   for (const TableArray& t : table_arrays_) t.encode(owner, table);

@@ -176,17 +176,8 @@ void InverseFft(std::vector<Complex>* data) {
 
 WheelProfile::WheelProfile(double nominal_radius, const WheelDefect& defect, int harmonics)
     : nominal_radius_(nominal_radius), harmonics_(harmonics) {
-  if (!(std::isfinite(nominal_radius) && nominal_radius > 0.0)) {
-    throw InputError(
-        "case", "wheel.radius",
-        "wheel radius must be positive and finite, got " + Format(nominal_radius) + " m");
-  }
-  if (harmonics < 1 || harmonics > kMaxHarmonics) {
-    throw InputError("case", "wheel.harmonics",
-                     "number of harmonics must be in 1.." + std::to_string(kMaxHarmonics) +
-                         ", got " + std::to_string(harmonics));
-  }
-  ValidateAndStoreDefect(defect);
+  CheckParameters(nominal_radius, defect, harmonics);
+  StoreDefect(defect);
   ComputeCoefficients();
   BuildInterpolationGrid();
   ComputeReconstructionErrors();
@@ -203,106 +194,143 @@ double WheelProfile::ChordDepth(double radius, double length) {
   return half * half / (radius + std::sqrt((radius - half) * (radius + half)));
 }
 
-void WheelProfile::ValidateAndStoreDefect(const WheelDefect& defect) {
+namespace {
+
+void CheckChordFlat(double radius, const WheelDefect& defect) {
+  const double length = defect.length;
+  if (!(std::isfinite(length) && length > 0.0)) {
+    throw InputError("case", "wheel.defect.length",
+                     "flat length must be positive, got " + Format(length) + " m");
+  }
+  if (length >= 2.0 * radius) {
+    throw InputError("case", "wheel.defect.length",
+                     "flat length " + Format(length) + " m exceeds the wheel diameter " +
+                         Format(2.0 * radius) + " m");
+  }
+  const double length_limit = 2.0 * radius * std::sin(kMaxFlatHalfAngle);
+  if (length > length_limit) {
+    throw InputError("case", "wheel.defect.length",
+                     "impossible flat: length " + Format(length) + " m exceeds the limit " +
+                         Format(length_limit) +
+                         " m (2 R sin(pi/4): a chord flat may cover at most a quarter of "
+                         "the circumference)");
+  }
+}
+
+void CheckHaversineFlat(double radius, const WheelDefect& defect) {
+  const double length = defect.length, depth = defect.depth;
+  const double length_limit = 0.5 * kPi * radius;
+  if (!(std::isfinite(length) && length > 0.0)) {
+    throw InputError("case", "wheel.defect.length",
+                     "flat length must be positive, got " + Format(length) + " m");
+  }
+  if (length >= length_limit) {
+    throw InputError("case", "wheel.defect.length",
+                     "impossible flat: arc length " + Format(length) +
+                         " m is not below the limit " + Format(length_limit) +
+                         " m (pi R / 2, a quarter of the circumference)");
+  }
+  if (!(std::isfinite(depth) && depth > 0.0)) {
+    throw InputError("case", "wheel.defect.depth",
+                     "flat depth must be positive, got " + Format(depth) + " m");
+  }
+  if (depth >= 0.1 * radius) {
+    throw InputError(
+        "case", "wheel.defect.depth",
+        "flat depth " + Format(depth) + " m is not below R/10 = " + Format(0.1 * radius) + " m");
+  }
+}
+
+void CheckDefectTable(double radius, const WheelDefect& defect) {
+  const std::vector<double>& angle = defect.table_angle;
+  const std::vector<double>& deviation = defect.table_deviation;
+  if (angle.size() < 2) {
+    throw InputError("case", "wheel.defect.table_angle",
+                     "a defect table needs at least 2 points, got " + std::to_string(angle.size()));
+  }
+  if (deviation.size() != angle.size()) {
+    throw InputError("case", "wheel.defect.table_deviation",
+                     "has " + std::to_string(deviation.size()) +
+                         " values but wheel.defect.table_angle has " +
+                         std::to_string(angle.size()));
+  }
+  for (std::size_t i = 0; i < angle.size(); ++i) {
+    if (!(std::isfinite(angle[i]) && angle[i] >= -kPi && angle[i] < kPi)) {
+      throw InputError(
+          "case", "wheel.defect.table_angle",
+          "angle[" + std::to_string(i) + "] = " + Format(angle[i]) + " rad is outside [-pi, pi)");
+    }
+    if (i > 0 && !(angle[i] > angle[i - 1])) {
+      throw InputError("case", "wheel.defect.table_angle",
+                       "angles must be strictly increasing, but angle[" + std::to_string(i) +
+                           "] = " + Format(angle[i]) + " rad follows " + Format(angle[i - 1]) +
+                           " rad");
+    }
+    if (!(std::isfinite(deviation[i]) && std::abs(deviation[i]) < 0.1 * radius)) {
+      throw InputError("case", "wheel.defect.table_deviation",
+                       "deviation[" + std::to_string(i) + "] = " + Format(deviation[i]) +
+                           " m must be finite with magnitude below R/10 = " + Format(0.1 * radius) +
+                           " m");
+    }
+  }
+}
+
+}  // namespace
+
+void WheelProfile::CheckParameters(double nominal_radius, const WheelDefect& defect,
+                                   int harmonics) {
+  if (!(std::isfinite(nominal_radius) && nominal_radius > 0.0)) {
+    throw InputError(
+        "case", "wheel.radius",
+        "wheel radius must be positive and finite, got " + Format(nominal_radius) + " m");
+  }
+  if (harmonics < 1 || harmonics > kMaxHarmonics) {
+    throw InputError("case", "wheel.harmonics",
+                     "number of harmonics must be in 1.." + std::to_string(kMaxHarmonics) +
+                         ", got " + std::to_string(harmonics));
+  }
+  switch (defect.type) {
+    case DefectType::kNone:
+      return;
+    case DefectType::kChordFlat:
+      CheckChordFlat(nominal_radius, defect);
+      return;
+    case DefectType::kHaversineFlat:
+      CheckHaversineFlat(nominal_radius, defect);
+      return;
+    case DefectType::kTable:
+      CheckDefectTable(nominal_radius, defect);
+      return;
+  }
+  throw InputError("case", "wheel.defect.type", "unknown defect type");
+}
+
+void WheelProfile::StoreDefect(const WheelDefect& defect) {
   const double radius = nominal_radius_;
   defect_type_ = defect.type;
   switch (defect.type) {
     case DefectType::kNone:
       exact_depth_ = 0.0;
       return;
-    case DefectType::kChordFlat: {
-      const double length = defect.length;
-      if (!(std::isfinite(length) && length > 0.0)) {
-        throw InputError("case", "wheel.defect.length",
-                         "flat length must be positive, got " + Format(length) + " m");
-      }
-      if (length >= 2.0 * radius) {
-        throw InputError("case", "wheel.defect.length",
-                         "flat length " + Format(length) + " m exceeds the wheel diameter " +
-                             Format(2.0 * radius) + " m");
-      }
-      const double length_limit = 2.0 * radius * std::sin(kMaxFlatHalfAngle);
-      if (length > length_limit) {
-        throw InputError("case", "wheel.defect.length",
-                         "impossible flat: length " + Format(length) + " m exceeds the limit " +
-                             Format(length_limit) +
-                             " m (2 R sin(pi/4): a chord flat may cover at most a quarter of "
-                             "the circumference)");
-      }
-      half_angle_ = std::asin(length / (2.0 * radius));      // phi0
-      chord_apothem_ = radius - ChordDepth(radius, length);  // R cos(phi0)
-      exact_depth_ = ChordDepth(radius, length);
+    case DefectType::kChordFlat:
+      half_angle_ = std::asin(defect.length / (2.0 * radius));      // phi0
+      chord_apothem_ = radius - ChordDepth(radius, defect.length);  // R cos(phi0)
+      exact_depth_ = ChordDepth(radius, defect.length);
       return;
-    }
-    case DefectType::kHaversineFlat: {
-      const double length = defect.length, depth = defect.depth;
-      const double length_limit = 0.5 * kPi * radius;
-      if (!(std::isfinite(length) && length > 0.0)) {
-        throw InputError("case", "wheel.defect.length",
-                         "flat length must be positive, got " + Format(length) + " m");
-      }
-      if (length >= length_limit) {
-        throw InputError("case", "wheel.defect.length",
-                         "impossible flat: arc length " + Format(length) +
-                             " m is not below the limit " + Format(length_limit) +
-                             " m (pi R / 2, a quarter of the circumference)");
-      }
-      if (!(std::isfinite(depth) && depth > 0.0)) {
-        throw InputError("case", "wheel.defect.depth",
-                         "flat depth must be positive, got " + Format(depth) + " m");
-      }
-      if (depth >= 0.1 * radius) {
-        throw InputError("case", "wheel.defect.depth",
-                         "flat depth " + Format(depth) +
-                             " m is not below R/10 = " + Format(0.1 * radius) + " m");
-      }
-      half_angle_ = length / (2.0 * radius);
-      haversine_depth_ = depth;
-      haversine_frequency_ = kTwoPi * radius / length;
-      exact_depth_ = depth;
+    case DefectType::kHaversineFlat:
+      half_angle_ = defect.length / (2.0 * radius);
+      haversine_depth_ = defect.depth;
+      haversine_frequency_ = kTwoPi * radius / defect.length;
+      exact_depth_ = defect.depth;
       return;
-    }
-    case DefectType::kTable: {
-      const std::vector<double>& angle = defect.table_angle;
-      const std::vector<double>& deviation = defect.table_deviation;
-      if (angle.size() < 2) {
-        throw InputError(
-            "case", "wheel.defect.table_angle",
-            "a defect table needs at least 2 points, got " + std::to_string(angle.size()));
-      }
-      if (deviation.size() != angle.size()) {
-        throw InputError("case", "wheel.defect.table_deviation",
-                         "has " + std::to_string(deviation.size()) +
-                             " values but wheel.defect.table_angle has " +
-                             std::to_string(angle.size()));
-      }
-      for (std::size_t i = 0; i < angle.size(); ++i) {
-        if (!(std::isfinite(angle[i]) && angle[i] >= -kPi && angle[i] < kPi)) {
-          throw InputError("case", "wheel.defect.table_angle",
-                           "angle[" + std::to_string(i) + "] = " + Format(angle[i]) +
-                               " rad is outside [-pi, pi)");
-        }
-        if (i > 0 && !(angle[i] > angle[i - 1])) {
-          throw InputError("case", "wheel.defect.table_angle",
-                           "angles must be strictly increasing, but angle[" + std::to_string(i) +
-                               "] = " + Format(angle[i]) + " rad follows " + Format(angle[i - 1]) +
-                               " rad");
-        }
-        if (!(std::isfinite(deviation[i]) && std::abs(deviation[i]) < 0.1 * radius)) {
-          throw InputError(
-              "case", "wheel.defect.table_deviation",
-              "deviation[" + std::to_string(i) + "] = " + Format(deviation[i]) +
-                  " m must be finite with magnitude below R/10 = " + Format(0.1 * radius) + " m");
-        }
-      }
-      table_angle_ = angle;
-      table_deviation_ = deviation;
+    case DefectType::kTable:
+      table_angle_ = defect.table_angle;
+      table_deviation_ = defect.table_deviation;
       // The interpolation is piecewise linear, so its extremes are at the points.
-      exact_depth_ = -*std::min_element(deviation.begin(), deviation.end());
+      exact_depth_ =
+          -*std::min_element(defect.table_deviation.begin(), defect.table_deviation.end());
       return;
-    }
   }
-  throw InputError("case", "wheel.defect.type", "unknown defect type");
 }
 
 void WheelProfile::ExactDeviation(double theta, double* deviation, double* slope) const {

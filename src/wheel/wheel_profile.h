@@ -81,13 +81,18 @@ class WheelProfile {
   // Throws InputError (key wheel.defect.length) unless 0 <= L <= 2R.
   static double ChordDepth(double radius, double length);
 
+  // The checks of the constructor (radius, harmonics, a flat the wheel can have, a valid
+  // table) without building the series or its grid: cheap, for validating a case. Throws
+  // InputError("case", key, reason) as the constructor does.
+  static void CheckParameters(double nominal_radius, const WheelDefect& defect, int harmonics);
+
  private:
   struct GridNode {
     double radius;  // m
     double slope;   // m/rad
   };
 
-  void ValidateAndStoreDefect(const WheelDefect& defect);
+  void StoreDefect(const WheelDefect& defect);  // after CheckParameters
   void ComputeCoefficients();
   void BuildInterpolationGrid();
   void ComputeReconstructionErrors();

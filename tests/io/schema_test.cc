@@ -221,5 +221,118 @@ TEST(IoSchemaReference, ListsEachKeyWithUnitDefaultAndRange) {
             std::string::npos);
 }
 
+// --- Mounted sections and rules -------------------------------------------------------------
+
+struct Spring {
+  double stiffness = 2.0;
+  std::vector<double> layers = {1.0, 2.0};
+};
+
+struct Rig {
+  double mass = 3.0;
+  Spring spring;
+};
+
+Schema<Spring> SpringSchema() {
+  Schema<Spring> s;
+  s.Real(
+      "stiffness", "N/m", Range::Positive(), "k.",
+      [](Spring & sp) -> auto& { return sp.stiffness; });
+  s.RealList(
+      "layers", "N/m", Range::NonNegative(), "Layer stiffnesses.",
+      [](Spring & sp) -> auto& { return sp.layers; });
+  s.AddRule("two layers", {"layers"}, [](const Spring& sp, const std::string& source) {
+    if (sp.layers.size() != 2) throw InputError(source, "spring.layers", "expected 2 values");
+  });
+  return s;
+}
+
+Schema<Rig> RigSchema(const Schema<Spring>& spring) {
+  Schema<Rig> s;
+  s.Real(
+      "mass", "kg", Range::Positive(), "m.", [](Rig & r) -> auto& { return r.mass; });
+  s.Mount<Spring>(
+      "spring.", spring, [](Rig & r) -> auto& { return r.spring; });
+  s.AddRule("mass against stiffness", {"mass", "spring.stiffness"},
+            [](const Rig& r, const std::string& source) {
+              if (r.mass > r.spring.stiffness) throw InputError(source, "mass", "too heavy");
+            });
+  return s;
+}
+
+TEST(IoSchemaMount, DecodesEncodesAndNamesTheFullKey) {
+  const Schema<Spring> spring = SpringSchema();
+  const Schema<Rig> schema = RigSchema(spring);
+  ASSERT_NE(schema.Find("spring.stiffness"), nullptr);
+  EXPECT_EQ(schema.Find("spring.stiffness")->unit, "N/m");
+  Rig rig;
+  schema.Decode(toml::parse("mass = 1.5\n[spring]\nstiffness = 7.0\n"), rig, "rig.toml");
+  EXPECT_EQ(rig.mass, 1.5);
+  EXPECT_EQ(rig.spring.stiffness, 7.0);
+  const toml::table encoded = schema.Encode(rig);
+  EXPECT_EQ(encoded.at_path("spring.stiffness").value<double>(), 7.0);
+  EXPECT_EQ(encoded.at_path("spring.layers").as_array()->size(), 2u);
+  try {
+    Rig bad;
+    schema.Decode(toml::parse("[spring]\nstiffness = -1.0\n"), bad, "rig.toml");
+    ADD_FAILURE() << "a negative stiffness was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "spring.stiffness");
+  }
+}
+
+TEST(IoSchemaMount, RulesRunInOrderAndOnlyForTheKeysTheyRead) {
+  const Schema<Spring> spring = SpringSchema();
+  const Schema<Rig> schema = RigSchema(spring);
+  ASSERT_EQ(schema.rules().size(), 2u);
+  EXPECT_EQ(schema.rules()[0].keys, std::vector<std::string>{"spring.layers"});
+  Rig rig;
+  rig.spring.layers = {1.0};
+  rig.mass = 10.0;  // breaks both rules; the mounted one is declared first
+  EXPECT_THROW(schema.CheckRules(rig, "rig.toml"), InputError);
+  try {
+    schema.CheckRules(rig, "rig.toml");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "spring.layers");
+  }
+  try {
+    schema.CheckRulesFor(rig, {"spring.stiffness"}, "rig.toml");
+    ADD_FAILURE() << "the mass rule reads spring.stiffness";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "mass");
+  }
+  EXPECT_THROW(schema.CheckRulesFor(rig, {"spring.layers[0]"}, "rig.toml"), InputError);
+  rig.mass = 1.0;
+  EXPECT_NO_THROW(schema.CheckRulesFor(rig, {"mass", "spring.stiffness"}, "rig.toml"));
+}
+
+TEST(IoSchemaMount, RealSlotsReachMountedRealsAndListElements) {
+  const Schema<Spring> spring = SpringSchema();
+  const Schema<Rig> schema = RigSchema(spring);
+  Rig rig;
+  const auto element = schema.FindReal("spring.layers[1]");
+  ASSERT_TRUE(element);
+  element->Set(rig, 5.0, "spec.toml");
+  EXPECT_EQ(rig.spring.layers[1], 5.0);
+  EXPECT_EQ(schema.FindReal("spring.layers[2]")->In(rig), nullptr);
+  EXPECT_EQ(schema.FindReal("spring.layers")->In(rig), nullptr);  // a list is not one real
+  EXPECT_EQ(schema.FindReal("mass[0]")->In(rig), nullptr);
+  EXPECT_THROW(element->Set(rig, -1.0, "spec.toml"), InputError);
+  EXPECT_THROW(element->Set(rig, kNan, "spec.toml"), InputError);
+}
+
+TEST(IoSchemaStats, DecodeEncodeAndSetByPathAreCounted) {
+  const Schema<Spring> spring = SpringSchema();
+  const long decodes = schema_stats().decodes, encodes = schema_stats().encodes;
+  const long parses = schema_stats().parses;
+  Spring s;
+  toml::table doc = spring.Encode(s);
+  SetByPath(doc, "stiffness", "4.0");
+  spring.Decode(doc, s, "x.toml");
+  EXPECT_EQ(schema_stats().decodes, decodes + 1);
+  EXPECT_EQ(schema_stats().encodes, encodes + 1);
+  EXPECT_EQ(schema_stats().parses, parses + 1);
+}
+
 }  // namespace
 }  // namespace wt
