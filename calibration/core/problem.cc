@@ -29,6 +29,30 @@ std::string Exact(double x) {
 }  // namespace
 
 CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(spec)) {
+  LoadBaseCase();
+  AddModelParameters();
+  for (const TraceSpec& t : spec_.traces) traces_.push_back(ReadTraceCsv(t.file));
+  for (size_t ti = 0; ti < spec_.traces.size(); ++ti)
+    for (const ChannelMap& map : spec_.traces[ti].channels) AddChannel(traces_[ti], map);
+  for (const Target& t : spec_.targets) {
+    if (t.kind == TargetKind::kMaxAccelG) {
+      const auto& names = base_case_.vehicle.names;
+      if (std::find(names.begin(), names.end(), t.mass) == names.end())
+        throw InputError(spec_.source, "target.mass", "no vehicle mass named '" + t.mass + "'");
+    }
+  }
+  int priors = 0;
+  for (const FreeParameter& p : spec_.parameters) priors += p.prior_mean.has_value();
+  num_residuals_ = num_trace_residuals_ + static_cast<int>(spec_.targets.size()) + priors;
+  threads_ = spec_.optimizer.threads > 0 ? spec_.optimizer.threads
+                                         : std::max(1u, std::thread::hardware_concurrency());
+  if (num_residuals_ < num_parameters())
+    throw InputError(spec_.source, "parameter",
+                     std::to_string(num_parameters()) + " free parameters but only " +
+                         std::to_string(num_residuals_) + " residuals");
+}
+
+void CalibrationProblem::LoadBaseCase() {
   base_doc_ = ReadTomlFile(spec_.base_case);
   for (const std::string& o : spec_.set) {
     const size_t eq = o.find('=');
@@ -37,7 +61,8 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
     SetCaseValue(base_doc_, o.substr(0, eq), o.substr(eq + 1), spec_.source + ": set");
   }
   // Free model parameters: each key must exist and take a real value; the base case is
-  // validated with all of them at their initial values.
+  // loaded and fully validated once, with all of them at their initial values. Evaluations
+  // then edit its typed fields (slots_) and check only the rules those concern.
   toml::table initial_doc = base_doc_;
   for (size_t i = 0; i < spec_.parameters.size(); ++i) {
     const FreeParameter& p = spec_.parameters[i];
@@ -55,6 +80,16 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
     }
   }
   base_case_ = CaseFromToml(initial_doc, spec_.base_case);
+  for (const FreeParameter& p : spec_.parameters) {
+    const std::optional<Schema<Case>::RealSlot> slot = CaseSchema().FindReal(p.key);
+    // The key decoded into the case above, so it names a real value the case has.
+    WT_CHECK(slot && slot->In(base_case_) != nullptr, "a free parameter without its case value");
+    slots_.push_back(*slot);
+    changed_paths_.push_back(p.key);
+  }
+}
+
+void CalibrationProblem::AddModelParameters() {
   for (size_t i = 0; i < spec_.parameters.size(); ++i) {
     const FreeParameter& p = spec_.parameters[i];
     ParameterInfo info;
@@ -67,102 +102,70 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
     model_parameter_index_.push_back(static_cast<int>(parameters_.size()));
     parameters_.push_back(info);
   }
+}
 
-  // Traces and channels.
+void CalibrationProblem::AddChannel(const Trace& trace, const ChannelMap& map) {
   const double duration = base_case_.simulation.duration;
   const double model_rate = 1.0 / base_case_.simulation.time_step;
-  for (const TraceSpec& t : spec_.traces) {
-    traces_.push_back(ReadTraceCsv(t.file));
+  const TraceChannel* column = trace.Find(map.column);
+  if (!column)
+    throw InputError(trace.file, map.column, "the trace has no channel '" + map.column + "'");
+  const std::string expected = UnitOf(map.output);
+  double unit_factor = 1.0;
+  if (column->unit == "g" && expected == "m/s^2") {
+    unit_factor = kStandardGravity;
+  } else if (column->unit != expected) {
+    throw InputError(trace.file, map.column,
+                     "unit '" + column->unit + "' does not match the mapped output, which is in " +
+                         expected + (expected == "m/s^2" ? " (or g)" : ""));
   }
-  for (size_t ti = 0; ti < spec_.traces.size(); ++ti) {
-    const Trace& trace = traces_[ti];
-    for (const ChannelMap& map : spec_.traces[ti].channels) {
-      const TraceChannel* column = trace.Find(map.column);
-      if (!column)
-        throw InputError(trace.file, map.column, "the trace has no channel '" + map.column + "'");
-      const std::string expected = UnitOf(map.output);
-      double unit_factor = 1.0;
-      if (column->unit == "g" && expected == "m/s^2") {
-        unit_factor = kStandardGravity;
-      } else if (column->unit != expected) {
-        throw InputError(trace.file, map.column,
-                         "unit '" + column->unit +
-                             "' does not match the mapped output, which is in " + expected +
-                             (expected == "m/s^2" ? " (or g)" : ""));
-      }
-      ChannelData c;
-      c.map = &map;
-      c.unit = column->unit;
-      c.time = trace.time;
-      c.values = column->values;
-      for (double& v : c.values) v *= unit_factor;
-      const double span = trace.time.back() - trace.time.front();
-      if (span < 0.9 * duration - 1e-12)
-        throw InputError(trace.file, map.column,
-                         "the trace covers " + Exact(span) +
-                             " s, shorter than the simulated window " + Exact(duration) + " s");
-      const double rate = (trace.time.size() - 1) / span;
-      c.cutoff_hz = map.lowpass_hz > 0 ? map.lowpass_hz : 0.4 * rate;
-      if (c.cutoff_hz >= 0.5 * model_rate)
-        throw InputError(spec_.source, "trace.channel.lowpass_hz",
-                         "cut-off above the model's Nyquist frequency");
-      c.scale = map.noise_sd > 0 ? 1.0 / (map.noise_sd * unit_factor) : map.weight / unit_factor;
-      if (map.offset.fit) {
-        ParameterInfo info{ParameterInfo::Kind::kOffset,
-                           map.column + ".offset",
-                           false,
-                           map.offset.lower,
-                           map.offset.upper,
-                           map.offset.initial,
-                           static_cast<int>(channels_.size())};
-        c.offset_index = static_cast<int>(parameters_.size());
-        parameters_.push_back(info);
-      }
-      if (map.gain.fit) {
-        ParameterInfo info{ParameterInfo::Kind::kGain,
-                           map.column + ".gain",
-                           false,
-                           map.gain.lower,
-                           map.gain.upper,
-                           map.gain.initial,
-                           static_cast<int>(channels_.size())};
-        c.gain_index = static_cast<int>(parameters_.size());
-        parameters_.push_back(info);
-      }
-      // Validate the mapping against the case.
-      if (map.output == OutputKind::kMassAccel || map.output == OutputKind::kMassDisplacement) {
-        const auto& names = base_case_.vehicle.names;
-        if (std::find(names.begin(), names.end(), map.mass) == names.end())
-          throw InputError(spec_.source, "trace.channel.mass",
-                           "no vehicle mass named '" + map.mass + "'");
-      }
-      if ((map.output == OutputKind::kRailAccel || map.output == OutputKind::kRailDisplacement) &&
-          map.node == 0 && map.position < 0)
-        throw InputError(spec_.source, "trace.channel." + map.column,
-                         "a rail output needs a node or a position");
-      if (map.output == OutputKind::kSleeperDisplacement &&
-          (map.sleeper < 1 || map.sleeper > base_case_.track.sleepers))
-        throw InputError(spec_.source, "trace.channel.sleeper", "no such sleeper");
-      num_trace_residuals_ += static_cast<int>(c.time.size());
-      channels_.push_back(std::move(c));
-    }
+  ChannelData c;
+  c.map = &map;
+  c.unit = column->unit;
+  c.time = trace.time;
+  c.values = column->values;
+  for (double& v : c.values) v *= unit_factor;
+  const double span = trace.time.back() - trace.time.front();
+  if (span < 0.9 * duration - 1e-12)
+    throw InputError(trace.file, map.column,
+                     "the trace covers " + Exact(span) + " s, shorter than the simulated window " +
+                         Exact(duration) + " s");
+  const double rate = (trace.time.size() - 1) / span;
+  c.cutoff_hz = map.lowpass_hz > 0 ? map.lowpass_hz : 0.4 * rate;
+  if (c.cutoff_hz >= 0.5 * model_rate)
+    throw InputError(spec_.source, "trace.channel.lowpass_hz",
+                     "cut-off above the model's Nyquist frequency");
+  c.scale = map.noise_sd > 0 ? 1.0 / (map.noise_sd * unit_factor) : map.weight / unit_factor;
+  const int channel = static_cast<int>(channels_.size());
+  if (map.offset.fit) {
+    c.offset_index = static_cast<int>(parameters_.size());
+    parameters_.push_back({ParameterInfo::Kind::kOffset, map.column + ".offset", false,
+                           map.offset.lower, map.offset.upper, map.offset.initial, channel});
   }
-  for (const Target& t : spec_.targets) {
-    if (t.kind == TargetKind::kMaxAccelG) {
-      const auto& names = base_case_.vehicle.names;
-      if (std::find(names.begin(), names.end(), t.mass) == names.end())
-        throw InputError(spec_.source, "target.mass", "no vehicle mass named '" + t.mass + "'");
-    }
+  if (map.gain.fit) {
+    c.gain_index = static_cast<int>(parameters_.size());
+    parameters_.push_back({ParameterInfo::Kind::kGain, map.column + ".gain", false, map.gain.lower,
+                           map.gain.upper, map.gain.initial, channel});
   }
-  int priors = 0;
-  for (const FreeParameter& p : spec_.parameters) priors += p.prior_mean.has_value();
-  num_residuals_ = num_trace_residuals_ + static_cast<int>(spec_.targets.size()) + priors;
-  threads_ = spec_.optimizer.threads > 0 ? spec_.optimizer.threads
-                                         : std::max(1u, std::thread::hardware_concurrency());
-  if (num_residuals_ < num_parameters())
-    throw InputError(spec_.source, "parameter",
-                     std::to_string(num_parameters()) + " free parameters but only " +
-                         std::to_string(num_residuals_) + " residuals");
+  CheckMapping(map);
+  num_trace_residuals_ += static_cast<int>(c.time.size());
+  channels_.push_back(std::move(c));
+}
+
+void CalibrationProblem::CheckMapping(const ChannelMap& map) const {
+  if (map.output == OutputKind::kMassAccel || map.output == OutputKind::kMassDisplacement) {
+    const auto& names = base_case_.vehicle.names;
+    if (std::find(names.begin(), names.end(), map.mass) == names.end())
+      throw InputError(spec_.source, "trace.channel.mass",
+                       "no vehicle mass named '" + map.mass + "'");
+  }
+  if ((map.output == OutputKind::kRailAccel || map.output == OutputKind::kRailDisplacement) &&
+      map.node == 0 && map.position < 0)
+    throw InputError(spec_.source, "trace.channel." + map.column,
+                     "a rail output needs a node or a position");
+  if (map.output == OutputKind::kSleeperDisplacement &&
+      (map.sleeper < 1 || map.sleeper > base_case_.track.sleepers))
+    throw InputError(spec_.source, "trace.channel.sleeper", "no such sleeper");
 }
 
 std::vector<double> CalibrationProblem::InitialPoint() const {
@@ -194,7 +197,15 @@ toml::table CalibrationProblem::CaseTableAt(std::span<const double> u) const {
 }
 
 Case CalibrationProblem::CaseAt(std::span<const double> u) const {
-  return CaseFromToml(CaseTableAt(u), spec_.base_case);
+  return CaseWith(ModelValues(u));
+}
+
+Case CalibrationProblem::CaseWith(const std::vector<double>& model_values) const {
+  Case c = base_case_;
+  for (size_t i = 0; i < model_values.size(); ++i)
+    slots_[i].Set(c, model_values[i], spec_.base_case);
+  ValidateChangedFields(c, changed_paths_, spec_.base_case);
+  return c;
 }
 
 std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunModel(
@@ -206,10 +217,7 @@ std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunM
   }
   auto out = std::make_shared<ModelOutputs>();
   try {
-    toml::table doc = base_doc_;
-    for (size_t i = 0; i < model_values.size(); ++i)
-      SetCaseValue(doc, spec_.parameters[i].key, Exact(model_values[i]), spec_.source);
-    Case c = CaseFromToml(doc, spec_.base_case);
+    const Case c = CaseWith(model_values);
     std::vector<SensorRequest> requests;
     for (const ChannelData& ch : channels_) requests.push_back({*ch.map, ch.cutoff_hz});
     SensorSeries series = SimulateSensors(c, requests);

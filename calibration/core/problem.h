@@ -25,6 +25,7 @@
 #include "core/spec.h"
 #include "io/trace_csv.h"
 #include "model/case.h"
+#include "model/case_io.h"
 #include "model/simulation.h"
 
 namespace wt::calib {
@@ -78,8 +79,10 @@ class CalibrationProblem {
   bool Jacobian(std::span<const double> u, std::span<const double> r0, std::span<double> jacobian,
                 std::string* error) const;
 
-  // The base case with the model parameters of u applied (ready for simulate).
+  // The base case with the model parameters of u applied (ready for simulate): typed edits
+  // of the case loaded at construction, no TOML.
   Case CaseAt(std::span<const double> u) const;
+  // The same as a TOML tree (the base case file with the values written as text).
   toml::table CaseTableAt(std::span<const double> u) const;
   std::vector<FittedChannel> FittedTraces(std::span<const double> u) const;
   RunSummary SummaryAt(std::span<const double> u) const;
@@ -95,6 +98,16 @@ class CalibrationProblem {
     std::vector<double> time;                  // s, full rate
     std::vector<std::vector<double>> channel;  // filtered model output per trace channel
   };
+  // Construction steps: the base case and the typed slots of the free parameters, their
+  // optimiser coordinates, one trace channel (its nuisance parameters), its mapping's check.
+  void LoadBaseCase();
+  void AddModelParameters();
+  void AddChannel(const Trace& trace, const ChannelMap& map);
+  void CheckMapping(const ChannelMap& map) const;
+
+  // The base case with the model parameters at `model_values` (physical units): their range
+  // checks and the rules they concern. Throws InputError.
+  Case CaseWith(const std::vector<double>& model_values) const;
   std::shared_ptr<const ModelOutputs> RunModel(const std::vector<double>& model_values) const;
   std::vector<double> ModelValues(std::span<const double> u) const;
   void Record(std::span<const double> u, double cost, const std::string& status, double wall,
@@ -116,7 +129,9 @@ class CalibrationProblem {
   std::vector<ChannelData> channels_;
   int num_residuals_ = 0, num_trace_residuals_ = 0;
   int threads_ = 1;
-  Case base_case_;
+  Case base_case_;                             // validated, parameters at their initial values
+  std::vector<Schema<Case>::RealSlot> slots_;  // spec parameter -> its value in a Case
+  std::vector<std::string> changed_paths_;     // spec parameter keys, for the validation
 
   mutable std::mutex mutex_;
   mutable std::map<std::vector<double>, std::shared_ptr<const ModelOutputs>> cache_;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "run_calibration.h"
+#include "cli/calibrate.h"
 #include "cli/cli_test_support.h"
 #include "core/analysis.h"
 #include "core/problem.h"
