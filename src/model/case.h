@@ -1,5 +1,6 @@
-// The case: every input of a simulation. Each physics folder owns its parameter struct; the
-// case aggregates them with the run's own settings (simulation, output).
+// The case: every input of a simulation. Each physics folder owns its parameter struct and
+// its schema section (e.g. track/track_params.h, track/track_schema.h); the case aggregates
+// them with the run's own settings (simulation, output), declared in model/case_schema.cc.
 #pragma once
 
 #include <string>
