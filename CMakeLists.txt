@@ -23,6 +23,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # the one JSON library (Debian nlohmann-json3-dev)
 # LAPACK for the modal solver's dense eigenproblems (integration/dense_eigen.h); at run time
 # Debian's alternatives pick the provider, OpenBLAS when installed (scripts/install-deps.sh).
 set(BLA_VENDOR Generic)  # libblas/liblapack: the system alternatives, not ATLAS directly
@@ -38,7 +39,8 @@ set_source_files_properties(src/integration/modal_kernels.cc PROPERTIES COMPILE_
                             "-fopenmp-simd;$<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>")
 target_include_directories(wheeltrack_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
-                                             Threads::Threads LAPACK::LAPACK ${CMAKE_DL_LIBS})
+                                             nlohmann_json::nlohmann_json Threads::Threads
+                                             LAPACK::LAPACK ${CMAKE_DL_LIBS})
 target_compile_definitions(wheeltrack_core PUBLIC WHEELTRACK_VERSION="${PROJECT_VERSION}")
 
 # The report's template (report/) and uPlot (third_party/uplot/), embedded into the binary as
@@ -130,7 +132,8 @@ if(WHEELTRACK_FUZZ)
   target_compile_definitions(wheeltrack_fuzz_core PUBLIC TOML_HEADER_ONLY=1
                              WHEELTRACK_VERSION="${PROJECT_VERSION}"
                              WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  target_link_libraries(wheeltrack_fuzz_core PUBLIC Eigen3::Eigen CLI11::CLI11 Threads::Threads)
+  target_link_libraries(wheeltrack_fuzz_core PUBLIC Eigen3::Eigen CLI11::CLI11
+                                             nlohmann_json::nlohmann_json Threads::Threads)
   foreach(fuzz_target case_loader trace_csv)
     add_executable(fuzz_${fuzz_target} tests/fuzz/${fuzz_target}_fuzz.cc)
     target_link_libraries(fuzz_${fuzz_target} PRIVATE wheeltrack_fuzz_core)

@@ -37,77 +37,84 @@ std::string OutputName(OutputKind kind) {
   return "?";
 }
 
-SensorSeries SimulateSensors(Case c, const std::vector<SensorRequest>& requests) {
-  c.output.every = 1;
-  c.output.rail_accel_lowpass_hz = 0;
-  c.output.load_distribution_every = 1000000;
-  c.output.rail_nodes.clear();
-  c.output.rail_positions.clear();
-  c.output.sleepers.clear();
-  struct Where {
-    std::string file;
-    int index;
-    bool position;  // index counts among the rail positions
-  };
-  std::vector<Where> where;
-  const int layers = static_cast<int>(c.track.support.ballast_mass.size());
+std::string SensorChannelId(const ChannelMap& m) {
+  switch (m.output) {
+    case OutputKind::kRailAccel:
+      return RailChannelId(ChannelQuantity::kRailAccel, m.node, m.position);
+    case OutputKind::kRailDisplacement:
+      return RailChannelId(ChannelQuantity::kRailDisplacement, m.node, m.position);
+    case OutputKind::kSleeperDisplacement:
+      return "sleeper_displacement:sleeper=" + std::to_string(m.sleeper);
+    case OutputKind::kMassAccel:
+    case OutputKind::kMassDisplacement:
+      return OutputName(m.output) + ":" + m.mass;
+    case OutputKind::kContactForce:
+      return "contact_force";
+  }
+  WT_CHECK(false, "a sensor output without its channel");
+}
+
+ChannelMap SensorMapOf(const std::string& column, const ChannelInfo& channel) {
+  ChannelMap m;
+  m.column = column;
+  switch (channel.quantity) {
+    case ChannelQuantity::kRailAccel:
+    case ChannelQuantity::kRailDisplacement:
+      if (channel.lowpass_hz > 0) break;
+      m.output = channel.quantity == ChannelQuantity::kRailAccel ? OutputKind::kRailAccel
+                                                                 : OutputKind::kRailDisplacement;
+      m.node = channel.node;
+      if (channel.node == 0) m.position = channel.position;
+      return m;
+    case ChannelQuantity::kSleeperDisplacement:
+      m.output = OutputKind::kSleeperDisplacement;
+      m.sleeper = channel.sleeper;
+      return m;
+    case ChannelQuantity::kMassAccel:
+    case ChannelQuantity::kMassDisplacement:
+      m.output = channel.quantity == ChannelQuantity::kMassAccel ? OutputKind::kMassAccel
+                                                                 : OutputKind::kMassDisplacement;
+      m.mass = channel.mass;
+      return m;
+    case ChannelQuantity::kContactForce:
+      m.output = OutputKind::kContactForce;
+      return m;
+    default:
+      break;
+  }
+  throw InputError("--channel", channel.id,
+                   "not a sensor output (rail_accel, rail_displacement, sleeper_displacement, "
+                   "mass_accel, mass_displacement or contact_force, unfiltered)");
+}
+
+OutputRequest SensorOutputRequest(const std::vector<SensorRequest>& requests) {
+  OutputRequest request;
+  request.every = 1;
+  request.load_distribution_every = 0;
   for (const SensorRequest& r : requests) {
-    const ChannelMap& m = r.map;
-    switch (m.output) {
-      case OutputKind::kRailAccel:
-      case OutputKind::kRailDisplacement: {
-        const int component = m.output == OutputKind::kRailAccel ? 2 : 0;
-        if (m.node > 0) {
-          c.output.rail_nodes.push_back(m.node);
-          where.push_back({"rail.csv",
-                           component + 3 * static_cast<int>(c.output.rail_nodes.size() - 1),
-                           false});
-        } else {
-          c.output.rail_positions.push_back(m.position);
-          where.push_back({"rail.csv",
-                           component + 3 * static_cast<int>(c.output.rail_positions.size() - 1),
-                           true});
-        }
-        break;
-      }
-      case OutputKind::kSleeperDisplacement:
-        c.output.sleepers.push_back(m.sleeper);
-        where.push_back(
-            {"track.csv", (1 + layers) * static_cast<int>(c.output.sleepers.size() - 1), false});
-        break;
-      case OutputKind::kMassAccel:
-      case OutputKind::kMassDisplacement: {
-        const auto& names = c.vehicle.names;
-        const auto it = std::find(names.begin(), names.end(), m.mass);
-        if (it == names.end())
-          throw InputError("channel", m.column, "no vehicle mass named '" + m.mass + "'");
-        const int mass = static_cast<int>(it - names.begin());
-        where.push_back(
-            {"vehicle.csv", 1 + 2 * mass + (m.output == OutputKind::kMassAccel ? 1 : 0), false});
-        break;
-      }
-      case OutputKind::kContactForce:
-        where.push_back({"contact.csv", 0, false});
-        break;
-    }
+    std::string id = SensorChannelId(r.map);
+    if (std::find(request.channels.begin(), request.channels.end(), id) == request.channels.end())
+      request.channels.push_back(std::move(id));
   }
-  Simulation simulation(c);
-  SimulationResult result = simulation.Run();
+  return request;
+}
+
+SensorSeries SensorSeriesFrom(SimulationResult result, const std::vector<SensorRequest>& requests,
+                              double time_step) {
   SensorSeries out;
-  out.summary = result.summary;
-  out.time = result.time;
-  const int node_channels = 3 * static_cast<int>(c.output.rail_nodes.size());
-  const double rate = 1.0 / c.simulation.time_step;
-  for (size_t k = 0; k < requests.size(); ++k) {
-    const int index = where[k].position ? node_channels + where[k].index : where[k].index;
-    const ChannelGroup* group = nullptr;
-    for (const ChannelGroup& g : result.groups)
-      if (g.file == where[k].file) group = &g;
-    WT_CHECK(group && index < static_cast<int>(group->channels.size()), "sensor channel lookup");
-    out.channel.push_back(LowPassZeroPhase(group->channels[index].values, rate,
-                                           requests[k].cutoff_hz, 4, "trace.channel.lowpass_hz"));
-  }
+  out.summary = std::move(result.summary);
+  out.time = std::move(result.time);
+  const double rate = 1.0 / time_step;
+  for (const SensorRequest& r : requests)
+    out.channel.push_back(LowPassZeroPhase(result.Find(SensorChannelId(r.map)).values, rate,
+                                           r.cutoff_hz, 4, "trace.channel.lowpass_hz"));
   return out;
+}
+
+SensorSeries SimulateSensors(const Case& c, const std::vector<SensorRequest>& requests) {
+  Simulation simulation(c);
+  return SensorSeriesFrom(simulation.Run(SensorOutputRequest(requests)), requests,
+                          c.simulation.time_step);
 }
 
 }  // namespace wt::calib

@@ -2,13 +2,16 @@
 //  * InputError: bad user input (case file, --set, CSV). The CLI prints what() on one line and
 //    exits with status 2.
 //  * SimulationError: a run that cannot complete (diverged, no convergence). Exit status 4.
-//  * WT_CHECK: an internal invariant. Prints the failed condition and exits with status 3.
+//  * WT_CHECK: an internal invariant. Prints the failed condition, removes the staged folders
+//    of the run (base/exit_cleanup.h) and exits with status 3.
 #pragma once
 
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+
+#include "base/exit_cleanup.h"
 
 namespace wt {
 
@@ -46,6 +49,7 @@ class SimulationError : public std::runtime_error {
   std::fprintf(stderr, "wheeltrack: internal error: %s (%s:%d): %s\n", condition, file, line,
                message.c_str());
   std::fflush(stderr);
+  RunExitCleanup();  // no .partial folder left behind
   std::_Exit(3);
 }
 

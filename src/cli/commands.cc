@@ -102,12 +102,19 @@ void RequireKnownKey(const std::string& key) {
                    "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
 }
 
-}  // namespace
+// One value of a sweep: its case (when the value gives a valid one) and its outcome.
+struct SweepRow {
+  double value = 0.0;
+  std::optional<Case> input;
+  bool ok = false;
+  std::string error;
+  RunSummary summary;
+};
 
-int RunSweep(const SweepOptions& options) {
-  std::string key;
-  const std::vector<double> values = ParseRange(options.range, &key);
-  RequireKnownKey(key);
+// Every value's case, read and validated up front (cheap): a value that cannot run is a failed
+// row, and a sweep where no value can run (a bad --set, say) fails at once.
+std::vector<SweepRow> SweepCases(const SweepOptions& options, const std::string& key,
+                                 const std::vector<double>& values) {
   const toml::table base = ReadTomlFile(options.case_file);
   auto make_case = [&](double value) {
     std::vector<std::string> overrides = options.overrides;
@@ -122,19 +129,11 @@ int RunSweep(const SweepOptions& options) {
       throw;
     }
   };
-
-  struct Row {
-    std::optional<Case> input;  // set when the value gives a valid case
-    bool ok = false;
-    std::string error;
-    RunSummary summary;
-  };
-  std::vector<Row> rows(values.size());
-  // Every value's case is read and validated up front (cheap): a value that cannot run is a
-  // failed row, and a sweep where no value can run (a bad --set, say) fails at once.
+  std::vector<SweepRow> rows(values.size());
   std::optional<InputError> first_error;
   size_t valid = 0;
   for (size_t i = 0; i < values.size(); ++i) {
+    rows[i].value = values[i];
     try {
       rows[i].input = make_case(values[i]);
       ++valid;
@@ -144,55 +143,51 @@ int RunSweep(const SweepOptions& options) {
     }
   }
   if (valid == 0) throw *first_error;
-  const Case* first = nullptr;
-  for (const Row& r : rows)
-    if (!first && r.input) first = &*r.input;
-  const fs::path out =
-      options.out.empty() ? fs::path("runs") / (first->name + "-sweep") : fs::path(options.out);
-  StagedDirectory staged(out, options.overwrite);
+  return rows;
+}
 
+// Runs the rows with a case on `threads` threads, logging each outcome; returns the threads.
+int RunSweepRows(const std::string& key, int threads, std::vector<SweepRow>* rows) {
   std::atomic<size_t> next{0};
   std::mutex log_mutex;
   auto worker = [&]() {
-    for (size_t i = next++; i < values.size(); i = next++) {
+    for (size_t i = next++; i < rows->size(); i = next++) {
+      SweepRow& row = (*rows)[i];
       if (InterruptRequested()) {
-        rows[i].error = "not run: the sweep was interrupted";
-      } else if (rows[i].input) {
+        row.error = "not run: the sweep was interrupted";
+      } else if (row.input) {
         try {
-          Simulation simulation(*rows[i].input);
-          rows[i].summary = simulation.Run().summary;
-          rows[i].ok = true;
+          Simulation simulation(*row.input);
+          row.summary = simulation.Run().summary;
+          row.ok = true;
         } catch (const std::exception& e) {
-          rows[i].error = e.what();
+          row.error = e.what();
         }
       }
       std::lock_guard<std::mutex> lock(log_mutex);
-      std::cerr << "sweep: " << key << " = " << ValueText(values[i]) << ": "
-                << (rows[i].ok ? "ok" : "failed: " + rows[i].error) << "\n";
+      std::cerr << "sweep: " << key << " = " << ValueText(row.value) << ": "
+                << (row.ok ? "ok" : "failed: " + row.error) << "\n";
     }
   };
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(values.size())));
+  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(rows->size())));
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
+  return threads;
+}
 
-  // Table: one row per value.
-  const std::vector<std::string> mass_names = first->vehicle.names;
+// sweep.csv: one row per value, the summary's figures or the error.
+std::string SweepCsv(const std::string& key, const std::vector<std::string>& mass_names,
+                     const std::vector<SweepRow>& rows) {
   std::string csv = key +
                     ",status,peak_contact_force_N,peak_time_s,impact_force_ratio,"
                     "static_wheel_load_N,impacts,first_impact_time_s,first_impact_peak_N,"
                     "contact_loss_intervals,contact_loss_total_s";
   for (const std::string& n : mass_names) csv += "," + n + "_accel_g";
   csv += ",wall_time_s,error\n";
-  toml::array json_rows;
-  for (size_t i = 0; i < values.size(); ++i) {
-    const Row& r = rows[i];
-    csv += ValueText(values[i]) + "," + (r.ok ? "ok" : "failed");
-    toml::table json;
-    json.insert("value", values[i]);
-    json.insert("status", r.ok ? "ok" : "failed");
+  for (const SweepRow& r : rows) {
+    csv += ValueText(r.value) + "," + (r.ok ? "ok" : "failed");
     if (r.ok) {
       const RunSummary& s = r.summary;
       double loss = 0.0;
@@ -205,23 +200,51 @@ int RunSweep(const SweepOptions& options) {
         csv += "," + (std::isfinite(x) ? Format(x) : std::string());
       for (const MassPeak& m : s.accelerations) csv += "," + Format(m.max_abs_accel / 9.81);
       csv += "," + Format(s.wall_time) + ",\n";
-      json.insert("summary", SummaryTable(*r.input, s));
     } else {
       for (int k = 0; k < 9 + static_cast<int>(mass_names.size()) + 1; ++k) csv += ",";
       std::string error = r.error;
       for (char& ch : error)
         if (ch == ',' || ch == '\n') ch = ';';
       csv += "," + error + "\n";
-      json.insert("error", r.error);
     }
-    json_rows.push_back(json);
   }
-  WriteText(staged.path() / "sweep.csv", csv);
-  toml::table doc{{"key", key}, {"case", options.case_file}, {"rows", json_rows}};
-  WriteText(staged.path() / "sweep.json", ToJson(doc));
+  return csv;
+}
+
+// sweep.json: the key, the case file and per value its status and summary (or error).
+nlohmann::json SweepJson(const std::string& key, const std::string& case_file,
+                         const std::vector<SweepRow>& rows) {
+  nlohmann::json json_rows = nlohmann::json::array();
+  for (const SweepRow& r : rows) {
+    nlohmann::json json = {{"value", r.value}, {"status", r.ok ? "ok" : "failed"}};
+    if (r.ok)
+      json["summary"] = SummaryJson(*r.input, r.summary);
+    else
+      json["error"] = r.error;
+    json_rows.push_back(std::move(json));
+  }
+  return {{"key", key}, {"case", case_file}, {"rows", std::move(json_rows)}};
+}
+
+}  // namespace
+
+int RunSweep(const SweepOptions& options) {
+  std::string key;
+  const std::vector<double> values = ParseRange(options.range, &key);
+  RequireKnownKey(key);
+  std::vector<SweepRow> rows = SweepCases(options, key, values);
+  const Case* first = nullptr;
+  for (const SweepRow& r : rows)
+    if (!first && r.input) first = &*r.input;
+  const fs::path out =
+      options.out.empty() ? fs::path("runs") / (first->name + "-sweep") : fs::path(options.out);
+  StagedDirectory staged(out, options.overwrite);
+  const int threads = RunSweepRows(key, options.threads, &rows);
+  WriteText(staged.path() / "sweep.csv", SweepCsv(key, first->vehicle.names, rows));
+  WriteText(staged.path() / "sweep.json", ToJson(SweepJson(key, options.case_file, rows)));
   staged.Commit();
   size_t failed = 0;
-  for (const Row& r : rows) failed += !r.ok;
+  for (const SweepRow& r : rows) failed += !r.ok;
   std::cout << "sweep of " << key << ": " << values.size() << " values, " << failed << " failed, "
             << threads << " threads\nresults: " << staged.target().string()
             << "/ (sweep.csv, sweep.json)\n";

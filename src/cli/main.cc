@@ -12,6 +12,7 @@
 #include "base/interrupt.h"
 #include "cli/calibrate.h"
 #include "cli/commands.h"
+#include "core/spec.h"
 #include "model/case_io.h"
 #include "report/report.h"
 

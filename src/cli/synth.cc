@@ -8,8 +8,9 @@
 #include "base/errors.h"
 #include "cli/calibrate.h"
 #include "core/sensors.h"
+#include "io/run_folder.h"
 #include "model/case_io.h"
-#include "model/run_output.h"
+#include "model/output_layout.h"
 #include "post/filters.h"
 
 namespace wt::calib {
@@ -17,56 +18,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// NAME=OUTPUT[:LOCATION]: rail_accel:node=71, rail_accel:x=3.8, sleeper_displacement:sleeper=8,
-// mass_accel:contact_mass, contact_force.
+// NAME=CHANNEL, CHANNEL a sensor's id in the output layout (model/output_layout.h):
+// rail_accel:node=71, rail_accel:x=3.8, sleeper_displacement:sleeper=8, mass_accel:contact_mass,
+// contact_force.
 ChannelMap ParseChannel(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--channel", text, "expected NAME=OUTPUT[:LOCATION]");
-  ChannelMap m;
-  m.column = text.substr(0, eq);
-  std::string rest = text.substr(eq + 1), location;
-  if (const size_t colon = rest.find(':'); colon != std::string::npos) {
-    location = rest.substr(colon + 1);
-    rest = rest.substr(0, colon);
-  }
-  const std::vector<std::pair<std::string, OutputKind>> kinds = {
-      {"rail_accel", OutputKind::kRailAccel},
-      {"rail_displacement", OutputKind::kRailDisplacement},
-      {"sleeper_displacement", OutputKind::kSleeperDisplacement},
-      {"mass_accel", OutputKind::kMassAccel},
-      {"mass_displacement", OutputKind::kMassDisplacement},
-      {"contact_force", OutputKind::kContactForce}};
-  bool found = false;
-  for (const auto& [name, kind] : kinds)
-    if (name == rest) {
-      m.output = kind;
-      found = true;
-    }
-  if (!found) throw InputError("--channel", text, "unknown output '" + rest + "'");
-  auto number = [&](const std::string& prefix) {
-    try {
-      return std::stod(location.substr(prefix.size()));
-    } catch (...) {
-      throw InputError("--channel", text, "cannot read the location '" + location + "'");
-    }
-  };
-  if (m.output == OutputKind::kRailAccel || m.output == OutputKind::kRailDisplacement) {
-    if (location.rfind("node=", 0) == 0)
-      m.node = static_cast<int>(number("node="));
-    else if (location.rfind("x=", 0) == 0)
-      m.position = number("x=");
-    else
-      throw InputError("--channel", text, "a rail output needs node=N or x=METRES");
-  } else if (m.output == OutputKind::kSleeperDisplacement) {
-    if (location.rfind("sleeper=", 0) != 0)
-      throw InputError("--channel", text, "a sleeper output needs sleeper=N");
-    m.sleeper = static_cast<int>(number("sleeper="));
-  } else if (m.output != OutputKind::kContactForce) {
-    if (location.empty()) throw InputError("--channel", text, "a mass output needs the mass name");
-    m.mass = location;
-  }
-  return m;
+  return SensorMapOf(text.substr(0, eq), ParseChannelId(text.substr(eq + 1)));
 }
 
 }  // namespace
@@ -109,9 +68,7 @@ int RunSynthCommand(const SynthOptions& options) {
               << channels.back().unit << ", noise sd " << sd << "\n";
   }
   const fs::path target = fs::absolute(options.out);
-  const fs::path partial = target.string() + ".partial";
-  WriteCsv(partial, time, channels);
-  fs::rename(partial, target);
+  WriteCsvAtomically(target, time, channels);
   std::cout << "synthetic trace: " << target.string() << " (" << time.size() << " rows, "
             << channels.size() << " channels)\n";
   return 0;

@@ -1,11 +1,7 @@
 #include "model/run_output.h"
 
-#include <charconv>
-#include <chrono>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <random>
 #include <sstream>
 
 #include "base/errors.h"
@@ -16,166 +12,106 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A run folder written by wheeltrack (or an empty folder): the only kind --overwrite replaces.
-bool IsReplaceable(const fs::path& folder) {
-  std::error_code ec;
-  if (fs::is_empty(folder, ec)) return true;
-  for (const char* marker : {"summary.json", "sweep.json", "calibration.json"})
-    if (fs::exists(folder / marker, ec)) return true;
-  return false;
+nlohmann::json TomlToJson(const toml::node& node) {
+  if (const toml::table* t = node.as_table()) {
+    nlohmann::json object = nlohmann::json::object();
+    for (const auto& [key, value] : *t) object[std::string(key.str())] = TomlToJson(value);
+    return object;
+  }
+  if (const toml::array* a = node.as_array()) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const toml::node& item : *a) array.push_back(TomlToJson(item));
+    return array;
+  }
+  if (const auto* x = node.as_floating_point()) return x->get();
+  if (const auto* i = node.as_integer()) return i->get();
+  if (const auto* b = node.as_boolean()) return b->get();
+  if (const auto* s = node.as_string()) return s->get();
+  WT_CHECK(false, "a TOML date or time in a JSON document");
+}
+
+// Appends `value` to `array` (key empty) or inserts it into `table` under `key`.
+void AddJson(const nlohmann::json& value, toml::array* array, toml::table* table,
+             const std::string& key) {
+  auto add = [&](auto&& node) {
+    if (array)
+      array->push_back(std::move(node));
+    else
+      table->insert(key, std::move(node));
+  };
+  if (value.is_object()) {
+    toml::table t;
+    for (const auto& [k, v] : value.items()) AddJson(v, nullptr, &t, k);
+    add(std::move(t));
+  } else if (value.is_array()) {
+    toml::array a;
+    for (const nlohmann::json& item : value) AddJson(item, &a, nullptr, "");
+    add(std::move(a));
+  } else if (value.is_number_float()) {
+    add(value.get<double>());
+  } else if (value.is_number()) {
+    add(value.get<int64_t>());
+  } else if (value.is_boolean()) {
+    add(value.get<bool>());
+  } else {
+    add(value.get<std::string>());
+  }
 }
 
 }  // namespace
 
-StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite) : overwrite_(overwrite) {
-  std::error_code ec;
-  const std::string shown = target.string();
-  if (target.empty()) throw InputError("--out", "", "the output folder name is empty");
-  target_ = fs::absolute(target, ec).lexically_normal();
-  if (ec) throw InputError(shown, "--out", "cannot resolve the path: " + ec.message());
-  if (!target_.has_filename()) target_ = target_.parent_path();  // "runs/x/" -> "runs/x"
-  const std::string name = target_.filename().string();
-  if (name.empty() || name == "." || name == "..")
-    throw InputError(shown, "--out", "name a folder to create, not '" + shown + "'");
-  const fs::file_status status = fs::status(target_, ec);
-  if (fs::exists(status)) {
-    if (!overwrite_)
-      throw InputError(shown, "--out",
-                       "the output folder already exists; choose another or pass --overwrite");
-    if (!fs::is_directory(status))
-      throw InputError(shown, "--out", "exists and is not a folder; it is left untouched");
-    if (!IsReplaceable(target_))
-      throw InputError(
-          shown, "--out",
-          "--overwrite only replaces a wheeltrack run folder (with summary.json or "
-          "sweep.json or calibration.json) or an empty folder; this one is left untouched");
-  }
-  const fs::path parent = target_.parent_path();
-  fs::create_directories(parent, ec);
-  if (ec) throw InputError(parent.string(), "--out", "cannot create the folder: " + ec.message());
-  std::random_device random;
-  std::string staging_name = ".";
-  staging_name += name;
-  staging_name += ".partial-";
-  staging_name += std::to_string(random() % 1000000);
-  staging_ = parent / staging_name;
-  fs::create_directory(staging_, ec);
-  if (ec) throw InputError(parent.string(), "--out", "the folder is not writable: " + ec.message());
-}
-
-StagedDirectory::~StagedDirectory() {
-  if (committed_) return;
-  std::error_code ec;
-  fs::remove_all(staging_, ec);
-}
-
-void StagedDirectory::Commit() {
-  std::error_code ec;
-  fs::path old;
-  if (fs::exists(target_, ec)) {
-    if (!overwrite_)
-      throw InputError(target_.string(), "--out",
-                       "the output folder appeared during the run; the results are discarded");
-    // Next to the staging folder, under a name no user folder has.
-    old = staging_.string() + ".old";
-    fs::rename(target_, old, ec);
-    if (ec) throw InputError(target_.string(), "--out", "cannot replace: " + ec.message());
-  }
-  fs::rename(staging_, target_, ec);
-  if (ec) {
-    if (!old.empty()) fs::rename(old, target_, ec);  // put the previous run back
-    throw InputError(target_.string(), "--out", "cannot create: " + ec.message());
-  }
-  committed_ = true;
-  if (!old.empty()) fs::remove_all(old, ec);
-}
-
-void AppendNumber(std::string* out, double value) {
-  char buffer[32];
-  auto [end, ec] =
-      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
-  out->append(buffer, end);
-}
-
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw InputError(path.string(), "", "cannot write the file");
-}
-
-void WriteCsv(const fs::path& path, std::span<const double> first_values,
-              std::span<const Channel> channels, const std::string& first_column) {
-  std::ofstream out(path, std::ios::binary);
-  std::string line = first_column;
-  for (const Channel& c : channels) line += "," + c.name + " [" + c.unit + "]";
-  line += "\n";
-  out << line;
-  std::string block;
-  block.reserve(1 << 20);
-  for (size_t row = 0; row < first_values.size(); ++row) {
-    AppendNumber(&block, first_values[row]);
-    for (const Channel& c : channels) {
-      block += ',';
-      AppendNumber(&block, c.values[row]);
-    }
-    block += '\n';
-    if (block.size() > (1 << 20) - 4096) {
-      out << block;
-      block.clear();
-    }
-  }
-  out << block;
-  if (!out) throw InputError(path.string(), "", "cannot write the file");
-}
-
-toml::table SummaryTable(const Case& c, const RunSummary& s) {
+nlohmann::json SummaryJson(const Case& c, const RunSummary& s) {
   const double g = 9.81;  // accel_g is defined with standard 9.81 m/s^2
-  toml::table table;
-  table.insert("case", c.name);
-  table.insert("version", WHEELTRACK_VERSION);
-  table.insert("dofs", s.dofs);
-  table.insert("static", toml::table{{"wheel_load_N", s.static_state.wheel_load},
-                                     {"penetration_m", s.static_state.penetration},
-                                     {"rail_deflection_m", s.static_state.rail_deflection}});
-  table.insert("peak",
-               toml::table{{"contact_force_N", s.peak_force},
-                           {"time_s", s.peak_time},
-                           {"impact_force_ratio", s.peak_force / s.static_state.wheel_load}});
-  toml::table accel, accel_time;
+  nlohmann::json json;
+  json["case"] = c.name;
+  json["version"] = WHEELTRACK_VERSION;
+  json["dofs"] = s.dofs;
+  json["static"] = {{"wheel_load_N", s.static_state.wheel_load},
+                    {"penetration_m", s.static_state.penetration},
+                    {"rail_deflection_m", s.static_state.rail_deflection}};
+  json["peak"] = {{"contact_force_N", s.peak_force},
+                  {"time_s", s.peak_time},
+                  {"impact_force_ratio", s.peak_force / s.static_state.wheel_load}};
+  nlohmann::json accel = nlohmann::json::object(), accel_time = nlohmann::json::object();
   for (const MassPeak& m : s.accelerations) {
-    accel.insert(m.name, m.max_abs_accel / g);
-    accel_time.insert(m.name, m.time);
+    accel[m.name] = m.max_abs_accel / g;
+    accel_time[m.name] = m.time;
   }
-  table.insert("accel_g", accel);
-  table.insert("accel_time_s", accel_time);
-  toml::array impacts;
+  json["accel_g"] = accel;
+  json["accel_time_s"] = accel_time;
+  nlohmann::json impacts = nlohmann::json::array();
   for (const ImpactEvent& e : s.impacts) {
-    toml::table event{{"time_s", e.time_s}, {"peak_force_N", e.peak_force_N}};
-    if (std::isfinite(e.landing_s)) event.insert("landing_s", e.landing_s);
+    nlohmann::json event = {{"time_s", e.time_s}, {"peak_force_N", e.peak_force_N}};
+    if (std::isfinite(e.landing_s)) event["landing_s"] = e.landing_s;
     if (std::isfinite(e.time_s)) impacts.push_back(event);
   }
-  table.insert("impacts", impacts);
-  toml::array losses;
+  json["impacts"] = impacts;
+  nlohmann::json losses = nlohmann::json::array();
   for (const ContactLossInterval& l : s.contact_loss)
-    losses.push_back(toml::table{{"start_s", l.start_s}, {"end_s", l.end_s}});
-  table.insert("contact_loss", losses);
-  table.insert("wall_time_s", s.wall_time);
-  table.insert("solver", toml::table{{"integrator", s.integrator},
-                                     {"steps", s.steps},
-                                     {"newton_iterations", s.newton_iterations},
-                                     {"max_newton_iterations_per_step", s.max_newton_iterations}});
-  return table;
+    losses.push_back({{"start_s", l.start_s}, {"end_s", l.end_s}});
+  json["contact_loss"] = losses;
+  json["wall_time_s"] = s.wall_time;
+  json["solver"] = {{"integrator", s.integrator},
+                    {"steps", s.steps},
+                    {"newton_iterations", s.newton_iterations},
+                    {"max_newton_iterations_per_step", s.max_newton_iterations}};
+  return json;
 }
 
-std::string ToJson(const toml::table& table) {
-  std::ostringstream out;
-  out << toml::json_formatter(table) << "\n";
-  return out.str();
+std::string ToJson(const nlohmann::json& value) { return value.dump(4) + "\n"; }
+
+std::string ToJson(const toml::table& table) { return ToJson(TomlToJson(table)); }
+
+toml::table SummaryTable(const Case& c, const RunSummary& summary) {
+  toml::table table;
+  for (const auto& [key, value] : SummaryJson(c, summary).items())
+    AddJson(value, nullptr, &table, key);
+  return table;
 }
 
 void WriteRunFolder(const fs::path& folder, const Case& c, const Simulation& sim,
                     const SimulationResult& result) {
-  WriteText(folder / "summary.json", ToJson(SummaryTable(c, result.summary)));
+  WriteText(folder / "summary.json", ToJson(SummaryJson(c, result.summary)));
   WriteText(folder / "case.resolved.toml", CaseToToml(c));
   for (const ChannelGroup& g : result.groups) WriteCsv(folder / g.file, result.time, g.channels);
   if (!result.load_values.empty()) {

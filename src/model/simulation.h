@@ -1,5 +1,6 @@
 // The coupled vehicle-track-contact model of eq. (12) and a run of it: static equilibrium under
-// gravity, then time integration, recording the requested channels into preallocated buffers.
+// gravity, then time integration, recording the requested channels (model/output_layout.h) into
+// preallocated buffers (model/recorder.h).
 #pragma once
 
 #include <memory>
@@ -11,7 +12,8 @@
 #include "integration/second_order_system.h"
 #include "integration/time_integrator.h"
 #include "model/case.h"
-#include "post/events.h"
+#include "model/output_layout.h"
+#include "model/run_result.h"
 #include "track/track_model.h"
 #include "vehicle/vehicle_chain.h"
 #include "wheel/rail_irregularity.h"
@@ -19,56 +21,7 @@
 
 namespace wt {
 
-struct StaticState {
-  double wheel_load = 0.0;            // N, contact force at equilibrium
-  double penetration = 0.0;           // m, largest penetration
-  double rail_deflection = 0.0;       // m, rail under the wheel centre
-  double contact_displacement = 0.0;  // m, of the contact mass
-  Eigen::VectorXd displacement;       // the full static state
-};
-
-struct Channel {
-  std::string name;  // e.g. "node31_accel"
-  std::string unit;  // e.g. "m/s^2"
-  std::vector<double> values;
-};
-
-// One CSV file worth of channels sharing the time column.
-struct ChannelGroup {
-  std::string file;  // e.g. "rail.csv"
-  std::vector<Channel> channels;
-};
-
-struct MassPeak {
-  std::string name;
-  double max_abs_accel = 0.0;  // m/s^2
-  double time = 0.0;           // s
-};
-
-struct RunSummary {
-  int dofs = 0;
-  StaticState static_state;
-  double peak_force = 0.0, peak_time = 0.0;  // N, s
-  std::vector<MassPeak> accelerations;
-  std::vector<ImpactEvent> impacts;
-  std::vector<ContactLossInterval> contact_loss;
-  double wall_time = 0.0;  // s
-  long steps = 0;
-  long newton_iterations = 0;
-  int max_newton_iterations = 0;
-  std::string integrator;
-};
-
-struct SimulationResult {
-  RunSummary summary;
-  std::vector<double> time;          // output times (s)
-  std::vector<ChannelGroup> groups;  // rail.csv, track.csv, vehicle.csv, contact.csv
-  // Full-rate contact force, for events and calibration.
-  std::vector<double> step_time, step_force;
-  // q(x) snapshots (distributed contact): offsets from the wheel centre and values.
-  std::vector<double> load_times, load_offsets, load_wheel_positions;
-  std::vector<std::vector<double>> load_values;  // [snapshot][ray], N/m
-};
+class RunRecorder;
 
 class Simulation {
  public:
@@ -91,12 +44,30 @@ class Simulation {
   const ComplexModes* modes() const { return modes_.get(); }
   // The integrator selected by the case, for this model.
   std::unique_ptr<TimeIntegrator> MakeIntegrator();
+
+  // What a channel id may name in this model (output_layout.h).
+  OutputDimensions output_dimensions() const;
+  // What the case's [output] section asks for: everything `wheeltrack simulate` writes.
+  OutputRequest DefaultOutputRequest() const;
+  // The static equilibrium, then the time integration, recording the channels of `request`
+  // and no other (plus the full-rate contact force and the summary's peaks and events).
+  // Throws InputError for a bad request (naming the channel id), SimulationError when the run
+  // cannot complete, Interrupted on a signal.
+  SimulationResult Run(const OutputRequest& request);
+  // Run(DefaultOutputRequest()), with the [output] selection checked against the model (a
+  // case built in code has not been through ValidateCase).
   SimulationResult Run();
 
   // Rail deflection (m) at x from a full state vector (Hermite interpolation, eq. 1).
   double RailDeflection(const Eigen::VectorXd& state, double x) const;
 
  private:
+  SimulationResult Record(const OutputRequest& request, bool check_case_outputs);
+  void CheckCaseOutputs() const;
+  void Integrate(long steps, TimeIntegrator* integrator, RunRecorder* recorder);
+  // Contact loss and impacts from the full-rate contact force, into result->summary.
+  void FindEvents(SimulationResult* result) const;
+
   Case case_;
   std::unique_ptr<TrackModel> track_;
   std::unique_ptr<VehicleChain> vehicle_;

@@ -31,15 +31,10 @@ ChannelDeviation Compare(const Channel& reference, const Channel& run, size_t sk
   return d;
 }
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 }  // namespace
 
 SolverDeviation CompareRuns(const SimulationResult& reference, const SimulationResult& run) {
-  if (reference.time.size() != run.time.size() || reference.groups.size() != run.groups.size())
+  if (reference.time.size() != run.time.size())
     throw SimulationError("the runs to compare have different outputs");
   // The zero-phase filter's edge transients: the direct solution carries an undamped
   // Nyquist-rate oscillation of its highest modes (Newmark has no numerical damping), which the
@@ -51,26 +46,24 @@ SolverDeviation CompareRuns(const SimulationResult& reference, const SimulationR
   }
   SolverDeviation result;
   bool have_lowpass = false;
-  for (size_t g = 0; g < reference.groups.size(); ++g) {
-    const ChannelGroup& a = reference.groups[g];
-    const ChannelGroup& b = run.groups[g];
-    if (a.file != b.file || a.channels.size() != b.channels.size())
-      throw SimulationError("the runs to compare have different outputs");
-    for (size_t c = 0; c < a.channels.size(); ++c) {
-      const std::string& name = a.channels[c].name;
-      const bool filtered = name.find("_lp") != std::string::npos;
-      const ChannelDeviation d = Compare(a.channels[c], b.channels[c], filtered ? edge : 0);
-      result.channels.push_back(d);
-      if (a.file == "contact.csv" && name == "contact_force")
-        result.contact_force = d.worst();
-      else if (a.file == "contact.csv" && name == "penetration")
-        result.penetration = d.worst();
-      else if (a.file == "vehicle.csv" && EndsWith(name, "_accel"))
-        result.vehicle_accel = std::max(result.vehicle_accel, d.worst());
-      else if (a.file == "rail.csv" && EndsWith(name, "_accel_lp5000Hz")) {
-        result.rail_accel_lp5k = std::max(result.rail_accel_lp5k, d.worst());
-        have_lowpass = true;
-      }
+  if (reference.layout.channels().size() != run.layout.channels().size())
+    throw SimulationError("the runs to compare have different outputs");
+  for (const ChannelInfo& c : reference.layout.channels()) {
+    const ChannelInfo* other = run.layout.TryFind(c.id);
+    if (!other) throw SimulationError("the runs to compare have different outputs");
+    const Channel& a = reference.groups[c.group].channels[c.column];
+    const Channel& b = run.groups[other->group].channels[other->column];
+    const ChannelDeviation d = Compare(a, b, c.lowpass_hz > 0 ? edge : 0);
+    result.channels.push_back(d);
+    if (c.quantity == ChannelQuantity::kContactForce) {
+      result.contact_force = d.worst();
+    } else if (c.quantity == ChannelQuantity::kPenetration) {
+      result.penetration = d.worst();
+    } else if (c.quantity == ChannelQuantity::kMassAccel) {
+      result.vehicle_accel = std::max(result.vehicle_accel, d.worst());
+    } else if (c.quantity == ChannelQuantity::kRailAccel && c.lowpass_hz == 5000.0) {
+      result.rail_accel_lp5k = std::max(result.rail_accel_lp5k, d.worst());
+      have_lowpass = true;
     }
   }
   if (!have_lowpass)

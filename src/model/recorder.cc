@@ -1,0 +1,182 @@
+#include "model/recorder.h"
+
+#include <cmath>
+
+#include "base/errors.h"
+#include "post/filters.h"
+
+namespace wt {
+
+namespace {
+
+using Q = ChannelQuantity;
+
+// w = N(xi) . q_e over the element's existing DOFs (eq. 1), in the shape functions' order.
+template <typename Probe>
+double Interpolate(const Probe& p, const Eigen::VectorXd& x) {
+  double w = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    if (p.dofs[i] < 0 || p.shape[i] == 0.0) continue;
+    w += p.shape[i] * x(p.dofs[i]);
+  }
+  return w;
+}
+
+double ContactValue(Q quantity, const ContactState& cs, double rate_change) {
+  switch (quantity) {
+    case Q::kWheelPosition:
+      return cs.wheel_position;
+    case Q::kContactForce:
+      return cs.force;
+    case Q::kPenetration:
+      return cs.penetration;
+    case Q::kPenetrationRate:
+      return cs.penetration_rate;
+    case Q::kPenetrationAccel:
+      return rate_change;
+    case Q::kContactLength:
+      return cs.contact_length;
+    case Q::kContactPosition:
+      return cs.position;
+    default:
+      WT_CHECK(false, "not a contact channel");
+  }
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
+                         const VehicleChain& vehicle, const WheelRailContact& contact, long steps,
+                         double time_step, int every, int load_distribution_every)
+    : vehicle_(vehicle),
+      contact_(contact),
+      time_step_(time_step),
+      every_(every),
+      load_every_(load_distribution_every),
+      snapshots_(load_distribution_every > 0) {
+  WT_CHECK(every >= 1 && steps >= 0, "recorder stride");
+  const long outputs = steps / every + 1;
+  result_.time.assign(outputs, 0.0);
+  result_.step_time.assign(steps + 1, 0.0);
+  result_.step_force.assign(steps + 1, 0.0);
+  if (snapshots_) {
+    result_.load_offsets = contact.ray_offsets();
+    const long snapshots = steps / load_every_ + 1;
+    result_.load_times.reserve(snapshots);
+    result_.load_wheel_positions.reserve(snapshots);
+    result_.load_values.reserve(snapshots);
+  }
+  for (const std::string& file : layout.files()) result_.groups.push_back({file, {}});
+  for (const ChannelInfo& c : layout.channels())
+    result_.groups[c.group].channels.push_back(
+        Channel{c.label, c.unit, std::vector<double>(outputs, 0.0)});
+  for (const ChannelInfo& c : layout.channels()) {
+    double* const out = result_.groups[c.group].channels[c.column].values.data();
+    if (c.is_rail()) {
+      RailProbe p;
+      const double x = c.node > 0 ? track.node_position(c.node - 1) : c.position;
+      int element;
+      double xi;
+      track.Locate(x, &element, &xi);
+      p.shape = EvaluateHermite(xi, track.element_length()).value;
+      p.dofs = track.element_dofs(element);
+      p.vector = static_cast<int>(c.quantity) - static_cast<int>(Q::kRailDisplacement);
+      p.out = out;
+      p.lowpass_hz = c.lowpass_hz;
+      if (c.lowpass_hz > 0) {
+        p.full_rate = static_cast<int>(full_rate_.size());
+        full_rate_.emplace_back(steps + 1, 0.0);
+      }
+      for (int i = 0; i < 4; ++i)
+        if (p.dofs[i] >= 0 && p.shape[i] != 0.0) motion_dofs_.push_back(p.dofs[i]);
+      rail_.push_back(p);
+    } else if (c.quantity == Q::kSleeperDisplacement) {
+      dofs_.push_back({track.sleeper_dof(c.sleeper - 1), false, out});
+      displacement_dofs_.push_back(dofs_.back().dof);
+    } else if (c.quantity == Q::kBallastDisplacement) {
+      dofs_.push_back({track.ballast_dof(c.sleeper - 1, c.layer - 1), false, out});
+      displacement_dofs_.push_back(dofs_.back().dof);
+    } else if (c.quantity == Q::kMassDisplacement || c.quantity == Q::kMassAccel) {
+      dofs_.push_back({vehicle.dof(c.mass_index), c.quantity == Q::kMassAccel, out});
+    } else {
+      contact_probes_.push_back({c.quantity, out});
+    }
+  }
+  // The vehicle's motion always: the summary's peak accelerations.
+  for (int i = 0; i < vehicle.size(); ++i) motion_dofs_.push_back(vehicle.dof(i));
+  result_.summary.accelerations.resize(vehicle.size());
+  for (int i = 0; i < vehicle.size(); ++i) result_.summary.accelerations[i].name = vehicle.name(i);
+}
+
+void RunRecorder::TrackPeaks(double t, const Eigen::VectorXd& a, const ContactState& cs) {
+  RunSummary& summary = result_.summary;
+  for (int i = 0; i < vehicle_.size(); ++i) {
+    const double acc = std::abs(a(vehicle_.dof(i)));
+    if (acc > summary.accelerations[i].max_abs_accel) {
+      summary.accelerations[i].max_abs_accel = acc;
+      summary.accelerations[i].time = t;
+    }
+  }
+  if (cs.force > summary.peak_force) {
+    summary.peak_force = cs.force;
+    summary.peak_time = t;
+  }
+}
+
+void RunRecorder::Record(long step, const TimeIntegrator& integrator) {
+  const Eigen::VectorXd& a = integrator.acceleration();
+  const ContactState& cs = contact_.accepted();
+  const double t = integrator.time();
+  result_.step_time[step] = t;
+  result_.step_force[step] = cs.force;
+  TrackPeaks(t, a, cs);
+  const double rate_change = step == 0 ? 0.0 : (cs.penetration_rate - previous_rate_) / time_step_;
+  previous_rate_ = cs.penetration_rate;
+  if (snapshots_ && step % load_every_ == 0) {
+    result_.load_times.push_back(t);
+    result_.load_wheel_positions.push_back(cs.wheel_position);
+    result_.load_values.push_back(contact_.load_distribution());
+  }
+  // Low-passed channels: every step, filtered in Finish.
+  for (const RailProbe& p : rail_)
+    if (p.full_rate >= 0) full_rate_[p.full_rate][step] = Interpolate(p, a);
+  if (step % every_ != 0) return;
+  const long row = step / every_;
+  result_.time[row] = t;
+  RecordOutputRow(row, integrator, cs, rate_change);
+}
+
+void RunRecorder::RecordOutputRow(long row, const TimeIntegrator& integrator,
+                                  const ContactState& cs, double rate_change) {
+  const Eigen::VectorXd* state[] = {&integrator.displacement(), &integrator.velocity(),
+                                    &integrator.acceleration()};
+  for (const RailProbe& p : rail_)
+    if (p.full_rate < 0) p.out[row] = Interpolate(p, *state[p.vector]);
+  for (const DofProbe& p : dofs_) p.out[row] = (*state[p.acceleration ? 2 : 0])(p.dof);
+  for (const ContactProbe& p : contact_probes_)
+    p.out[row] = ContactValue(p.quantity, cs, rate_change);
+}
+
+void RunRecorder::Finish(SimulationResult* result) {
+  const long outputs = static_cast<long>(result_.time.size());
+  for (const RailProbe& p : rail_) {
+    if (p.full_rate < 0) continue;
+    // An accelerometer's band: zero-phase at the full rate, then decimated.
+    const std::vector<double> full = LowPassZeroPhase(
+        full_rate_[p.full_rate], 1.0 / time_step_, p.lowpass_hz, 4, "output.rail_accel_lowpass_hz");
+    for (long row = 0; row < outputs; ++row) p.out[row] = full[row * every_];
+  }
+  result->time = std::move(result_.time);
+  result->groups = std::move(result_.groups);
+  result->step_time = std::move(result_.step_time);
+  result->step_force = std::move(result_.step_force);
+  result->load_times = std::move(result_.load_times);
+  result->load_offsets = std::move(result_.load_offsets);
+  result->load_wheel_positions = std::move(result_.load_wheel_positions);
+  result->load_values = std::move(result_.load_values);
+  result->summary.accelerations = std::move(result_.summary.accelerations);
+  result->summary.peak_force = result_.summary.peak_force;
+  result->summary.peak_time = result_.summary.peak_time;
+}
+
+}  // namespace wt

@@ -1,0 +1,77 @@
+// The recorder of a run: computes the requested channels (output_layout.h) from the state of
+// each step into buffers allocated up front, and keeps what every run needs whatever is
+// requested (the full-rate contact force for the events, the peaks of the summary).
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <vector>
+
+#include "contact/wheel_rail_contact.h"
+#include "integration/time_integrator.h"
+#include "model/output_layout.h"
+#include "model/run_result.h"
+#include "track/track_model.h"
+#include "vehicle/vehicle_chain.h"
+
+namespace wt {
+
+class RunRecorder {
+ public:
+  // Records `layout` every `every` steps of a run of `steps` steps of `time_step` (s), and
+  // q(x) snapshots every `load_distribution_every` steps (0 = none) when `contact` is the
+  // distributed one. The channels' locations must be in the model (ResolveChannel).
+  RunRecorder(const OutputLayout& layout, const TrackModel& track, const VehicleChain& vehicle,
+              const WheelRailContact& contact, long steps, double time_step, int every,
+              int load_distribution_every);
+
+  // The DOFs read after each step (TimeIntegrator::Observe): the supports' displacements; the
+  // motion of the rail points' DOFs and of the vehicle.
+  const std::vector<int>& displacement_dofs() const { return displacement_dofs_; }
+  const std::vector<int>& motion_dofs() const { return motion_dofs_; }
+
+  // Step `step` (0 = the initial state) of the integrator, with the contact's accepted state.
+  void Record(long step, const TimeIntegrator& integrator);
+  // The low-passed channels, then everything into `result` (summary peaks included).
+  void Finish(SimulationResult* result);
+
+ private:
+  // A rail channel: the Hermite shape functions of its point (eq. 1) on one state vector.
+  struct RailProbe {
+    Eigen::Vector4d shape;
+    std::array<int, 4> dofs;
+    int vector = 0;         // 0 displacement, 1 velocity, 2 acceleration
+    double* out = nullptr;  // output rows (nullptr for a low-passed channel)
+    int full_rate = -1;     // index into full_rate_, for a low-passed channel
+    double lowpass_hz = 0.0;
+  };
+  // A channel read from one DOF (a support or a vehicle mass).
+  struct DofProbe {
+    int dof = 0;
+    bool acceleration = false;
+    double* out = nullptr;
+  };
+  struct ContactProbe {
+    ChannelQuantity quantity;
+    double* out = nullptr;
+  };
+
+  void RecordOutputRow(long row, const TimeIntegrator& integrator, const ContactState& cs,
+                       double rate_change);
+  void TrackPeaks(double t, const Eigen::VectorXd& a, const ContactState& cs);
+
+  const VehicleChain& vehicle_;
+  const WheelRailContact& contact_;
+  const double time_step_;
+  const int every_, load_every_;
+  const bool snapshots_;
+  SimulationResult result_;
+  std::vector<RailProbe> rail_;
+  std::vector<DofProbe> dofs_;
+  std::vector<ContactProbe> contact_probes_;
+  std::vector<std::vector<double>> full_rate_;  // [low-passed channel][step]
+  std::vector<int> displacement_dofs_, motion_dofs_;
+  double previous_rate_ = 0.0;  // penetration rate of the previous step, m/s
+};
+
+}  // namespace wt

@@ -1,0 +1,69 @@
+// What a run of the model returns: the summary figures, the recorded channels (by name, see
+// output_layout.h) and the full-rate series the events are found in.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/run_folder.h"
+#include "model/output_layout.h"
+#include "post/events.h"
+
+namespace wt {
+
+struct StaticState {
+  double wheel_load = 0.0;            // N, contact force at equilibrium
+  double penetration = 0.0;           // m, largest penetration
+  double rail_deflection = 0.0;       // m, rail under the wheel centre
+  double contact_displacement = 0.0;  // m, of the contact mass
+  Eigen::VectorXd displacement;       // the full static state
+};
+
+// One CSV file worth of channels sharing the time column; Channel::name is the CSV label.
+struct ChannelGroup {
+  std::string file;  // e.g. "rail.csv"
+  std::vector<Channel> channels;
+};
+
+struct MassPeak {
+  std::string name;
+  double max_abs_accel = 0.0;  // m/s^2
+  double time = 0.0;           // s
+};
+
+struct RunSummary {
+  int dofs = 0;
+  StaticState static_state;
+  double peak_force = 0.0, peak_time = 0.0;  // N, s
+  std::vector<MassPeak> accelerations;
+  std::vector<ImpactEvent> impacts;
+  std::vector<ContactLossInterval> contact_loss;
+  double wall_time = 0.0;  // s
+  long steps = 0;
+  long newton_iterations = 0;
+  int max_newton_iterations = 0;
+  std::string integrator;
+};
+
+struct SimulationResult {
+  RunSummary summary;
+  OutputLayout layout;               // the recorded channels: ids, labels, units, files
+  std::vector<double> time;          // output times (s)
+  std::vector<ChannelGroup> groups;  // one per layout file, e.g. rail.csv, track.csv, ...
+  // Full-rate contact force, for events and calibration.
+  std::vector<double> step_time, step_force;
+  // q(x) snapshots (distributed contact): offsets from the wheel centre and values.
+  std::vector<double> load_times, load_offsets, load_wheel_positions;
+  std::vector<std::vector<double>> load_values;  // [snapshot][ray], N/m
+
+  // The series of channel `id` (output_layout.h). Throws a one-line InputError naming the id
+  // when the run did not record it.
+  const Channel& Find(std::string_view id) const {
+    const ChannelInfo& c = layout.Find(id);
+    return groups[c.group].channels[c.column];
+  }
+};
+
+}  // namespace wt
