@@ -103,9 +103,9 @@ std::string ToJson(const nlohmann::json& value) { return value.dump(4) + "\n"; }
 std::string ToJson(const toml::table& table) { return ToJson(TomlToJson(table)); }
 
 toml::table SummaryTable(const Case& c, const RunSummary& summary) {
+  const nlohmann::json json = SummaryJson(c, summary);
   toml::table table;
-  for (const auto& [key, value] : SummaryJson(c, summary).items())
-    AddJson(value, nullptr, &table, key);
+  for (const auto& [key, value] : json.items()) AddJson(value, nullptr, &table, key);
   return table;
 }
 

@@ -13,12 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "run_calibration.h"
+#include "cli/calibrate.h"
 #include "cli/cli_test_support.h"
 #include "core/analysis.h"
 #include "core/problem.h"
 #include "core/spec.h"
 #include "io/trace_csv.h"
+#include "run_calibration.h"
 
 namespace wt::calib::twin {
 

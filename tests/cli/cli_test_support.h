@@ -1,5 +1,5 @@
 // Helpers of the CLI tests: running the built wheeltrack binary, scratch folders, reading
-// files, and a small JSON reader for summary.json (the project has no JSON library).
+// files, and summary.json read into plain fields.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -13,11 +13,11 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 #include <vector>
 
 namespace wt::cli_test {
@@ -127,7 +127,7 @@ inline int LineCount(const std::string& text) {
   return lines + (!text.empty() && text.back() != '\n');
 }
 
-// A parsed JSON value: enough of JSON for summary.json and sweep.json.
+// A parsed JSON value (summary.json, sweep.json), read by nlohmann::json into plain fields.
 struct Json {
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = Kind::kNull;
   bool boolean = false;
@@ -143,101 +143,27 @@ struct Json {
     return it->second;
   }
 
-  static Json Parse(const std::string& text) {
-    size_t at = 0;
-    Json value = ParseValue(text, at);
-    SkipSpace(text, at);
-    if (at != text.size()) throw std::runtime_error("trailing text in JSON");
-    return value;
-  }
+  static Json Parse(const std::string& text) { return From(nlohmann::json::parse(text)); }
 
  private:
-  static void SkipSpace(const std::string& text, size_t& at) {
-    while (at < text.size() && std::isspace(static_cast<unsigned char>(text[at]))) ++at;
-  }
-  static void Expect(const std::string& text, size_t& at, char ch) {
-    SkipSpace(text, at);
-    if (at >= text.size() || text[at] != ch)
-      throw std::runtime_error(std::string("expected '") + ch + "' in JSON at " +
-                               std::to_string(at));
-    ++at;
-  }
-  static std::string ParseString(const std::string& text, size_t& at) {
-    Expect(text, at, '"');
-    std::string value;
-    while (at < text.size() && text[at] != '"') {
-      if (text[at] == '\\' && at + 1 < text.size()) {
-        const char escaped = text[++at];
-        value += escaped == 'n' ? '\n' : escaped == 't' ? '\t' : escaped;
-      } else {
-        value += text[at];
-      }
-      ++at;
-    }
-    Expect(text, at, '"');
-    return value;
-  }
-  static Json ParseValue(const std::string& text, size_t& at) {
-    SkipSpace(text, at);
-    if (at >= text.size()) throw std::runtime_error("unexpected end of JSON");
+  static Json From(const nlohmann::json& j) {
     Json value;
-    const char ch = text[at];
-    if (ch == '{') {
+    if (j.is_object()) {
       value.kind = Kind::kObject;
-      ++at;
-      SkipSpace(text, at);
-      if (text[at] == '}') return ++at, value;
-      while (true) {
-        const std::string key = ParseString(text, at);
-        Expect(text, at, ':');
-        value.object[key] = ParseValue(text, at);
-        SkipSpace(text, at);
-        if (text[at] == ',') {
-          ++at;
-          continue;
-        }
-        Expect(text, at, '}');
-        return value;
-      }
-    }
-    if (ch == '[') {
+      for (const auto& [key, item] : j.items()) value.object[key] = From(item);
+    } else if (j.is_array()) {
       value.kind = Kind::kArray;
-      ++at;
-      SkipSpace(text, at);
-      if (text[at] == ']') return ++at, value;
-      while (true) {
-        value.array.push_back(ParseValue(text, at));
-        SkipSpace(text, at);
-        if (text[at] == ',') {
-          ++at;
-          continue;
-        }
-        Expect(text, at, ']');
-        return value;
-      }
-    }
-    if (ch == '"') {
+      for (const nlohmann::json& item : j) value.array.push_back(From(item));
+    } else if (j.is_string()) {
       value.kind = Kind::kString;
-      value.string = ParseString(text, at);
-      return value;
+      value.string = j.get<std::string>();
+    } else if (j.is_number()) {
+      value.kind = Kind::kNumber;
+      value.number = j.get<double>();
+    } else if (j.is_boolean()) {
+      value.kind = Kind::kBool;
+      value.boolean = j.get<bool>();
     }
-    for (const auto& [word, kind, boolean] :
-         {std::tuple{"true", Kind::kBool, true}, std::tuple{"false", Kind::kBool, false},
-          std::tuple{"null", Kind::kNull, false}}) {
-      if (text.compare(at, std::string(word).size(), word) == 0) {
-        at += std::string(word).size();
-        value.kind = kind;
-        value.boolean = boolean;
-        return value;
-      }
-    }
-    size_t end = at;
-    while (end < text.size() && std::string("+-0123456789.eE").find(text[end]) != std::string::npos)
-      ++end;
-    if (end == at) throw std::runtime_error("bad JSON value at " + std::to_string(at));
-    value.kind = Kind::kNumber;
-    value.number = std::stod(text.substr(at, end - at));
-    at = end;
     return value;
   }
 };

@@ -1,5 +1,6 @@
-// Run folders: staged creation (nothing appears unless complete), --overwrite, CSV layout.
-#include "model/run_output.h"
+// Result folders and files: staged creation (nothing appears unless complete), --overwrite,
+// CSV layout.
+#include "io/run_folder.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -127,6 +128,16 @@ TEST_F(IoRunOutputTest, CsvHeaderNamesUnitsAndRowsHoldNineDigits) {
             "1e-05,200000,0\n");
   WriteCsv(parent_ / "profile.csv", time, channels, "theta [rad]");
   EXPECT_EQ(ReadFile(parent_ / "profile.csv").rfind("theta [rad],contact_force [N]", 0), 0u);
+}
+
+TEST_F(IoRunOutputTest, AtomicCsvAppearsWhole) {
+  const std::vector<double> time = {0.0};
+  const std::vector<Channel> channels = {{"s8", "m/s^2", {0.5}}};
+  WriteCsvAtomically(parent_ / "trace.csv", time, channels);
+  EXPECT_EQ(ReadFile(parent_ / "trace.csv"), "time [s],s8 [m/s^2]\n0,0.5\n");
+  EXPECT_EQ(Entries(), (std::set<std::string>{"trace.csv"}));  // no trace.csv.partial
+  EXPECT_THROW(WriteCsvAtomically(parent_ / "missing" / "trace.csv", time, channels), InputError);
+  EXPECT_EQ(Entries(), (std::set<std::string>{"trace.csv"}));
 }
 
 }  // namespace
