@@ -11,13 +11,6 @@
 namespace wt {
 namespace {
 
-const Channel& Find(const SimulationResult& r, const std::string& name) {
-  for (const ChannelGroup& g : r.groups)
-    for (const Channel& c : g.channels)
-      if (c.name == name) return c;
-  throw std::runtime_error("no channel " + name);
-}
-
 TEST(DecimatedOutput, LowPassedRailAccelerationDoesNotAlias) {
   Case c = LoadCase(std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/paper-60kmh.toml",
                     {"simulation.duration=0.05", "output.rail_nodes=[41]", "output.sleepers=[]"});
@@ -25,8 +18,9 @@ TEST(DecimatedOutput, LowPassedRailAccelerationDoesNotAlias) {
   decimated.output.every = 10;
   const SimulationResult full = Simulation(c).Run();
   const SimulationResult every10 = Simulation(decimated).Run();
-  const Channel& a = Find(full, "node41_accel_lp5000Hz");
-  const Channel& b = Find(every10, "node41_accel_lp5000Hz");
+  const Channel& a = full.Find("rail_accel:node=41:lowpass_hz=5000");
+  const Channel& b = every10.Find("rail_accel:node=41:lowpass_hz=5000");
+  ASSERT_EQ(a.name, "node41_accel_lp5000Hz");
   ASSERT_EQ(b.values.size(), a.values.size() / 10 + 1);
   double peak = 0.0, diff = 0.0;
   for (size_t i = 0; i < b.values.size(); ++i) {

@@ -80,8 +80,8 @@ TEST_F(PaperCase60, ForceIsZeroExactlyWhenNoRayPenetrates) {
   const auto& groups = result_->groups;
   const auto& contact = groups.back();
   ASSERT_EQ(contact.file, "contact.csv");
-  const auto& force = contact.channels[0].values;
-  const auto& penetration = contact.channels[1].values;
+  const auto& force = result_->Find("contact_force").values;
+  const auto& penetration = result_->Find("penetration").values;
   for (size_t i = 0; i < force.size(); ++i) {
     if (penetration[i] < 0) {
       EXPECT_EQ(force[i], 0.0) << "row " << i;
