@@ -26,7 +26,7 @@ struct QuantityRow {
   const char* label_suffix;  // after the location's label part ("node71", "sleeper8", mass)
 };
 
-// The channels of a run folder (docs/user-guide.md, "Run folder").
+// The channels of a run folder (docs/user-guide.md, "The run folder").
 constexpr QuantityRow kQuantities[] = {
     {"rail_displacement", Q::kRailDisplacement, "m", "rail.csv", Location::kRailPoint,
      "_displacement"},
