@@ -133,7 +133,8 @@ if(WHEELTRACK_FUZZ)
   target_compile_definitions(wheeltrack_fuzz_core PUBLIC TOML_HEADER_ONLY=1
                              WHEELTRACK_VERSION="${PROJECT_VERSION}"
                              WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  target_link_libraries(wheeltrack_fuzz_core PUBLIC Eigen3::Eigen CLI11::CLI11 Threads::Threads)
+  target_link_libraries(wheeltrack_fuzz_core PUBLIC Eigen3::Eigen CLI11::CLI11
+                                             nlohmann_json::nlohmann_json Threads::Threads)
   foreach(fuzz_target case_loader trace_csv)
     add_executable(fuzz_${fuzz_target} tests/fuzz/${fuzz_target}_fuzz.cc)
     target_link_libraries(fuzz_${fuzz_target} PRIVATE wheeltrack_fuzz_core)

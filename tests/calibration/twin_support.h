@@ -20,6 +20,7 @@
 #include "core/problem.h"
 #include "core/spec.h"
 #include "io/trace_csv.h"
+#include "run_calibration.h"
 
 namespace wt::calib::twin {
 
