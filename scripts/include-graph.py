@@ -1,12 +1,17 @@
-#!/usr/bin/env python3
-"""The include graph of wheeltrack by folder, and the layering rules it must keep.
+#!/ usr / bin / env python3
+""
+        "The include graph of wheeltrack by folder, and the layering rules it must keep.
 
-Usage: scripts/include-graph.py [--check] [--dot]
-Prints one line per folder edge ("model -> track (5)": five includes from model/ into track/).
-With --check it exits 1 when a rule is broken:
-  * base/ includes nothing of the project; io/ includes only base/;
-  * no physics folder includes model/, cli/, report/ or calibration/;
-  * calibration/core includes neither Ceres nor NLopt;
+        Usage : scripts /
+                include -
+    graph.py[--check][--dot] Prints one line per folder edge("model -> track (5)"
+                                                             : five includes from model /
+                                                                   into track /)
+            .With-- check it exits 1 when a rule is broken : *base
+        / includes nothing of the project;
+io / includes only base / ;
+*no physics folder includes model /, cli /, report / or calibration / ;
+*calibration / core includes neither Ceres nor NLopt;
   * no cycle between folders.
 """
 import collections, os, re, sys
@@ -22,10 +27,14 @@ def folder_of(rel):
     return 'calibration/' + (parts[1] if len(parts) > 2 else '.')
 
 
-def target_of(inc, here):
+def target_of(inc, here, including_dir):
     head = inc.split('/')[0]
     if '/' not in inc:
-        return here
+        if os.path.exists(os.path.join(including_dir, inc)):
+            return here
+        if os.path.exists(os.path.join(ROOT, 'calibration', inc)):
+            return 'calibration/.'
+        return None
     if os.path.exists(os.path.join(ROOT, 'src', inc)):
         return head
     if os.path.exists(os.path.join(ROOT, 'calibration', inc)):
@@ -50,7 +59,7 @@ def graph():
                     inc = m.group(1)
                     if inc.startswith(('ceres/', 'nlopt')) and '"' not in line:
                         externals[here].add(inc.split('/')[0].split('.')[0])
-                    dst = target_of(inc, here) if '"' in line else None
+                    dst = target_of(inc, here, dp) if '"' in line else None
                     if dst and dst != here:
                         edges[(here, dst)] += 1
     return edges, externals

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "base/format.h"
+
 namespace wt::calib {
 namespace {
 
@@ -12,12 +14,7 @@ constexpr double kIllConditioned = 1e8;      // of the range-scaled Jacobian
 constexpr double kAutocorrelated = 0.5;      // lag-1 autocorrelation of the residuals
 constexpr double kUnconvergedStep = 0.5;     // Gauss-Newton step above 0.5 SE: not converged
 
-std::string Format(double x) {
-  std::ostringstream s;
-  s.precision(3);
-  s << x;
-  return s.str();
-}
+std::string Format(double x) { return FormatSignificant(x, 3); }
 
 // The Jacobian and the residuals as AnalyzeFit maps them (kept as maps: the same expressions
 // as before the split, so that the same vectorised reductions run).

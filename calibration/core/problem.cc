@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "base/interrupt.h"
 #include "core/sensors.h"
 #include "model/case_io.h"
@@ -20,11 +21,7 @@ namespace {
 constexpr double kStandardGravity = 9.81;  // m/s^2, the "g" of traces and targets
 constexpr size_t kCacheSize = 16;          // model runs kept (Jacobian columns, offsets)
 
-std::string Exact(double x) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  return std::string(buffer, end);
-}
+std::string Exact(double x) { return FormatShortest(x); }
 
 }  // namespace
 

@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "base/format.h"
+
 namespace wt {
 
 bool Range::Contains(double v) const {
@@ -17,12 +19,11 @@ bool Range::Contains(double v) const {
 std::string Range::Describe() const {
   const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
   if (!has_min && !has_max) return "finite";
-  if (min == max && !min_open && !max_open) return schema_detail::FormatReal(min);  // "must be 1"
-  if (has_min && !has_max)
-    return std::string(min_open ? "> " : ">= ") + schema_detail::FormatReal(min);
-  if (!has_min) return std::string(max_open ? "< " : "<= ") + schema_detail::FormatReal(max);
-  return std::string(min_open ? "(" : "[") + schema_detail::FormatReal(min) + ", " +
-         schema_detail::FormatReal(max) + (max_open ? ")" : "]");
+  if (min == max && !min_open && !max_open) return FormatWholeOrShortest(min);  // "must be 1"
+  if (has_min && !has_max) return std::string(min_open ? "> " : ">= ") + FormatWholeOrShortest(min);
+  if (!has_min) return std::string(max_open ? "< " : "<= ") + FormatWholeOrShortest(max);
+  return std::string(min_open ? "(" : "[") + FormatWholeOrShortest(min) + ", " +
+         FormatWholeOrShortest(max) + (max_open ? ")" : "]");
 }
 
 std::string SourceOf(const std::string& file, const toml::node& node) {
@@ -72,18 +73,10 @@ std::string TypeName(const toml::node& node) {
   }
 }
 
-std::string FormatReal(double value) {
-  // Whole numbers of moderate size in full ("100000", not "1e+05").
-  if (value == std::trunc(value) && std::abs(value) <= 1e6)
-    return std::to_string(static_cast<long long>(value));
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, end);
-}
-
 std::string FormatRealList(const std::vector<double>& values) {
   std::string s = "[";
-  for (size_t i = 0; i < values.size(); ++i) s += (i ? ", " : "") + FormatReal(values[i]);
+  for (size_t i = 0; i < values.size(); ++i)
+    s += (i ? ", " : "") + FormatWholeOrShortest(values[i]);
   return s + "]";
 }
 
@@ -102,9 +95,11 @@ double DecodeReal(const toml::node& node, const Range& range, const std::string&
   } else {
     ThrowAt(file, node, where, "expected a real number, got " + TypeName(node));
   }
-  if (!std::isfinite(value)) ThrowAt(file, node, where, "must be finite, got " + FormatReal(value));
+  if (!std::isfinite(value))
+    ThrowAt(file, node, where, "must be finite, got " + FormatWholeOrShortest(value));
   if (!range.Contains(value))
-    ThrowAt(file, node, where, "must be " + range.Describe() + ", got " + FormatReal(value));
+    ThrowAt(file, node, where,
+            "must be " + range.Describe() + ", got " + FormatWholeOrShortest(value));
   return value;
 }
 

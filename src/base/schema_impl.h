@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "base/errors.h"
+#include "base/format.h"
 
 namespace wt {
 namespace schema_detail {
 
 std::string TypeName(const toml::node& node);
-std::string FormatReal(double value);
 std::string FormatRealList(const std::vector<double>& values);
 double DecodeReal(const toml::node& node, const Range& range, const std::string& file,
                   const std::string& where);
@@ -52,9 +52,7 @@ void Schema<Owner>::Real(std::string key, std::string unit, Range range, std::st
   f.encode = [ref, key](const Owner& o, toml::table& t) {
     schema_detail::InsertDotted(t, key, toml::value<double>(ref(const_cast<Owner&>(o))));
   };
-  f.to_text = [ref](const Owner& o) {
-    return schema_detail::FormatReal(ref(const_cast<Owner&>(o)));
-  };
+  f.to_text = [ref](const Owner& o) { return FormatWholeOrShortest(ref(const_cast<Owner&>(o))); };
   f.real_ref = [ref](Owner& o, std::optional<size_t> index) -> double* {
     return index ? nullptr : &ref(o);
   };
@@ -76,7 +74,7 @@ void Schema<Owner>::OptionalReal(std::string key, std::string unit, Range range,
   };
   f.to_text = [ref](const Owner& o) {
     const auto& v = ref(const_cast<Owner&>(o));
-    return v ? schema_detail::FormatReal(*v) : std::string("(inherited)");
+    return v ? FormatWholeOrShortest(*v) : std::string("(inherited)");
   };
   f.real_ref = [ref](Owner& o, std::optional<size_t> index) -> double* {
     std::optional<double>& v = ref(o);
@@ -400,11 +398,11 @@ void Schema<Owner>::RealSlot::Set(Owner& owner, double value, const std::string&
   double* target = In(owner);
   WT_CHECK(target != nullptr, "a typed edit of a value the case does not have");
   if (!std::isfinite(value))
-    throw InputError(source, path, "must be finite, got " + schema_detail::FormatReal(value));
+    throw InputError(source, path, "must be finite, got " + FormatWholeOrShortest(value));
   if (!field->value_range.Contains(value))
     throw InputError(
         source, path,
-        "must be " + field->value_range.Describe() + ", got " + schema_detail::FormatReal(value));
+        "must be " + field->value_range.Describe() + ", got " + FormatWholeOrShortest(value));
   *target = value;
 }
 

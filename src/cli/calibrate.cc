@@ -133,7 +133,7 @@ Json ResultJson(const CalibrationProblem& problem, const CalibrationRun& run) {
   t["starts"] = std::move(starts);
   if (!problem.spec().targets.empty() && !run.best.u.empty()) {
     const RunSummary s = problem.SummaryAt(run.best.u);
-    t["fitted_summary"] = TomlToJson(SummaryTable(problem.CaseAt(run.best.u), s));
+    t["fitted_summary"] = Json(SummaryJson(problem.CaseAt(run.best.u), s));
     t["targets"] = TargetsJson(problem, s);
   }
   return t;

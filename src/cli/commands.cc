@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "base/interrupt.h"
 #include "model/case_io.h"
 #include "model/run_output.h"
@@ -63,13 +64,7 @@ std::vector<double> ParseRange(const std::string& text, std::string* key) {
   std::vector<double> values;
   for (int i = 0; i < static_cast<int>(count); ++i) {
     // Rounded to 12 significant digits: 0.1 + 2 * 0.1 is 0.3, not 0.30000000000000004.
-    char buffer[32];
-    const double exact = from + i * step;
-    auto [end, ec] =
-        std::to_chars(buffer, buffer + sizeof(buffer), exact, std::chars_format::general, 12);
-    double rounded = exact;
-    std::from_chars(buffer, end, rounded);
-    values.push_back(rounded);
+    values.push_back(RoundToSignificant(from + i * step, 12));
   }
   return values;
 }
@@ -77,18 +72,10 @@ std::vector<double> ParseRange(const std::string& text, std::string* key) {
 namespace {
 
 // Result figures: 9 significant digits.
-std::string Format(double x) {
-  std::string s;
-  AppendNumber(&s, x);
-  return s;
-}
+std::string Format(double x) { return FormatSignificant(x, kCsvDigits); }
 
 // A sweep value exactly as parsed back (shortest round-trip text).
-std::string ValueText(double x) {
-  char buffer[32];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  return std::string(buffer, end);
-}
+std::string ValueText(double x) { return FormatShortest(x); }
 
 // The sweep key must name a case key (or an entry of [[track.sleeper_override]]).
 void RequireKnownKey(const std::string& key) {
@@ -202,10 +189,7 @@ std::string SweepCsv(const std::string& key, const std::vector<std::string>& mas
       csv += "," + Format(s.wall_time) + ",\n";
     } else {
       for (int k = 0; k < 9 + static_cast<int>(mass_names.size()) + 1; ++k) csv += ",";
-      std::string error = r.error;
-      for (char& ch : error)
-        if (ch == ',' || ch == '\n') ch = ';';
-      csv += "," + error + "\n";
+      csv += "," + CsvSafeField(r.error, ",\n") + "\n";
     }
   }
   return csv;

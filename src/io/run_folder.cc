@@ -6,6 +6,7 @@
 
 #include "base/errors.h"
 #include "base/exit_cleanup.h"
+#include "base/format.h"
 
 namespace wt {
 namespace fs = std::filesystem;
@@ -112,10 +113,10 @@ void WriteCsv(const fs::path& path, std::span<const double> first_values,
   std::string block;
   block.reserve(1 << 20);
   for (size_t row = 0; row < first_values.size(); ++row) {
-    AppendNumber(&block, first_values[row]);
+    AppendSignificant(&block, first_values[row], kCsvDigits);
     for (const Channel& c : channels) {
       block += ',';
-      AppendNumber(&block, c.values[row]);
+      AppendSignificant(&block, c.values[row], kCsvDigits);
     }
     block += '\n';
     if (block.size() > (1 << 20) - 4096) {

@@ -41,7 +41,6 @@ class StagedDirectory {
 };
 
 // Fixed-precision (9 significant digits) formatting for CSV numbers.
-void AppendNumber(std::string* out, double value);
 
 // One row per sample: the first column (`first_column`, e.g. "time [s]"), then each channel as
 // "name [unit]". Throws InputError when the file cannot be written.

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "base/errors.h"
+#include "base/format.h"
 
 namespace wt {
 
@@ -130,11 +131,7 @@ std::string Quote(std::string_view text) {
 }
 
 // The shortest text that reads back to `value`.
-std::string Format(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
+std::string Format(double value) { return FormatShortest(value); }
 
 std::string Plural(size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "base/errors.h"
+#include "base/format.h"
 
 namespace wt {
 namespace {
@@ -109,9 +110,7 @@ std::string QuotedTomlString(const std::string& text) {
 std::string TomlValueText(const toml::node& node) {
   if (const auto* integer = node.as_integer()) return std::to_string(integer->get());
   if (const auto* real = node.as_floating_point()) {
-    char buffer[64];
-    auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), real->get());
-    std::string text(buffer, end);
+    std::string text = FormatShortest(real->get());
     if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // "60" is an integer
     return text;
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "contact/hertz_law.h"
 #include "model/case_io.h"
 #include "model/case_rules.h"
@@ -62,11 +63,11 @@ void CheckMemory(const Case& c, const std::string& source) {
   if (steps < 1.0)
     throw InputError(source, "simulation.duration",
                      "must be at least one time step (simulation.time_step = " +
-                         schema_detail::FormatReal(c.simulation.time_step) + " s)");
+                         FormatWholeOrShortest(c.simulation.time_step) + " s)");
   if (steps > 2e8)
-    throw InputError(source, "simulation.time_step",
-                     "more than 2e8 steps (" + schema_detail::FormatReal(std::ceil(steps)) +
-                         ") is not supported");
+    throw InputError(
+        source, "simulation.time_step",
+        "more than 2e8 steps (" + FormatWholeOrShortest(std::ceil(steps)) + ") is not supported");
   const double memory = EstimateMemoryBytes(c);
   const double physical = PhysicalMemoryBytes();
   const double limit = physical > 0.0 ? std::min(8e9, 0.75 * physical) : 8e9;
@@ -107,7 +108,7 @@ void CheckContactZone(const Case& c, const std::string& source) {
       zone < 0.5 * c.wheel.defect.length) {
     throw InputError(source, "contact.zone_half_width",
                      "must cover half the flat length (" +
-                         schema_detail::FormatReal(0.5 * c.wheel.defect.length) +
+                         FormatWholeOrShortest(0.5 * c.wheel.defect.length) +
                          " m) so that both corners of the flat can touch the rail");
   }
   // The rays of the zone touch at most floor(reach / h) + 2 beam elements (h the element
@@ -146,9 +147,8 @@ void CheckOutputs(const Case& c, const std::string& source) {
     const double x = c.output.rail_positions[i];
     if (x > rail_length)
       throw InputError(source, "output.rail_positions[" + std::to_string(i) + "]",
-                       "position " + schema_detail::FormatReal(x) +
-                           " m is beyond the rail end at " +
-                           schema_detail::FormatReal(rail_length) + " m");
+                       "position " + FormatWholeOrShortest(x) + " m is beyond the rail end at " +
+                           FormatWholeOrShortest(rail_length) + " m");
   }
   for (size_t i = 0; i < c.output.sleepers.size(); ++i) {
     const int sl = c.output.sleepers[i];

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "base/errors.h"
+#include "base/format.h"
 
 namespace wt {
 
@@ -62,11 +63,7 @@ std::string LabelNumber(double x) {
 }
 
 // Ids: the shortest text that reads back to the same double.
-std::string IdNumber(double x) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  return std::string(buffer, end);
-}
+std::string IdNumber(double x) { return FormatShortest(x); }
 
 std::vector<std::string_view> Split(std::string_view id) {
   std::vector<std::string_view> parts;

@@ -10,56 +10,6 @@
 namespace wt {
 namespace fs = std::filesystem;
 
-namespace {
-
-nlohmann::json TomlToJson(const toml::node& node) {
-  if (const toml::table* t = node.as_table()) {
-    nlohmann::json object = nlohmann::json::object();
-    for (const auto& [key, value] : *t) object[std::string(key.str())] = TomlToJson(value);
-    return object;
-  }
-  if (const toml::array* a = node.as_array()) {
-    nlohmann::json array = nlohmann::json::array();
-    for (const toml::node& item : *a) array.push_back(TomlToJson(item));
-    return array;
-  }
-  if (const auto* x = node.as_floating_point()) return x->get();
-  if (const auto* i = node.as_integer()) return i->get();
-  if (const auto* b = node.as_boolean()) return b->get();
-  if (const auto* s = node.as_string()) return s->get();
-  WT_CHECK(false, "a TOML date or time in a JSON document");
-}
-
-// Appends `value` to `array` (key empty) or inserts it into `table` under `key`.
-void AddJson(const nlohmann::json& value, toml::array* array, toml::table* table,
-             const std::string& key) {
-  auto add = [&](auto&& node) {
-    if (array)
-      array->push_back(std::move(node));
-    else
-      table->insert(key, std::move(node));
-  };
-  if (value.is_object()) {
-    toml::table t;
-    for (const auto& [k, v] : value.items()) AddJson(v, nullptr, &t, k);
-    add(std::move(t));
-  } else if (value.is_array()) {
-    toml::array a;
-    for (const nlohmann::json& item : value) AddJson(item, &a, nullptr, "");
-    add(std::move(a));
-  } else if (value.is_number_float()) {
-    add(value.get<double>());
-  } else if (value.is_number()) {
-    add(value.get<int64_t>());
-  } else if (value.is_boolean()) {
-    add(value.get<bool>());
-  } else {
-    add(value.get<std::string>());
-  }
-}
-
-}  // namespace
-
 nlohmann::json SummaryJson(const Case& c, const RunSummary& s) {
   const double g = 9.81;  // accel_g is defined with standard 9.81 m/s^2
   nlohmann::json json;
@@ -99,15 +49,6 @@ nlohmann::json SummaryJson(const Case& c, const RunSummary& s) {
 }
 
 std::string ToJson(const nlohmann::json& value) { return value.dump(4) + "\n"; }
-
-std::string ToJson(const toml::table& table) { return ToJson(TomlToJson(table)); }
-
-toml::table SummaryTable(const Case& c, const RunSummary& summary) {
-  const nlohmann::json json = SummaryJson(c, summary);
-  toml::table table;
-  for (const auto& [key, value] : json.items()) AddJson(value, nullptr, &table, key);
-  return table;
-}
 
 void WriteRunFolder(const fs::path& folder, const Case& c, const Simulation& sim,
                     const SimulationResult& result) {

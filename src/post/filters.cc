@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "base/errors.h"
+#include "base/format.h"
 
 namespace wt {
 namespace {
@@ -37,11 +38,7 @@ struct Cascade {
   int count = 0;
 };
 
-std::string FormatHz(double value) {
-  char text[64];
-  std::snprintf(text, sizeof(text), "%g Hz", value);
-  return text;
-}
+std::string FormatHz(double value) { return FormatSignificant(value, 6) + " Hz"; }
 
 void ValidateDesign(double sample_rate_hz, double cutoff_hz, int order, const std::string& key) {
   if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz)) {

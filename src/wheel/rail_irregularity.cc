@@ -7,15 +7,13 @@
 #include <string>
 
 #include "base/errors.h"
+#include "base/format.h"
 
 namespace wt {
 namespace {
 
-std::string Format(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
+// As a stream prints it (%g, 6 digits).
+std::string Format(double value) { return FormatSignificant(value, 6); }
 
 void RequireFinite(double value, const char* key) {
   if (!std::isfinite(value)) {

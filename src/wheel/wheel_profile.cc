@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "base/format.h"
 
 namespace wt {
 namespace {
@@ -35,11 +36,8 @@ constexpr int kPhaseReseedInterval = 128;
 
 using Complex = std::complex<double>;
 
-std::string Format(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
+// As a stream prints it (%g, 6 digits).
+std::string Format(double value) { return FormatSignificant(value, 6); }
 
 // theta reduced to [-pi, pi).
 double WrapAngle(double theta) {

@@ -2,6 +2,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
 
 namespace wt::test {
 
@@ -14,6 +17,16 @@ inline void AddLink(Eigen::MatrixXd& a, int i, int j, double value) {
     a(i, j) -= value;
     a(j, i) -= value;
   }
+}
+
+// max |a - b| over max |a|: the difference of two histories relative to the first's peak.
+inline double MaxRelative(const std::vector<double>& a, const std::vector<double>& b) {
+  double scale = 0.0, diff = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    scale = std::max(scale, std::abs(a[i]));
+    diff = std::max(diff, std::abs(a[i] - b[i]));
+  }
+  return diff / scale;
 }
 
 }  // namespace wt::test

@@ -343,15 +343,6 @@ Histories Integrate(TimeIntegrator* integrator, const SecondOrderSystem& system,
   return run;
 }
 
-double MaxRelative(const std::vector<double>& a, const std::vector<double>& b) {
-  double scale = 0.0, diff = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    scale = std::max(scale, std::abs(a[i]));
-    diff = std::max(diff, std::abs(a[i] - b[i]));
-  }
-  return diff / scale;
-}
-
 TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   const double dt = 2e-5;
   const int steps = 3000;
@@ -381,8 +372,8 @@ TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   GeneralizedAlpha direct(system, direct_members, direct_options);
   const Histories got_direct = Integrate(&direct, system, steps);
   constexpr double kSameEquations = 1e-14;
-  EXPECT_LT(MaxRelative(expected.u1, got_direct.u1), kSameEquations);
-  EXPECT_LT(MaxRelative(expected.u3, got_direct.u3), kSameEquations);
+  EXPECT_LT(test::MaxRelative(expected.u1, got_direct.u1), kSameEquations);
+  EXPECT_LT(test::MaxRelative(expected.u3, got_direct.u3), kSameEquations);
   EXPECT_EQ(direct_a->closed_steps(), ref_a->closed_steps());
 
   // The modal solver with every mode kept: the same discrete equations, another factorisation.
@@ -403,14 +394,15 @@ TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   const Histories got_modal = Integrate(&modal, system, steps);
   // As in ModalTrapezoidal.AllModesReproduceNewmarkToRoundOff.
   constexpr double kRoundOff = 1e-8;
-  EXPECT_LT(MaxRelative(expected.u1, got_modal.u1), kRoundOff);
-  EXPECT_LT(MaxRelative(expected.u3, got_modal.u3), kRoundOff);
-  EXPECT_LT(MaxRelative(expected.a3, got_modal.a3), 1e-6);
+  EXPECT_LT(test::MaxRelative(expected.u1, got_modal.u1), kRoundOff);
+  EXPECT_LT(test::MaxRelative(expected.u3, got_modal.u3), kRoundOff);
+  EXPECT_LT(test::MaxRelative(expected.a3, got_modal.a3), 1e-6);
   EXPECT_EQ(modal_a->closed_steps(), ref_a->closed_steps());
   EXPECT_EQ(modal_b->closed_steps(), ref_b->closed_steps());
   std::printf("[two supports] closed %d and %d of %d steps; set vs one law %.2e, modal %.2e\n",
               ref_a->closed_steps(), ref_b->closed_steps(), steps,
-              MaxRelative(expected.u3, got_direct.u3), MaxRelative(expected.u3, got_modal.u3));
+              test::MaxRelative(expected.u3, got_direct.u3),
+              test::MaxRelative(expected.u3, got_modal.u3));
 }
 
 TEST(LocalNewtonInIntegrators, ANonFiniteLawIsASimulationError) {

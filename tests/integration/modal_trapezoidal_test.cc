@@ -106,15 +106,6 @@ Histories Integrate(TimeIntegrator* integrator, const Eigen::VectorXd& u0, int s
   return h;
 }
 
-double MaxRelative(const std::vector<double>& a, const std::vector<double>& b) {
-  double scale = 0.0, diff = 0.0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    scale = std::max(scale, std::abs(a[i]));
-    diff = std::max(diff, std::abs(a[i] - b[i]));
-  }
-  return diff / scale;
-}
-
 TEST(ModalTrapezoidal, AllModesReproduceNewmarkToRoundOff) {
   const double dt = 2e-5;
   const int steps = 5000;  // 0.1 s: four openings of the bumper
@@ -144,9 +135,9 @@ TEST(ModalTrapezoidal, AllModesReproduceNewmarkToRoundOff) {
   EXPECT_EQ(modal_bumper.open_steps(), direct_bumper.open_steps());
   // Round-off of 5000 steps of two different factorisations of the same equations.
   constexpr double kRoundOff = 1e-8;
-  EXPECT_LT(MaxRelative(expected.u2, got.u2), kRoundOff);
-  EXPECT_LT(MaxRelative(expected.u5, got.u5), kRoundOff);
-  EXPECT_LT(MaxRelative(expected.a5, got.a5), 1e-6);
+  EXPECT_LT(test::MaxRelative(expected.u2, got.u2), kRoundOff);
+  EXPECT_LT(test::MaxRelative(expected.u5, got.u5), kRoundOff);
+  EXPECT_LT(test::MaxRelative(expected.a5, got.a5), 1e-6);
 }
 
 TEST(ModalTrapezoidal, TruncationErrorFallsAsModesAreAdded) {
@@ -185,7 +176,8 @@ TEST(ModalTrapezoidal, TruncationErrorFallsAsModesAreAdded) {
     integrator_options.time_step = dt;
     ModalTrapezoidal modal(model.system, 5, modes, &bumper, integrator_options);
     const Histories got = Integrate(&modal, model.static_state, steps);
-    errors.push_back(std::max(MaxRelative(expected.u2, got.u2), MaxRelative(expected.u5, got.u5)));
+    errors.push_back(
+        std::max(test::MaxRelative(expected.u2, got.u2), test::MaxRelative(expected.u5, got.u5)));
   }
   // Measured: 0.48, 0.085, 0.091, 9e-10. The bumper (160 Hz) sits inside this chain's spectrum
   // and its openings shift with the modes kept, so the error need not fall at every mode; it

@@ -69,16 +69,5 @@ TEST(SummaryJson, ValuesReadBackExactlyWithSortedKeys) {
   EXPECT_NE(text.find("\n    \"wall_time_s\": 6.9"), std::string::npos) << text;
 }
 
-TEST(SummaryJson, CalibrationsTomlTablesGoThroughTheSameWriter) {
-  Case c;
-  c.name = "hand-made";
-  toml::table table{{"name", "fit"}, {"cost", 0.5}, {"iterations", 3}, {"success", true}};
-  table.insert("fitted_summary", SummaryTable(c, HandMadeSummary()));
-  const nlohmann::json json = nlohmann::json::parse(ToJson(table));
-  EXPECT_EQ(json["fitted_summary"], SummaryJson(c, HandMadeSummary()));
-  EXPECT_EQ(json["iterations"].get<int>(), 3);
-  EXPECT_TRUE(json["success"].get<bool>());
-}
-
 }  // namespace
 }  // namespace wt

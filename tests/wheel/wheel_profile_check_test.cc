@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "wheel/defects.h"  // tests/wheel
 #include "wheel/wheel_profile.h"
 
 namespace wt {
@@ -35,47 +36,24 @@ Outcome Check(double radius, const WheelDefect& defect, int harmonics) {
   return {};
 }
 
-WheelDefect Chord(double length) {
-  WheelDefect d;
-  d.type = DefectType::kChordFlat;
-  d.length = length;
-  return d;
-}
-
-WheelDefect Haversine(double length, double depth) {
-  WheelDefect d;
-  d.type = DefectType::kHaversineFlat;
-  d.length = length;
-  d.depth = depth;
-  return d;
-}
-
-WheelDefect Table(std::vector<double> angle, std::vector<double> deviation) {
-  WheelDefect d;
-  d.type = DefectType::kTable;
-  d.table_angle = std::move(angle);
-  d.table_deviation = std::move(deviation);
-  return d;
-}
-
 TEST(WheelProfileCheck, RefusesWhatTheConstructorRefusesWithTheSameMessage) {
   const double r = 0.495;
   const std::vector<WheelDefect> defects = {WheelDefect{},
-                                            Chord(0.05),
-                                            Chord(0.0),
-                                            Chord(1.0),
-                                            Chord(0.8),
-                                            Chord(0.69),
-                                            Haversine(0.1, 1e-3),
-                                            Haversine(0.8, 1e-3),
-                                            Haversine(0.1, 0.0),
-                                            Haversine(0.1, 0.06),
-                                            Table({-0.1, 0.1}, {-1e-3, 0.0}),
-                                            Table({0.0}, {0.0}),
-                                            Table({-0.1, 0.1}, {0.0}),
-                                            Table({0.1, -0.1}, {0.0, 0.0}),
-                                            Table({-4.0, 0.1}, {0.0, 0.0}),
-                                            Table({-0.1, 0.1}, {0.0, 0.06})};
+                                            test::ChordFlat(0.05),
+                                            test::ChordFlat(0.0),
+                                            test::ChordFlat(1.0),
+                                            test::ChordFlat(0.8),
+                                            test::ChordFlat(0.69),
+                                            test::HaversineFlat(0.1, 1e-3),
+                                            test::HaversineFlat(0.8, 1e-3),
+                                            test::HaversineFlat(0.1, 0.0),
+                                            test::HaversineFlat(0.1, 0.06),
+                                            test::DefectTable({-0.1, 0.1}, {-1e-3, 0.0}),
+                                            test::DefectTable({0.0}, {0.0}),
+                                            test::DefectTable({-0.1, 0.1}, {0.0}),
+                                            test::DefectTable({0.1, -0.1}, {0.0, 0.0}),
+                                            test::DefectTable({-4.0, 0.1}, {0.0, 0.0}),
+                                            test::DefectTable({-0.1, 0.1}, {0.0, 0.06})};
   int refused = 0;
   for (size_t i = 0; i < defects.size(); ++i) {
     SCOPED_TRACE("defect " + std::to_string(i));

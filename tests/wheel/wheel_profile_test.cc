@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "wheel/defects.h"  // tests/wheel
 
 namespace wt {
 namespace {
@@ -25,29 +26,6 @@ constexpr int kPaperHarmonics = 201;
 // Rounding of a few operations on values ~0.5 m (eps * R ~ 1e-16 m, times a few).
 constexpr double kRoundingTolerance = 1e-15;  // m
 
-WheelDefect ChordFlat(double length) {
-  WheelDefect defect;
-  defect.type = DefectType::kChordFlat;
-  defect.length = length;
-  return defect;
-}
-
-WheelDefect HaversineFlat(double length, double depth) {
-  WheelDefect defect;
-  defect.type = DefectType::kHaversineFlat;
-  defect.length = length;
-  defect.depth = depth;
-  return defect;
-}
-
-WheelDefect Table(std::vector<double> angle, std::vector<double> deviation) {
-  WheelDefect defect;
-  defect.type = DefectType::kTable;
-  defect.table_angle = std::move(angle);
-  defect.table_deviation = std::move(deviation);
-  return defect;
-}
-
 double PaperHalfAngle() { return std::asin(kPaperFlatLength / (2.0 * kPaperRadius)); }
 
 TEST(WheelProfileTest, ChordDepthMatchesClosedForm) {
@@ -58,14 +36,14 @@ TEST(WheelProfileTest, ChordDepthMatchesClosedForm) {
   // The direct formula loses ~eps * R / d ~ 1e-13 relative to cancellation, so 1e-15 m.
   EXPECT_NEAR(WheelProfile::ChordDepth(kPaperRadius, kPaperFlatLength), direct, kRoundingTolerance);
   EXPECT_NEAR(direct, kQuotedDepth, kQuotedDepthTolerance);
-  const WheelProfile profile(kPaperRadius, ChordFlat(kPaperFlatLength), kPaperHarmonics);
+  const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   EXPECT_NEAR(profile.exact_depth(), direct, kRoundingTolerance);
   // The deepest point is the flat's centre: R - R cos(phi0).
   EXPECT_NEAR(kPaperRadius - profile.ExactRadius(0.0), profile.exact_depth(), kRoundingTolerance);
 }
 
 TEST(WheelProfileTest, ChordExactRadiusIsPolarLineInsideAndNominalOutside) {
-  const WheelProfile profile(kPaperRadius, ChordFlat(kPaperFlatLength), kPaperHarmonics);
+  const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   const double phi0 = PaperHalfAngle();
   const double apothem = kPaperRadius * std::cos(phi0);  // R cos(phi0)
   EXPECT_NEAR(profile.ExactRadius(0.0), apothem, kRoundingTolerance);
@@ -91,7 +69,7 @@ TEST(WheelProfileTest, ChordCoefficientsMatchAnalyticRecurrence) {
   // I_1 = 2 phi0. The code integrates by Gauss-Legendre panels instead.
   // Spectral quadrature: ~1e-17 m measured; 1e-13 m leaves room for other compilers.
   constexpr double kCoefficientTolerance = 1e-13;
-  const WheelProfile profile(kPaperRadius, ChordFlat(kPaperFlatLength), kPaperHarmonics);
+  const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   const double phi0 = PaperHalfAngle(), apothem = kPaperRadius * std::cos(phi0);
   double integral_previous = 2.0 * std::log(1.0 / std::cos(phi0) + std::tan(phi0));  // I_0
   double integral = 2.0 * phi0;                                                      // I_1
@@ -114,7 +92,7 @@ TEST(WheelProfileTest, ChordMeanRadiusMatchesAnalyticMean) {
   // a_0 = (1/2 pi) int R(theta) = R + (R/pi)[cos(phi0) ln(sec phi0 + tan phi0) - phi0]
   // (int sec = ln(sec + tan)). Quadrature is spectral; 1e-14 m is rounding of ~0.5 m values.
   constexpr double kMeanTolerance = 1e-14;
-  const WheelProfile profile(kPaperRadius, ChordFlat(kPaperFlatLength), kPaperHarmonics);
+  const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   const double phi0 = PaperHalfAngle();
   const double expected =
       kPaperRadius + kPaperRadius / kPi *
@@ -166,7 +144,7 @@ TEST(WheelProfileTest, TableOfSampledHarmonicsGivesSincSquaredCoefficients) {
     deviation.push_back(kCosineAmplitude * std::cos(kCosineOrder * theta) +
                         kSineAmplitude * std::sin(kSineOrder * theta));
   }
-  const WheelProfile profile(kPaperRadius, Table(angle, deviation), kHarmonics);
+  const WheelProfile profile(kPaperRadius, test::DefectTable(angle, deviation), kHarmonics);
   auto sinc_squared = [&](int k) {
     const double x = 0.5 * k * step;
     return std::pow(std::sin(x) / x, 2);
@@ -189,7 +167,7 @@ TEST(WheelProfileTest, TableOfSampledHarmonicsGivesSincSquaredCoefficients) {
 TEST(WheelProfileTest, TableWrapsFromTheLastPointToTheFirst) {
   // Two points: the wrap segment runs from theta = 1 (2 mm) to -1 + 2 pi (0 mm), so at
   // theta = pi, its midpoint, the deviation is 1 mm; the "inner" segment -1..1 rises 0..2 mm.
-  const WheelProfile profile(kPaperRadius, Table({-1.0, 1.0}, {0.0, 2e-3}), 100);
+  const WheelProfile profile(kPaperRadius, test::DefectTable({-1.0, 1.0}, {0.0, 2e-3}), 100);
   EXPECT_NEAR(profile.ExactRadius(kPi), kPaperRadius + 1e-3, kRoundingTolerance);
   EXPECT_NEAR(profile.ExactRadius(-kPi), kPaperRadius + 1e-3, kRoundingTolerance);
   EXPECT_NEAR(profile.ExactRadius(0.0), kPaperRadius + 1e-3, kRoundingTolerance);
@@ -208,7 +186,7 @@ TEST(WheelProfileTest, TableWrapsFromTheLastPointToTheFirst) {
 TEST(WheelProfileTest, ReconstructionErrorFallsAsHarmonicsGrow) {
   double previous_rms = 1.0, previous_max = 1.0;
   for (int harmonics : {25, 50, 100, 201, 400}) {
-    const WheelProfile profile(kPaperRadius, ChordFlat(kPaperFlatLength), harmonics);
+    const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), harmonics);
     std::printf("[ chord L = 0.1 m, R = 0.495 m ] NH = %3d: RMS error %.3e m, max error %.3e m\n",
                 harmonics, profile.ReconstructionRmsError(), profile.ReconstructionMaxError());
     EXPECT_LT(profile.ReconstructionRmsError(), previous_rms) << "NH = " << harmonics;
@@ -224,7 +202,7 @@ TEST(WheelProfileTest, PaperCaseReconstructionErrorIsTheKinkTruncationError) {
   // (4/pi) sum_{odd k > NH} 1/k^2 ~ 2/(pi NH). The chord's corners have J = R tan(phi0).
   // The other corner adds O(1/(NH^2 phi0)), measured < 1 % at NH >= 100: allow 10 %.
   constexpr double kKinkBoundMargin = 1.10;
-  const WheelProfile profile(kPaperRadius, ChordFlat(kPaperFlatLength), kPaperHarmonics);
+  const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   const double slope_jump = kPaperRadius * std::tan(PaperHalfAngle());
   const double kink_error = slope_jump / (kPi * kPaperHarmonics);
   std::printf("[ paper case NH = 201 ] RMS %.4e m, max %.4e m, kink estimate J/(pi NH) %.4e m\n",
@@ -242,8 +220,9 @@ TEST(WheelProfileTest, FastFourierEvaluationMatchesDirectSum) {
   // The spec: the tabulated series must agree with the direct sum of eq. (6) to 1e-9 m.
   constexpr double kInterpolationTolerance = 1e-9;  // m
   constexpr double kDifferenceStep = 1e-5;          // rad
-  for (const WheelDefect& defect : {ChordFlat(kPaperFlatLength), HaversineFlat(0.2, 1.5e-3),
-                                    Table({-0.05, -0.01, 0.0, 0.03}, {0.0, -1e-3, -1.2e-3, 0.0})}) {
+  for (const WheelDefect& defect :
+       {test::ChordFlat(kPaperFlatLength), test::HaversineFlat(0.2, 1.5e-3),
+        test::DefectTable({-0.05, -0.01, 0.0, 0.03}, {0.0, -1e-3, -1.2e-3, 0.0})}) {
     const WheelProfile profile(kPaperRadius, defect, kPaperHarmonics);
     // Slope check against a central difference of the direct sum: truncation
     // h^2/6 max|R'''| <= h^2/6 sum k^3 |c_k|, plus rounding 2 eps R / h.
@@ -279,7 +258,8 @@ TEST(WheelProfileTest, ExactSlopeMatchesFiniteDifference) {
   // Central difference of a smooth function: h^2/6 |r'''|, |r'''| < 10 m/rad^3 on these
   // flats, h = 1e-6 rad -> 2e-12; rounding 2 eps R / h ~ 2e-10 m/rad.
   constexpr double kDifferenceStep = 1e-6, kSlopeTolerance = 1e-9;
-  for (const WheelDefect& defect : {ChordFlat(kPaperFlatLength), HaversineFlat(0.2, 1.5e-3)}) {
+  for (const WheelDefect& defect :
+       {test::ChordFlat(kPaperFlatLength), test::HaversineFlat(0.2, 1.5e-3)}) {
     const WheelProfile profile(kPaperRadius, defect, 10);
     for (double theta : {-0.09, -0.05, -0.01, 0.02, 0.07, 0.5, 2.0}) {
       double radius, slope;
@@ -292,7 +272,7 @@ TEST(WheelProfileTest, ExactSlopeMatchesFiniteDifference) {
     }
   }
   // At the chord corner the slope is the undamaged side's, 0; just inside, R tan(phi0).
-  const WheelProfile chord(kPaperRadius, ChordFlat(kPaperFlatLength), 10);
+  const WheelProfile chord(kPaperRadius, test::ChordFlat(kPaperFlatLength), 10);
   double radius, slope;
   chord.Evaluate(ProfileKind::kExact, PaperHalfAngle(), &radius, &slope);
   EXPECT_EQ(slope, 0.0);
@@ -304,7 +284,7 @@ TEST(WheelProfileTest, HaversineDepthAtCentreAndContinuousAtEnds) {
   // Worn flat of the same depth as the paper's chord, with d ~ L^2/16R: L ~ 0.1415 m.
   const double depth = WheelProfile::ChordDepth(kPaperRadius, kPaperFlatLength);
   const double length = std::sqrt(16.0 * kPaperRadius * depth);
-  const WheelProfile profile(kPaperRadius, HaversineFlat(length, depth), kPaperHarmonics);
+  const WheelProfile profile(kPaperRadius, test::HaversineFlat(length, depth), kPaperHarmonics);
   EXPECT_NEAR(profile.ExactRadius(0.0), kPaperRadius - depth, kRoundingTolerance);
   EXPECT_EQ(profile.exact_depth(), depth);
   // Half-way down the side: s = L/4 gives R - d/2.
@@ -330,7 +310,7 @@ TEST(WheelProfileTest, HaversineDepthAtCentreAndContinuousAtEnds) {
   EXPECT_NEAR(profile.cosine_coefficients()(0),
               kPaperRadius - depth * length / (4.0 * kPi * kPaperRadius), 1e-14);
   // A smooth (C1) dip needs few harmonics: NH = 201 is far more accurate than for the chord.
-  const WheelProfile chord(kPaperRadius, ChordFlat(kPaperFlatLength), kPaperHarmonics);
+  const WheelProfile chord(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   EXPECT_LT(profile.ReconstructionMaxError(), 0.1 * chord.ReconstructionMaxError());
 }
 
@@ -341,7 +321,7 @@ TEST(WheelProfileTest, PaperCaseBuildTime) {
   double best_ms = 1e9;
   for (int run = 0; run < 3; ++run) {
     const auto start = std::chrono::steady_clock::now();
-    const WheelProfile profile(kPaperRadius, ChordFlat(kPaperFlatLength), kPaperHarmonics);
+    const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
     const auto stop = std::chrono::steady_clock::now();
     best_ms = std::min(best_ms, std::chrono::duration<double, std::milli>(stop - start).count());
     EXPECT_GT(profile.ReconstructionMaxError(), 0.0);
@@ -368,60 +348,63 @@ void ExpectInputError(const std::function<void()>& build, const std::string& key
 TEST(WheelProfileTest, BadInputsThrowInputErrorNamingTheKey) {
   const double r = kPaperRadius;
   // Chord longer than a quarter of the circumference (limit 2 R sin(pi/4) = 0.7 m).
-  ExpectInputError([&] { WheelProfile(r, ChordFlat(0.8), 201); }, "wheel.defect.length",
+  ExpectInputError([&] { WheelProfile(r, test::ChordFlat(0.8), 201); }, "wheel.defect.length",
                    "impossible flat");
-  ExpectInputError([&] { WheelProfile(r, ChordFlat(1.2), 201); }, "wheel.defect.length",
+  ExpectInputError([&] { WheelProfile(r, test::ChordFlat(1.2), 201); }, "wheel.defect.length",
                    "flat length 1.2 m exceeds the wheel diameter 0.99 m");
-  ExpectInputError([&] { WheelProfile(r, ChordFlat(-0.1), 201); }, "wheel.defect.length",
+  ExpectInputError([&] { WheelProfile(r, test::ChordFlat(-0.1), 201); }, "wheel.defect.length",
                    "positive");
-  ExpectInputError([&] { WheelProfile(r, ChordFlat(0.0), 201); }, "wheel.defect.length",
+  ExpectInputError([&] { WheelProfile(r, test::ChordFlat(0.0), 201); }, "wheel.defect.length",
                    "positive");
-  ExpectInputError([&] { WheelProfile(r, ChordFlat(NAN), 201); }, "wheel.defect.length",
+  ExpectInputError([&] { WheelProfile(r, test::ChordFlat(NAN), 201); }, "wheel.defect.length",
                    "positive");
   // Just inside the limit is fine.
-  EXPECT_NO_THROW(WheelProfile(r, ChordFlat(0.69), 201));
+  EXPECT_NO_THROW(WheelProfile(r, test::ChordFlat(0.69), 201));
   // Haversine: length below pi R / 2 = 0.778 m, 0 < depth < R/10.
-  ExpectInputError([&] { WheelProfile(r, HaversineFlat(0.8, 1e-3), 201); }, "wheel.defect.length",
-                   "impossible flat");
-  ExpectInputError([&] { WheelProfile(r, HaversineFlat(-0.1, 1e-3), 201); }, "wheel.defect.length",
-                   "positive");
-  ExpectInputError([&] { WheelProfile(r, HaversineFlat(0.1, 0.0), 201); }, "wheel.defect.depth",
-                   "positive");
-  ExpectInputError([&] { WheelProfile(r, HaversineFlat(0.1, 0.06), 201); }, "wheel.defect.depth",
-                   "R/10");
+  ExpectInputError([&] { WheelProfile(r, test::HaversineFlat(0.8, 1e-3), 201); },
+                   "wheel.defect.length", "impossible flat");
+  ExpectInputError([&] { WheelProfile(r, test::HaversineFlat(-0.1, 1e-3), 201); },
+                   "wheel.defect.length", "positive");
+  ExpectInputError([&] { WheelProfile(r, test::HaversineFlat(0.1, 0.0), 201); },
+                   "wheel.defect.depth", "positive");
+  ExpectInputError([&] { WheelProfile(r, test::HaversineFlat(0.1, 0.06), 201); },
+                   "wheel.defect.depth", "R/10");
   // Tables.
   ExpectInputError(
       [&] {
-        WheelProfile(r, Table({0.1, 0.0, 0.2}, {0, -1e-3, 0}), 50);
+        WheelProfile(r, test::DefectTable({0.1, 0.0, 0.2}, {0, -1e-3, 0}), 50);
       },
       "wheel.defect.table_angle", "strictly increasing");
   ExpectInputError(
       [&] {
-        WheelProfile(r, Table({0.0, 0.1, 0.1}, {0, -1e-3, 0}), 50);
+        WheelProfile(r, test::DefectTable({0.0, 0.1, 0.1}, {0, -1e-3, 0}), 50);
       },
       "wheel.defect.table_angle", "strictly increasing");
-  ExpectInputError([&] { WheelProfile(r, Table({0.0}, {0.0}), 50); }, "wheel.defect.table_angle",
-                   "at least 2");
+  ExpectInputError([&] { WheelProfile(r, test::DefectTable({0.0}, {0.0}), 50); },
+                   "wheel.defect.table_angle", "at least 2");
   ExpectInputError(
       [&] {
-        WheelProfile(r, Table({-0.1, 0.0, kPi}, {0, -1e-3, 0}), 50);
+        WheelProfile(r, test::DefectTable({-0.1, 0.0, kPi}, {0, -1e-3, 0}), 50);
       },
       "wheel.defect.table_angle", "outside [-pi, pi)");
   ExpectInputError(
       [&] {
-        WheelProfile(r, Table({-0.1, 0.0, 0.1}, {0, -1e-3}), 50);
+        WheelProfile(r, test::DefectTable({-0.1, 0.0, 0.1}, {0, -1e-3}), 50);
       },
       "wheel.defect.table_deviation", "has 2 values");
   ExpectInputError(
       [&] {
-        WheelProfile(r, Table({-0.1, 0.0, 0.1}, {0, -0.05, 0}), 50);
+        WheelProfile(r, test::DefectTable({-0.1, 0.0, 0.1}, {0, -0.05, 0}), 50);
       },
       "wheel.defect.table_deviation", "R/10");
   // Radius and harmonics.
-  ExpectInputError([&] { WheelProfile(0.0, ChordFlat(0.1), 201); }, "wheel.radius", "positive");
-  ExpectInputError([&] { WheelProfile(-0.5, ChordFlat(0.1), 201); }, "wheel.radius", "positive");
-  ExpectInputError([&] { WheelProfile(r, ChordFlat(0.1), 0); }, "wheel.harmonics", "1..5000");
-  ExpectInputError([&] { WheelProfile(r, ChordFlat(0.1), 5001); }, "wheel.harmonics", "1..5000");
+  ExpectInputError([&] { WheelProfile(0.0, test::ChordFlat(0.1), 201); }, "wheel.radius",
+                   "positive");
+  ExpectInputError([&] { WheelProfile(-0.5, test::ChordFlat(0.1), 201); }, "wheel.radius",
+                   "positive");
+  ExpectInputError([&] { WheelProfile(r, test::ChordFlat(0.1), 0); }, "wheel.harmonics", "1..5000");
+  ExpectInputError([&] { WheelProfile(r, test::ChordFlat(0.1), 5001); }, "wheel.harmonics",
+                   "1..5000");
   ExpectInputError([&] { WheelProfile::ChordDepth(r, 1.0); }, "wheel.defect.length", "diameter");
 }
 
