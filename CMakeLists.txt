@@ -95,6 +95,15 @@ if(WHEELTRACK_BUILD_TESTS)
                              WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_dependencies(wheeltrack_tests wheeltrack)
   gtest_discover_tests(wheeltrack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # The layering of the source tree (docs/decisions/0008-layered-structure.md) and the size of
+  # files and functions, checked on every test run.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME Structure.IncludeRules
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/include-graph.py --check
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME Structure.CodeShape
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/code-shape.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 if(WHEELTRACK_BUILD_BENCHMARKS)

@@ -14,6 +14,7 @@ packages=(
   libnlopt-cxx-dev       # NLopt 2.7, C++ build (calibration/)
   clang libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh)
   chromium               # headless browser of the report test (tests/report/)
+  python3                # the layering and code-shape checks (scripts/include-graph.py, code-shape.py)
 )
 missing=()
 for p in "${packages[@]}"; do
