@@ -1,17 +1,12 @@
-#!/ usr / bin / env python3
-""
-        "The include graph of wheeltrack by folder, and the layering rules it must keep.
+#!/usr/bin/env python3
+"""The include graph of wheeltrack by folder, and the layering rules it must keep.
 
-        Usage : scripts /
-                include -
-    graph.py[--check][--dot] Prints one line per folder edge("model -> track (5)"
-                                                             : five includes from model /
-                                                                   into track /)
-            .With-- check it exits 1 when a rule is broken : *base
-        / includes nothing of the project;
-io / includes only base / ;
-*no physics folder includes model /, cli /, report / or calibration / ;
-*calibration / core includes neither Ceres nor NLopt;
+Usage: scripts/include-graph.py [--check] [--dot]
+Prints one line per folder edge ("model -> track (5)": five includes from model/ into track/).
+With --check it exits 1 when a rule is broken:
+  * base/ includes nothing of the project; io/ includes only base/;
+  * no physics folder includes model/, cli/, report/ or calibration/;
+  * calibration/core includes neither Ceres nor NLopt;
   * no cycle between folders.
 """
 import collections, os, re, sys

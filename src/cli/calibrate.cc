@@ -171,7 +171,8 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
             << problem.num_residuals() << " residuals, method "
             << MethodName(problem.spec().optimizer.method) << "\n";
   const CalibrationRun run = RunCalibration(problem);
-  WriteText(staged.path() / "calibration.json", ResultJson(problem, run).dump(4) + "\n");
+  // Keys sorted at every level (nlohmann::json's std::map), as calibration.json always had them.
+  WriteText(staged.path() / "calibration.json", ToJson(nlohmann::json(ResultJson(problem, run))));
   WriteEvaluations(staged.path() / "evaluations.csv", problem);
   if (!run.best.u.empty()) {
     for (const FittedChannel& f : problem.FittedTraces(run.best.u)) {

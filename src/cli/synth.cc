@@ -25,7 +25,11 @@ ChannelMap ParseChannel(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--channel", text, "expected NAME=OUTPUT[:LOCATION]");
-  return SensorMapOf(text.substr(0, eq), ParseChannelId(text.substr(eq + 1)));
+  try {
+    return SensorMapOf(text.substr(0, eq), ParseChannelId(text.substr(eq + 1)));
+  } catch (const InputError& e) {
+    throw InputError("--channel", text, e.reason());  // the option and the whole argument
+  }
 }
 
 }  // namespace

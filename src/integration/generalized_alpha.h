@@ -45,6 +45,9 @@ struct GeneralizedAlphaOptions {
 
 class GeneralizedAlpha final : public TimeIntegrator {
  public:
+  // Not copyable or movable: the local solve points at this object's own nonlinearity set.
+  GeneralizedAlpha(const GeneralizedAlpha&) = delete;
+  GeneralizedAlpha& operator=(const GeneralizedAlpha&) = delete;
   // `system` and the nonlinearities must outlive the integrator. Several nonlinearities are
   // solved together in each step (LocalNonlinearitySet); null entries are skipped.
   GeneralizedAlpha(const SecondOrderSystem& system,

@@ -48,6 +48,9 @@ struct ModalTrapezoidalOptions {
 
 class ModalTrapezoidal final : public TimeIntegrator {
  public:
+  // Not copyable or movable: the local solve points at this object's own nonlinearity set.
+  ModalTrapezoidal(const ModalTrapezoidal&) = delete;
+  ModalTrapezoidal& operator=(const ModalTrapezoidal&) = delete;
   // `system` and the nonlinearities must outlive the integrator; `modes` are those of the
   // leading modal_dofs x modal_dofs block of `system`. Several nonlinearities are solved
   // together in each step (LocalNonlinearitySet); null entries are skipped.

@@ -1,6 +1,5 @@
 #include "io/run_folder.h"
 
-#include <charconv>
 #include <fstream>
 #include <random>
 
@@ -88,13 +87,6 @@ void StagedDirectory::Commit() {
   committed_ = true;
   UnregisterExitCleanup(cleanup_token_);
   if (!old.empty()) fs::remove_all(old, ec);
-}
-
-void AppendNumber(std::string* out, double value) {
-  char buffer[32];
-  auto [end, ec] =
-      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
-  out->append(buffer, end);
 }
 
 void WriteText(const fs::path& path, const std::string& text) {

@@ -147,7 +147,9 @@ void CheckInModel(std::string_view id, const OutputDimensions& d, ChannelInfo* c
   if (c->is_rail() && c->node == 0 && !(c->position >= 0 && c->position <= d.rail_length))
     Fail(id, "x = " + LabelNumber(c->position) + " m is outside the rail (0 to " +
                  LabelNumber(d.rail_length) + " m)");
-  if (c->sleeper != 0 && (c->sleeper < 1 || c->sleeper > d.sleepers))
+  const bool at_sleeper =
+      c->quantity == Q::kSleeperDisplacement || c->quantity == Q::kBallastDisplacement;
+  if (at_sleeper && (c->sleeper < 1 || c->sleeper > d.sleepers))
     Fail(id, "sleeper " + std::to_string(c->sleeper) + " does not exist " +
                  (d.discrete_supports ? "(the track has " + std::to_string(d.sleepers) + ")"
                                       : "(no discrete supports)"));
@@ -217,7 +219,6 @@ OutputLayout::OutputLayout(std::span<const std::string> ids, const OutputDimensi
   std::vector<int> columns(files_.size(), 0);
   for (const std::string& id : ids) {
     ChannelInfo c = ResolveChannel(id, dimensions);
-    if (TryFind(c.id)) Fail(id, "requested twice");
     const auto file = std::find(files_.begin(), files_.end(), c.file);
     c.group = static_cast<int>(file - files_.begin());
     if (file == files_.end()) {

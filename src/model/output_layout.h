@@ -88,7 +88,8 @@ std::string RailChannelId(ChannelQuantity quantity, int node, double x, double l
 class OutputLayout {
  public:
   OutputLayout() = default;
-  // Throws InputError (ResolveChannel) for a bad id, and for an id given twice. `files` come
+  // Throws InputError (ResolveChannel) for a bad id. An id given twice gets two columns (as
+  // output.rail_nodes = [71, 71] always had); Find returns the first. `files` come
   // first (OutputRequest::files).
   OutputLayout(std::span<const std::string> ids, const OutputDimensions& dimensions,
                std::span<const std::string> files = {});
@@ -107,7 +108,7 @@ class OutputLayout {
 
 // What a caller wants recorded: the channels, the output stride and the q(x) snapshots.
 struct OutputRequest {
-  // Channel ids (see above), in output order; each may appear once.
+  // Channel ids (see above), in output order.
   std::vector<std::string> channels;
   // Record every n-th time step (the output rate is 1 / (every time_step)); >= 1.
   int every = 1;

@@ -109,8 +109,26 @@ TEST(OutputLayout, GroupsByFileInOrderOfFirstChannel) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "rail_velocity:node=71");
   }
+  // An id given twice (output.rail_nodes = [71, 71]) gets two columns; Find finds the first.
   const std::vector<std::string> twice = {"contact_force", "contact_force"};
-  EXPECT_THROW(OutputLayout(twice, PaperDimensions()), InputError);
+  const OutputLayout repeated(twice, PaperDimensions());
+  ASSERT_EQ(repeated.channels().size(), 2u);
+  EXPECT_EQ(repeated.channels()[1].column, 1);
+  EXPECT_EQ(repeated.Find("contact_force").column, 0);
+}
+
+// Sleeper 0 is no sleeper: refused like a node beyond the rail (it once read before the
+// support DOFs).
+TEST(OutputLayout, SleeperZeroAndLayerZeroDoNotExist) {
+  for (const char* id : {"sleeper_displacement:sleeper=0", "ballast_displacement:sleeper=0:layer=1",
+                         "ballast_displacement:sleeper=3:layer=0"}) {
+    try {
+      ResolveChannel(id, PaperDimensions());
+      ADD_FAILURE() << id << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(OutputLayout, CaseRequestIsWhatTheRunFolderHolds) {

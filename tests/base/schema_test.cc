@@ -1,4 +1,4 @@
-// The schema machinery of io/schema.h: ranges, key suggestions, --set paths, and decoding a
+// The schema machinery of base/schema.h: ranges, key suggestions, --set paths, and decoding a
 // small owner type.
 #include "base/schema.h"
 
