@@ -73,12 +73,15 @@ class RowCost final : public ceres::CostFunction {
 
 class Progress final : public ceres::IterationCallback {
  public:
+  // evaluations_before: the problem's evaluations before this start (the budget is per start).
   Progress(const CalibrationProblem& problem, const double* u, const OptimizerSettings& settings,
-           bool* interrupted)
+           long evaluations_before, bool* interrupted, bool* budget_exhausted)
       : problem_(problem),
         u_(u),
         settings_(settings),
+        evaluations_before_(evaluations_before),
         interrupted_(interrupted),
+        budget_exhausted_(budget_exhausted),
         start_(std::chrono::steady_clock::now()) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     const double t =
@@ -88,14 +91,18 @@ class Progress final : public ceres::IterationCallback {
     for (int j = 0; j < problem_.num_parameters(); ++j)
       line << (j ? ", " : "") << problem_.parameters()[j].name << "="
            << problem_.ToPhysical(j, u_[j]);
-    line << "] evaluations " << problem_.evaluations().size() << " t=" << t << " s\n";
+    const long used = static_cast<long>(problem_.evaluations().size()) - evaluations_before_;
+    line << "] evaluations " << used << " simulations " << problem_.simulations() << " t=" << t
+         << " s\n";
     std::cerr << line.str();
     if (InterruptRequested()) {
       *interrupted_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
-    if (static_cast<long>(problem_.evaluations().size()) >= settings_.max_evaluations)
+    if (used >= settings_.max_evaluations) {
+      *budget_exhausted_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -103,7 +110,9 @@ class Progress final : public ceres::IterationCallback {
   const CalibrationProblem& problem_;
   const double* u_;
   const OptimizerSettings& settings_;
+  long evaluations_before_;
   bool* interrupted_;
+  bool* budget_exhausted_;
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -148,8 +157,9 @@ SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const 
   options.num_threads = 1;  // our Jacobian is already parallel
   options.logging_type = ceres::SILENT;
   options.update_state_every_iteration = true;
-  bool interrupted = false;
-  Progress progress(problem, u.data(), settings, &interrupted);
+  bool interrupted = false, budget_exhausted = false;
+  Progress progress(problem, u.data(), settings, evaluations_before, &interrupted,
+                    &budget_exhausted);
   options.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &ceres_problem, &summary);
@@ -160,7 +170,13 @@ SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const 
   outcome.cost = summary.final_cost;
   outcome.iterations = static_cast<int>(summary.iterations.size());
   outcome.evaluations = static_cast<long>(problem.evaluations().size()) - evaluations_before;
-  outcome.termination = interrupted ? "interrupted" : summary.message;
+  if (interrupted)
+    outcome.termination = "interrupted";
+  else if (budget_exhausted)
+    outcome.termination = "evaluation budget of " + std::to_string(settings.max_evaluations) +
+                          " exhausted (optimizer.max_evaluations, per start)";
+  else
+    outcome.termination = summary.message;
   outcome.success = summary.IsSolutionUsable() && !interrupted;
   for (const ceres::IterationSummary& it : summary.iterations)
     outcome.cost_history.push_back(it.cost);

@@ -1,7 +1,9 @@
 #include "core/analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "base/format.h"
 
@@ -34,8 +36,9 @@ std::vector<ParameterEstimate> DescribeParameters(const CalibrationProblem& prob
     e.lower = problem.ToPhysical(j, p.lower);
     e.upper = problem.ToPhysical(j, p.upper);
     e.value = problem.ToPhysical(j, u[j]);
-    const double range = p.upper - p.lower;
-    e.at_bound = u[j] - p.lower < 1e-6 * range || p.upper - u[j] < 1e-6 * range;
+    const double near = problem.spec().optimizer.bound_tolerance * (p.upper - p.lower);
+    e.at_bound = u[j] - p.lower <= near || p.upper - u[j] <= near;
+    e.allowed_at_bound = p.allow_at_bound;
     estimates.push_back(e);
   }
   return estimates;
@@ -96,31 +99,111 @@ void EstimateErrors(const CalibrationProblem& problem, const JacobianMap& jacobi
                            (nuisance ? " % of its range)" : " % of its value)") +
                            "; the data do not pin it down");
     }
-    if (e.at_bound) a.warnings.push_back(e.name + " ended at a bound: its error is not reliable");
+  }
+}
+
+// A parameter at a bound: the optimum may lie beyond it (a false minimum, or bounds too
+// narrow); not a success unless the spec allows it.
+void CheckBounds(const CalibrationProblem& problem, const std::vector<double>& u, FitAnalysis& a) {
+  const double tolerance = problem.spec().optimizer.bound_tolerance;
+  for (int j = 0; j < problem.num_parameters(); ++j) {
+    const ParameterEstimate& e = a.parameters[j];
+    if (!e.at_bound) continue;
+    const ParameterInfo& p = problem.parameters()[j];
+    const bool upper = p.upper - u[j] < u[j] - p.lower;
+    std::string w = e.name + " = " + Format(e.value) + " ended at its " +
+                    (upper ? "upper" : "lower") + " bound " + Format(upper ? e.upper : e.lower) +
+                    " (within " + Format(100 * tolerance) +
+                    " % of its range): its standard error is not reliable";
+    if (e.allowed_at_bound) {
+      w += " (allow_at_bound is set)";
+    } else {
+      a.bounds_ok = false;
+      w += "; the optimum may lie beyond the bound or the fit is in a false minimum: widen the "
+           "bounds, start elsewhere, or set allow_at_bound = true if the bound is physical";
+    }
+    a.warnings.push_back(w);
   }
 }
 
 // Convergence check: the Gauss-Newton step from the best point, -(J'J)^-1 J'r, should be
 // small against the standard errors; a derivative-free method can stop on its cost tolerance
 // well before that.
+// A step below the finite-difference step is at the resolution of the Jacobian: converged,
+// however small the standard errors (a noise-free exact fit has s^2 ~ 0 and SE ~ 0).
 void CheckConvergence(const CalibrationProblem& problem, const std::vector<double>& u,
                       const JacobianMap& jacobian, const ResidualMap& residuals,
                       const Decomposition& d, FitAnalysis& a) {
   const Eigen::VectorXd step =
       -(d.v * d.inverse_sq.asDiagonal() * d.v.transpose()) * (jacobian.transpose() * residuals);
+  const Method method = problem.spec().optimizer.method;
+  const bool ceres = method == Method::kCeresLevenbergMarquardt || method == Method::kCeresDogleg;
+  const std::string advice =
+      ceres ? "restart from case.fitted.toml, raise optimizer.max_evaluations or "
+              "optimizer.max_iterations, or use more optimizer.starts"
+            : "restart from case.fitted.toml or use ceres_lm, which polishes the minimum";
   for (int j = 0; j < problem.num_parameters(); ++j) {
     const double se_u = std::sqrt(std::max(d.covariance(j, j), 0.0));
     const ParameterInfo& p = problem.parameters()[j];
     const bool room = u[j] + step(j) > p.lower && u[j] + step(j) < p.upper;
-    if (se_u > 0 && room && std::abs(step(j)) > kUnconvergedStep * se_u) {
+    const double resolution = problem.spec().optimizer.fd_relative_step * (p.upper - p.lower);
+    if (se_u > 0 && room && std::abs(step(j)) > kUnconvergedStep * se_u &&
+        std::abs(step(j)) > resolution) {
       a.converged = false;
       a.warnings.push_back(
           "the fit has not converged: a Gauss-Newton step from the best point "
           "would move " +
-          a.parameters[j].name + " by " + Format(std::abs(step(j)) / se_u) +
-          " standard errors; restart from case.fitted.toml or use ceres_lm");
+          a.parameters[j].name + " by " + Format(std::abs(step(j)) / se_u) + " standard errors; " +
+          advice);
     }
   }
+}
+
+// The chi-squared test of s^2 over the rows with a stated sd.
+void CheckNoise(const CalibrationProblem& problem, const std::vector<double>& r, FitAnalysis& a) {
+  NoiseTest& t = a.noise;
+  const std::vector<char>& stated = problem.stated_sd_rows();
+  double sum = 0.0;
+  int rows = 0;
+  for (size_t i = 0; i < r.size(); ++i) {
+    if (!stated[i]) continue;
+    sum += r[i] * r[i];
+    ++rows;
+  }
+  t.significance = problem.spec().optimizer.noise_test_significance;
+  t.degrees_of_freedom = rows - problem.num_parameters();
+  std::string weighted;
+  for (const std::string& c : problem.weighted_channels())
+    weighted += (weighted.empty() ? "" : ", ") + c;
+  if (t.degrees_of_freedom <= 0) {
+    t.not_applied =
+        "the noise test (s^2 against the stated noise) was not applied: " + std::to_string(rows) +
+        " residuals with a stated sd for " + std::to_string(problem.num_parameters()) +
+        " parameters" + (weighted.empty() ? "" : "; channels " + weighted + " have a weight only");
+    a.warnings.push_back(t.not_applied);
+    return;
+  }
+  t.applied = true;
+  const int nu = t.degrees_of_freedom;
+  t.s2 = sum / nu;
+  t.lower = ChiSquaredQuantile(0.5 * t.significance, nu) / nu;
+  t.upper = ChiSquaredQuantile(1.0 - 0.5 * t.significance, nu) / nu;
+  t.above = t.s2 > t.upper;
+  t.below = t.s2 < t.lower;
+  const std::string band = Format(100 * (1 - t.significance)) + " % band [" + Format(t.lower) +
+                           ", " + Format(t.upper) + "] for " + std::to_string(nu) +
+                           " degrees of freedom";
+  if (t.above)
+    a.warnings.push_back("s^2 = " + Format(t.s2) + ", above the " + band +
+                         ": the model does not describe the data, or the noise sd is "
+                         "understated");
+  else if (t.below)
+    a.warnings.push_back("s^2 = " + Format(t.s2) + ", below the " + band +
+                         ": the stated noise sd is overstated (the standard errors are "
+                         "pessimistic)");
+  if (!weighted.empty())
+    a.warnings.push_back("channels " + weighted +
+                         " have a weight only (no noise_sd): they take no part in the noise test");
 }
 
 // Lag-1 autocorrelation of the trace residuals (within each channel).
@@ -142,12 +225,32 @@ void CheckAutocorrelation(int traces, const std::vector<double>& r, FitAnalysis&
 
 }  // namespace
 
+double NormalQuantile(double probability) {
+  // Phi(z) = erfc(-z / sqrt 2) / 2 increases with z; bisect on [-40, 40].
+  double lo = -40.0, hi = 40.0;
+  for (int k = 0; k < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(lo)); ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (0.5 * std::erfc(-mid / std::sqrt(2.0)) < probability)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double ChiSquaredQuantile(double probability, int dof) {
+  const double k = 2.0 / (9.0 * dof);
+  const double cube = 1.0 - k + NormalQuantile(probability) * std::sqrt(k);
+  return std::max(0.0, dof * cube * cube * cube);
+}
+
 FitAnalysis AnalyzeFit(const CalibrationProblem& problem, const std::vector<double>& u) {
   FitAnalysis a;
   const int n = problem.num_parameters(), m = problem.num_residuals();
   std::vector<double> r(m), jacobian(static_cast<size_t>(m) * n);
   std::string error;
   a.parameters = DescribeParameters(problem, u);
+  CheckBounds(problem, u, a);
   if (!problem.Residuals(u, r, &error, "analysis") || !problem.Jacobian(u, r, jacobian, &error)) {
     a.warnings.push_back("the Jacobian at the best point could not be computed: " + error);
     return a;
@@ -177,6 +280,7 @@ FitAnalysis AnalyzeFit(const CalibrationProblem& problem, const std::vector<doub
     a.warnings.push_back("the problem is ill-conditioned (condition number " +
                          Format(a.condition_number) + ")");
   CheckAutocorrelation(problem.num_trace_residuals(), r, a);
+  CheckNoise(problem, r, a);
   return a;
 }
 

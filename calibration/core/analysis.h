@@ -4,6 +4,15 @@
 // Covariance (optimiser coordinates u): C = s^2 (J'J)^-1 with s^2 = 2 cost / (m - n), computed
 // by SVD (J = U S V', C = s^2 V S^-2 V'). Standard errors of physical values by the delta
 // method (x = exp(u) for log-scaled parameters: SE_x = x SE_u).
+//
+// Whether the fit describes the data (docs/calibration.md, "When is a fit successful"):
+//  * the noise test: over the residual rows with a stated sd (trace channels with noise_sd,
+//    targets, priors), s^2 = sum r^2 / nu with nu = rows - n must lie inside the two-sided
+//    band [chi^2_{a/2}(nu), chi^2_{1-a/2}(nu)] / nu, a = optimizer.noise_test_significance.
+//    Above it: the model does not describe the data or the sd is understated (a failure);
+//    below it: the sd is overstated (a warning only: a noise-free exact fit is converged);
+//  * no parameter within optimizer.bound_tolerance of its range of a bound, unless its
+//    allow_at_bound is set.
 #pragma once
 
 #include <Eigen/Dense>
@@ -24,8 +33,27 @@ struct ParameterEstimate {
   double relative_error = NAN;               // SE / |value|
   double sensitivity = 0;  // RMS change of the scaled residuals per 1 % change of the value
   bool well_determined = true;
-  bool at_bound = false;
+  bool at_bound = false;          // within optimizer.bound_tolerance of its range of a bound
+  bool allowed_at_bound = false;  // the spec's allow_at_bound
 };
+
+// The chi-squared test of s^2 against the stated noise.
+struct NoiseTest {
+  bool applied = false;
+  std::string not_applied;          // why not, when not applied
+  int degrees_of_freedom = 0;       // rows with a stated sd minus the free parameters
+  double s2 = NAN;                  // sum of their squared residuals / degrees_of_freedom
+  double significance = NAN;        // two-sided
+  double lower = NAN, upper = NAN;  // the band of s^2
+  bool above = false, below = false;
+};
+
+// Standard normal quantile: z with Phi(z) = probability, by bisection on std::erfc (to ~1e-15).
+double NormalQuantile(double probability);
+// chi^2 quantile with `dof` degrees of freedom at `probability`, by the Wilson-Hilferty
+// approximation dof (1 - 2/(9 dof) + z sqrt(2/(9 dof)))^3: relative error below 1e-3 for
+// dof >= 30 at the 1e-3 tails, a few % for dof < 10 (the band is then approximate).
+double ChiSquaredQuantile(double probability, int dof);
 
 struct FitAnalysis {
   std::vector<ParameterEstimate> parameters;
@@ -36,6 +64,11 @@ struct FitAnalysis {
   std::vector<std::string> warnings;
   bool jacobian_ok = false;
   bool converged = true;  // the Gauss-Newton step from the fit is below 0.5 SE everywhere
+  NoiseTest noise;
+  bool bounds_ok = true;  // no parameter at a bound without allow_at_bound
+  // The residuals are consistent with the stated noise (or the test was not applied) and no
+  // parameter sits on a bound it may not sit on.
+  bool DescribesData() const { return !noise.above && bounds_ok; }
 };
 
 // Evaluates r and J at u (2 + n simulations, the Jacobian's in parallel).

@@ -20,6 +20,10 @@ namespace {
 
 constexpr double kStandardGravity = 9.81;  // m/s^2, the "g" of traces and targets
 constexpr size_t kCacheSize = 16;          // model runs kept (Jacobian columns, offsets)
+// A zone widened for a fitted flat length reaches 5 % past the flat's corners, so that both
+// corners lie inside it rather than on its edge.
+constexpr double kFlatZoneMargin = 1.05;
+constexpr const char* kFlatLengthKey = "wheel.defect.length";
 
 std::string Exact(double x) { return FormatShortest(x); }
 
@@ -41,6 +45,11 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
   int priors = 0;
   for (const FreeParameter& p : spec_.parameters) priors += p.prior_mean.has_value();
   num_residuals_ = num_trace_residuals_ + static_cast<int>(spec_.targets.size()) + priors;
+  for (const ChannelData& c : channels_) {
+    stated_sd_rows_.insert(stated_sd_rows_.end(), c.time.size(), c.map->noise_sd > 0 ? 1 : 0);
+    if (!(c.map->noise_sd > 0)) weighted_channels_.push_back(c.map->column);
+  }
+  stated_sd_rows_.resize(num_residuals_, 1);  // targets and priors: each has its sd
   threads_ = spec_.optimizer.threads > 0 ? spec_.optimizer.threads
                                          : std::max(1u, std::thread::hardware_concurrency());
   if (num_residuals_ < num_parameters())
@@ -84,6 +93,41 @@ void CalibrationProblem::LoadBaseCase() {
     slots_.push_back(*slot);
     changed_paths_.push_back(p.key);
   }
+  CheckFlatLengthZone();
+}
+
+void CalibrationProblem::WidenZoneForFlat(Case& c) const {
+  // The rule of case_validation.cc: a flat's corners must both fit in the contact zone.
+  const bool flat =
+      c.wheel.defect.type != DefectType::kNone && c.wheel.defect.type != DefectType::kTable;
+  if (flat_length_parameter_ < 0 || !flat || c.contact.model == ContactModel::kPoint) return;
+  const double half_length = 0.5 * c.wheel.defect.length;
+  if (c.contact.zone_half_width < half_length)
+    c.contact.zone_half_width = kFlatZoneMargin * half_length;
+}
+
+void CalibrationProblem::CheckFlatLengthZone() {
+  for (size_t i = 0; i < spec_.parameters.size(); ++i)
+    if (spec_.parameters[i].key == kFlatLengthKey) flat_length_parameter_ = static_cast<int>(i);
+  if (flat_length_parameter_ < 0) return;
+  changed_paths_.push_back("contact.zone_half_width");
+  // The widest zone the fit can ask for (the length at its upper bound) must be one the case
+  // takes: on the modelled rail, below the wheel radius, within the contact solve's elements.
+  const FreeParameter& p = spec_.parameters[flat_length_parameter_];
+  Case widest = base_case_;
+  try {
+    slots_[flat_length_parameter_].Set(widest, p.upper, spec_.base_case);
+    WidenZoneForFlat(widest);
+    ValidateChangedFields(widest, changed_paths_, spec_.base_case);
+  } catch (const InputError& e) {
+    throw InputError(
+        spec_.source, "parameter[" + std::to_string(flat_length_parameter_) + "].upper",
+        "a flat length of " + Exact(p.upper) + " m needs contact.zone_half_width = " +
+            Exact(std::max(base_case_.contact.zone_half_width, kFlatZoneMargin * 0.5 * p.upper)) +
+            " m (the zone follows the fitted length), which the case does not "
+            "allow: " +
+            e.reason());
+  }
 }
 
 void CalibrationProblem::AddModelParameters() {
@@ -96,6 +140,7 @@ void CalibrationProblem::AddModelParameters() {
     info.lower = info.log ? std::log(p.lower) : p.lower;
     info.upper = info.log ? std::log(p.upper) : p.upper;
     info.initial = info.log ? std::log(p.initial) : p.initial;
+    info.allow_at_bound = p.allow_at_bound;
     model_parameter_index_.push_back(static_cast<int>(parameters_.size()));
     parameters_.push_back(info);
   }
@@ -137,14 +182,16 @@ void CalibrationProblem::AddChannel(const Trace& trace, const ChannelMap& map) {
   if (map.offset.fit) {
     c.offset_index = static_cast<int>(parameters_.size());
     parameters_.push_back({ParameterInfo::Kind::kOffset, map.column + ".offset", false,
-                           map.offset.lower, map.offset.upper, map.offset.initial, channel});
+                           map.offset.lower, map.offset.upper, map.offset.initial, channel,
+                           map.offset.allow_at_bound});
   }
   if (map.gain.fit) {
     c.gain_index = static_cast<int>(parameters_.size());
     parameters_.push_back({ParameterInfo::Kind::kGain, map.column + ".gain", false, map.gain.lower,
-                           map.gain.upper, map.gain.initial, channel});
+                           map.gain.upper, map.gain.initial, channel, map.gain.allow_at_bound});
   }
   CheckMapping(map);
+  CheckWindow(trace, map);
   num_trace_residuals_ += static_cast<int>(c.time.size());
   channels_.push_back(std::move(c));
 }
@@ -160,9 +207,55 @@ void CalibrationProblem::CheckMapping(const ChannelMap& map) const {
       map.node == 0 && map.position < 0)
     throw InputError(spec_.source, "trace.channel." + map.column,
                      "a rail output needs a node or a position");
+  const TrackParams& track = base_case_.track;
   if (map.output == OutputKind::kSleeperDisplacement &&
-      (map.sleeper < 1 || map.sleeper > base_case_.track.sleepers))
-    throw InputError(spec_.source, "trace.channel.sleeper", "no such sleeper");
+      (map.sleeper < 1 || map.sleeper > track.sleepers))
+    throw InputError(spec_.source, "trace.channel.sleeper",
+                     map.column + ": no sleeper " + std::to_string(map.sleeper) +
+                         " (the track has sleepers 1 to " + std::to_string(track.sleepers) + ")");
+  if (map.output != OutputKind::kRailAccel && map.output != OutputKind::kRailDisplacement) return;
+  const int rail_nodes = (track.sleepers - 1) * track.elements_per_bay + 1;
+  const double rail_length = (track.sleepers - 1) * track.sleeper_spacing;
+  if (map.node > rail_nodes)
+    throw InputError(spec_.source, "trace.channel.node",
+                     map.column + ": node " + std::to_string(map.node) +
+                         " is beyond the rail, which has nodes 1 to " + std::to_string(rail_nodes));
+  if (map.node == 0 && map.position > rail_length)
+    throw InputError(spec_.source, "trace.channel.position",
+                     map.column + ": position " + Exact(map.position) +
+                         " m is beyond the rail, which spans 0 to " + Exact(rail_length) + " m");
+}
+
+void CalibrationProblem::CheckWindow(const Trace& trace, const ChannelMap& map) const {
+  // Model time = measured time + offset; the offset may take any value within its bounds.
+  const double duration = base_case_.simulation.duration;
+  const double first = trace.time.front(), last = trace.time.back();
+  const double lo = map.offset.fit ? map.offset.lower : map.offset.initial;
+  const double hi = map.offset.fit ? map.offset.upper : map.offset.initial;
+  auto covered = [&](double offset) {
+    return std::max(0.0, std::min(last + offset, duration) - std::max(first + offset, 0.0));
+  };
+  // The covered length is piecewise linear in the offset: its maximum is at a bound or where
+  // a trace end meets a window end.
+  double best = 0.0;
+  for (double offset : {lo, hi, std::clamp(-first, lo, hi), std::clamp(duration - last, lo, hi)})
+    best = std::max(best, covered(offset));
+  const std::string times = "the trace's times " + Exact(first) + " to " + Exact(last) +
+                            " s with the offset in [" + Exact(lo) + ", " + Exact(hi) + "] s";
+  const std::string advice =
+      " (model time = measured time + offset): set the channel's offset to about " + Exact(-first) +
+      " s, or shift the time column to start at 0";
+  if (last + hi < 0.0 || first + lo > duration || best <= 0.0)
+    throw InputError(trace.file, map.column,
+                     times + " lie entirely outside the simulated window [0, " + Exact(duration) +
+                         "] s" + advice);
+  const double fraction = best / duration;
+  if (fraction < spec_.min_window_coverage)
+    throw InputError(trace.file, map.column,
+                     times + " cover at most " + FormatSignificant(100 * fraction, 3) +
+                         " % of the simulated window [0, " + Exact(duration) +
+                         "] s, below min_window_coverage = " +
+                         FormatSignificant(100 * spec_.min_window_coverage, 3) + " %" + advice);
 }
 
 std::vector<double> CalibrationProblem::InitialPoint() const {
@@ -201,6 +294,7 @@ Case CalibrationProblem::CaseWith(const std::vector<double>& model_values) const
   Case c = base_case_;
   for (size_t i = 0; i < model_values.size(); ++i)
     slots_[i].Set(c, model_values[i], spec_.base_case);
+  WidenZoneForFlat(c);
   ValidateChangedFields(c, changed_paths_, spec_.base_case);
   return c;
 }
@@ -231,6 +325,8 @@ std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunM
     out->error = e.what();
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  ++simulations_;
+  if (!out->ok) ++failed_simulations_;
   if (cache_.size() >= kCacheSize && !cache_order_.empty()) {
     cache_.erase(cache_order_.front());
     cache_order_.erase(cache_order_.begin());
@@ -410,6 +506,16 @@ std::vector<EvaluationRecord> CalibrationProblem::evaluations() const {
 long CalibrationProblem::failures() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return failures_;
+}
+
+long CalibrationProblem::simulations() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return simulations_;
+}
+
+long CalibrationProblem::failed_simulations() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return failed_simulations_;
 }
 
 }  // namespace wt::calib

@@ -37,6 +37,7 @@ struct ParameterInfo {
   bool log = false;
   double lower = 0, upper = 0, initial = 0;  // optimiser coordinates
   int channel = -1;                          // for nuisance parameters
+  bool allow_at_bound = false;               // the spec's allow_at_bound
 };
 
 struct EvaluationRecord {
@@ -57,7 +58,10 @@ struct FittedChannel {
 class CalibrationProblem {
  public:
   // Loads the base case and the traces; throws InputError for bad input (missing channel,
-  // wrong units, a trace shorter than the simulated window, an unknown parameter key).
+  // wrong units, a trace shorter than the simulated window or covering less than
+  // min_window_coverage of it at every offset within the bounds, a channel location the track
+  // or the vehicle does not have, an unknown parameter key, a flat length whose contact zone
+  // the case cannot take).
   explicit CalibrationProblem(CalibrationSpec spec);
 
   int num_parameters() const { return static_cast<int>(parameters_.size()); }
@@ -89,6 +93,16 @@ class CalibrationProblem {
 
   std::vector<EvaluationRecord> evaluations() const;
   long failures() const;
+  // Simulations actually run (offset and gain changes and repeated points reuse a cached run),
+  // and how many of them failed.
+  long simulations() const;
+  long failed_simulations() const;
+
+  // Residual rows whose scale is a stated standard deviation (trace channels with noise_sd,
+  // targets, priors): the rows the noise test of AnalyzeFit uses. 1 = stated.
+  const std::vector<char>& stated_sd_rows() const { return stated_sd_rows_; }
+  // Columns of channels scaled by a weight only (no noise_sd).
+  const std::vector<std::string>& weighted_channels() const { return weighted_channels_; }
 
  private:
   struct ModelOutputs {
@@ -104,6 +118,11 @@ class CalibrationProblem {
   void AddModelParameters();
   void AddChannel(const Trace& trace, const ChannelMap& map);
   void CheckMapping(const ChannelMap& map) const;
+  void CheckWindow(const Trace& trace, const ChannelMap& map) const;
+  // wheel.defect.length free: the index of its spec parameter, and the check at load that the
+  // widest contact zone it needs (WidenZoneForFlat) is one the case allows.
+  void CheckFlatLengthZone();
+  void WidenZoneForFlat(Case& c) const;
 
   // The base case with the model parameters at `model_values` (physical units): their range
   // checks and the rules they concern. Throws InputError.
@@ -132,12 +151,16 @@ class CalibrationProblem {
   Case base_case_;                             // validated, parameters at their initial values
   std::vector<Schema<Case>::RealSlot> slots_;  // spec parameter -> its value in a Case
   std::vector<std::string> changed_paths_;     // spec parameter keys, for the validation
+  int flat_length_parameter_ = -1;             // spec index of wheel.defect.length, if free
+  std::vector<char> stated_sd_rows_;
+  std::vector<std::string> weighted_channels_;
 
   mutable std::mutex mutex_;
   mutable std::map<std::vector<double>, std::shared_ptr<const ModelOutputs>> cache_;
   mutable std::vector<std::vector<double>> cache_order_;
   mutable std::vector<EvaluationRecord> log_;
   mutable long failures_ = 0;
+  mutable long simulations_ = 0, failed_simulations_ = 0;
 };
 
 }  // namespace wt::calib

@@ -33,6 +33,9 @@ std::shared_ptr<const Schema<FreeParameter>> ParameterSchema() {
   s->OptionalReal(
       "prior_sd", "key's unit", Range::Positive(), "Standard deviation of a Gaussian prior.",
       [](P & p) -> auto& { return p.prior_sd; });
+  s->Bool(
+      "allow_at_bound", "Ending at a bound is expected (not a failure of the fit; still reported).",
+      [](P & p) -> auto& { return p.allow_at_bound; });
   return s;
 }
 
@@ -53,6 +56,10 @@ void AddNuisance(Schema<Owner>& s, const std::string& name, const std::string& u
       "Fit the " + name + " (false: hold it at its initial value).", [ref](Owner & o) -> auto& {
         return ref(o).fit;
       });
+  s.Bool(
+      name + ".allow_at_bound",
+      "Ending at a bound of the " + name + " is expected (not a failure of the fit).",
+      [ref](Owner & o) -> auto& { return ref(o).allow_at_bound; });
 }
 
 std::shared_ptr<const Schema<ChannelMap>> ChannelSchema() {
@@ -171,7 +178,7 @@ Schema<CalibrationSpec> MakeSchema() {
       [](S & c) -> auto& { return c.optimizer.method; });
   s.Integer(
       "optimizer.max_evaluations", Range::Closed(1, 1000000),
-      "Limit on simulations (Jacobian columns included).",
+      "Limit on residual evaluations per start (Jacobian columns included).",
       [](S & c) -> auto& { return c.optimizer.max_evaluations; });
   s.Integer(
       "optimizer.max_iterations", Range::Closed(1, 100000), "Ceres iteration limit.",
@@ -203,6 +210,19 @@ Schema<CalibrationSpec> MakeSchema() {
       "optimizer.fd_relative_step", "-", Range{1e-9, 0.1, false, false},
       "Finite-difference step, relative to the scaled parameter.",
       [](S & c) -> auto& { return c.optimizer.fd_relative_step; });
+  s.Real(
+      "optimizer.noise_test_significance", "-", Range{0.0, 0.5, true, true},
+      "Significance of the chi-squared band s^2 must fall in (1e-3: the 99.9 % band).",
+      [](S & c) -> auto& { return c.optimizer.noise_test_significance; });
+  s.Real(
+      "optimizer.bound_tolerance", "-", Range{0.0, 0.5, false, true},
+      "A parameter this close to a bound (fraction of its range) is at the bound.",
+      [](S & c) -> auto& { return c.optimizer.bound_tolerance; });
+  s.Real(
+      "min_window_coverage", "-", Range{0.0, 1.0, true, false},
+      "Fraction of the simulated window each trace must cover (model time = measured time "
+      "+ offset).",
+      [](S & c) -> auto& { return c.min_window_coverage; });
   (void)sizeof(O);
   return s;
 }

@@ -18,12 +18,14 @@ struct FreeParameter {
   double initial = 0.0, lower = 0.0, upper = 0.0;  // physical units of the key
   Scale scale = Scale::kAuto;  // auto: log for stiffness and damping keys, else linear
   std::optional<double> prior_mean, prior_sd;
+  bool allow_at_bound = false;  // true: ending at a bound does not make the fit unsuccessful
 };
 
 // A nuisance parameter of a sensor (time offset, gain).
 struct Nuisance {
   double initial = 0.0, lower = 0.0, upper = 0.0;
   bool fit = false;
+  bool allow_at_bound = false;  // true: ending at a bound does not make the fit unsuccessful
 };
 
 enum class OutputKind {
@@ -79,7 +81,7 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 
 struct OptimizerSettings {
   Method method = Method::kCeresLevenbergMarquardt;
-  int max_evaluations = 300;
+  int max_evaluations = 300;  // residual evaluations per start (Jacobian columns included)
   int max_iterations = 50;
   int starts = 1;  // multi-start from a space-filling design
   int seed = 1;
@@ -88,6 +90,12 @@ struct OptimizerSettings {
   int threads = 0;                   // finite-difference columns in parallel; 0 = all cores
   double relative_tolerance = 1e-6;  // on the cost (finite-difference noise is ~1e-8)
   double fd_relative_step = 1e-4;    // of the range in optimiser coordinates; docs/calibration.md
+  // The noise test: s^2 must lie inside the two-sided chi-squared band of this significance
+  // (1e-3: the 99.9 % band) for the degrees of freedom of the residuals with a stated sd.
+  double noise_test_significance = 1e-3;
+  // A parameter ending within this fraction of its range (optimiser coordinates) of a bound is
+  // "at a bound"; unless its allow_at_bound is set, the fit is then not successful.
+  double bound_tolerance = 1e-3;
 };
 
 struct CalibrationSpec {
@@ -99,6 +107,9 @@ struct CalibrationSpec {
   std::vector<TraceSpec> traces;
   std::vector<Target> targets;
   OptimizerSettings optimizer;
+  // The fraction of the simulated window [0, duration] a trace must cover (model time =
+  // measured time + offset, at the most favourable offset within its bounds).
+  double min_window_coverage = 0.9;
   std::string source;  // the spec file
 };
 

@@ -451,7 +451,12 @@ SolverOutcome SolveWithNlopt(const CalibrationProblem& problem, std::span<const 
   NloptOptions options;
   options.to_physical = [&](int i, double u) { return problem.ToPhysical(i, u); };
   options.simulations = [&] { return static_cast<long>(problem.evaluations().size()); };
-  return MinimiseWithNlopt(objective, lower, upper, names, u0, settings, options);
+  SolverOutcome outcome = MinimiseWithNlopt(objective, lower, upper, names, u0, settings, options);
+  if (outcome.termination == "NLOPT_MAXEVAL_REACHED")  // say it in words
+    outcome.termination = "evaluation budget of " + std::to_string(settings.max_evaluations) +
+                          " exhausted (optimizer.max_evaluations, per start; " +
+                          outcome.termination + ")";
+  return outcome;
 }
 
 }  // namespace wt::calib

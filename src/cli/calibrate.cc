@@ -18,6 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr int kExitNotConverged = 4;
+constexpr int kExitFitDoesNotDescribeData = 5;
+
 // A cost or condition number for the file: a non-finite value would be null.
 double FiniteOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
 
@@ -39,6 +42,7 @@ Json ParametersJson(const CalibrationProblem& problem, const FitAnalysis& a) {
               {"value", e.value},
               {"well_determined", e.well_determined},
               {"at_bound", e.at_bound},
+              {"allow_at_bound", e.allowed_at_bound},
               {"sensitivity", e.sensitivity}};
     if (std::isfinite(e.standard_error)) {
       p["standard_error"] = e.standard_error;
@@ -66,6 +70,49 @@ void AddJacobianFigures(const FitAnalysis& a, Json* t) {
   (*t)["s2"] = a.s2;
   if (std::isfinite(a.residual_lag1_autocorrelation))
     (*t)["residual_lag1_autocorrelation"] = a.residual_lag1_autocorrelation;
+}
+
+// The chi-squared test of s^2 against the stated noise.
+Json NoiseTestJson(const NoiseTest& t) {
+  if (!t.applied) return Json{{"applied", false}, {"reason", t.not_applied}};
+  return Json{{"applied", true},
+              {"s2", t.s2},
+              {"degrees_of_freedom", t.degrees_of_freedom},
+              {"significance", t.significance},
+              {"band", Json::array({t.lower, t.upper})},
+              {"verdict", t.above   ? "above"
+                          : t.below ? "below"
+                                    : "inside"}};
+}
+
+// The starts (each with its initial point) and the spread of those that reached the best.
+void AddStarts(const CalibrationProblem& problem, const CalibrationRun& run, Json* t) {
+  auto physical = [&](const std::vector<double>& u) {
+    Json values = Json::object();
+    for (int j = 0; j < problem.num_parameters() && j < static_cast<int>(u.size()); ++j)
+      values[problem.parameters()[j].name] = problem.ToPhysical(j, u[j]);
+    return values;
+  };
+  Json starts = Json::array();
+  for (const SolverOutcome& s : run.starts)
+    starts.push_back(Json{{"cost", FiniteOr(s.cost, -1.0)},
+                          {"termination", s.termination},
+                          {"iterations", s.iterations},
+                          {"evaluations", static_cast<int64_t>(s.evaluations)},
+                          {"initial", physical(s.start)},
+                          {"value", physical(s.u)}});
+  (*t)["starts"] = std::move(starts);
+  (*t)["best_start"] = run.best_start + 1;  // 1-based, as in the progress lines
+  const StartSpread& spread = run.spread;
+  if (spread.starts.empty()) return;
+  Json members = Json::array(), ranges = Json::object();
+  for (int k : spread.starts) members.push_back(k + 1);
+  for (int j = 0; j < problem.num_parameters(); ++j)
+    ranges[problem.parameters()[j].name] = Json::array({spread.min[j], spread.max[j]});
+  (*t)["start_spread"] = Json{{"cost_tolerance", spread.cost_tolerance},
+                              {"starts", std::move(members)},
+                              {"cost", Json::array({spread.cost_min, spread.cost_max})},
+                              {"parameters", std::move(ranges)}};
 }
 
 // The model's value of `target` in the summary at the fit (NaN when it has none).
@@ -113,24 +160,23 @@ Json ResultJson(const CalibrationProblem& problem, const CalibrationRun& run) {
   t["name"] = problem.spec().name;
   t["method"] = MethodName(problem.spec().optimizer.method);
   t["termination"] = run.best.termination;
-  t["success"] = run.best.success && run.analysis.converged;
-  t["converged"] = run.analysis.converged;
+  t["success"] = run.Successful();
+  t["converged"] = run.best.success && run.analysis.converged;
+  t["describes_data"] = run.analysis.DescribesData();
+  t["noise_test"] = NoiseTestJson(run.analysis.noise);
   t["cost"] = FiniteOr(run.best.cost, -1.0);
   t["residuals"] = problem.num_residuals();
   t["iterations"] = run.best.iterations;
   t["wall_time_s"] = run.wall_s;
   t["evaluations"] = static_cast<int64_t>(problem.evaluations().size());
   t["failures"] = static_cast<int64_t>(problem.failures());
+  t["simulations"] = static_cast<int64_t>(problem.simulations());
+  t["failed_simulations"] = static_cast<int64_t>(problem.failed_simulations());
   t["cost_history"] = FiniteArray(run.best.cost_history);
   t["parameters"] = ParametersJson(problem, a);
   if (a.jacobian_ok) AddJacobianFigures(a, &t);
   t["warnings"] = a.warnings;
-  Json starts = Json::array();
-  for (const SolverOutcome& s : run.starts)
-    starts.push_back(Json{{"cost", FiniteOr(s.cost, -1.0)},
-                          {"termination", s.termination},
-                          {"iterations", s.iterations}});
-  t["starts"] = std::move(starts);
+  AddStarts(problem, run, &t);
   if (!problem.spec().targets.empty() && !run.best.u.empty()) {
     const RunSummary s = problem.SummaryAt(run.best.u);
     t["fitted_summary"] = Json(SummaryJson(problem.CaseAt(run.best.u), s));
@@ -185,8 +231,9 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
   staged.Commit();
   std::ostringstream report;
   report << "calibration " << spec.name << ": " << run.best.termination << ", cost "
-         << run.best.cost << ", " << problem.evaluations().size() << " simulations ("
-         << problem.failures() << " failed), " << run.wall_s << " s\n";
+         << run.best.cost << ", " << problem.evaluations().size() << " evaluations, "
+         << problem.simulations() << " simulations (" << problem.failed_simulations()
+         << " failed), " << run.wall_s << " s\n";
   for (const ParameterEstimate& e : run.analysis.parameters)
     report << "  " << e.name << " = " << e.value << " +- " << e.standard_error
            << (e.well_determined ? "" : "  (poorly determined)") << "\n";
@@ -195,7 +242,10 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
          << "/ (calibration.json, evaluations.csv, fitted_*.csv, case.fitted.toml)\n";
   std::cout << report.str();
   if (InterruptRequested()) return 130;
-  return run.best.success && run.analysis.converged ? 0 : 4;
+  // docs/user-guide.md, "Exit codes": 4 not converged, 5 converged but the fit does not
+  // describe the data (s^2 above the noise band, a parameter on a bound).
+  if (!(run.best.success && run.analysis.converged)) return kExitNotConverged;
+  return run.analysis.DescribesData() ? 0 : kExitFitDoesNotDescribeData;
 }
 
 }  // namespace wt::calib

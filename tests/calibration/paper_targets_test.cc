@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "run_calibration.h"
 #include "core/problem.h"
 #include "core/spec.h"
+#include "run_calibration.h"
 
 namespace wt::calib {
 namespace {

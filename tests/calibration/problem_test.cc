@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include "base/errors.h"
 #include "base/schema.h"
 #include "calibration/twin_support.h"
 #include "model/case_io.h"
@@ -82,6 +84,104 @@ TEST(CalibrationProblemCase, AnEditBreakingARuleFailsTheEvaluationWithTheRulesMe
   EXPECT_FALSE(problem.Residuals(u, r, &error));
   EXPECT_NE(error.find("wheel.defect.depth"), std::string::npos) << error;
   EXPECT_NE(error.find("is not below R/10"), std::string::npos) << error;
+}
+
+// --- Checks at load: the traces against the simulated window, the channel locations --------
+
+// The twin trace with `shift` added to its time column, written next to the twin data.
+std::string ShiftedTrace(const std::string& name, double shift) {
+  const Trace trace = ReadTraceCsv(twin::Data().trace.string());
+  const twin::fs::path path = twin::Data().dir->path() / (name + ".csv");
+  std::ofstream out(path);
+  out.precision(17);
+  out << "time [s]," << twin::kColumn << " [m/s^2]\n";
+  const std::vector<double>& values = trace.Find(twin::kColumn)->values;
+  for (size_t i = 0; i < trace.time.size(); ++i)
+    out << trace.time[i] + shift << "," << values[i] << "\n";
+  return path.string();
+}
+
+// The message of the InputError the construction throws ("" if none).
+std::string LoadError(const CalibrationSpec& spec) {
+  try {
+    const CalibrationProblem problem(spec);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CalibrationProblemWindow, ATimeBaseStartingAt12Point3SecondsIsRejectedWithTheOffsetAdvice) {
+  CalibrationSpec spec = SmallSpec();  // offset free within +-2 ms
+  spec.traces[0].file = ShiftedTrace("late", 12.3);
+  const std::string error = LoadError(spec);
+  EXPECT_NE(error.find("late.csv"), std::string::npos) << error;
+  EXPECT_NE(error.find(twin::kColumn), std::string::npos) << error;
+  EXPECT_NE(error.find("lie entirely outside the simulated window [0, 0.035] s"), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("offset to about -12.3"), std::string::npos) << error;
+
+  // What the user sets: model time = measured time + offset, so offset = -12.3 s (+- 2 ms).
+  for (ChannelMap& c : spec.traces[0].channels)
+    c.offset = Nuisance{-12.3 + twin::kTrueOffset, -12.302, -12.298, true};
+  EXPECT_EQ(LoadError(spec), "");
+}
+
+TEST(CalibrationProblemWindow, APartlyCoveredWindowIsCheckedAgainstTheThreshold) {
+  // Shifted by 30 % of the 0.035 s window, less the offset's 2 ms reach: about 76 % covered at
+  // best (the trace's own end depends on the synthetic offset).
+  CalibrationSpec spec = SmallSpec();
+  spec.traces[0].file = ShiftedTrace("partly", 0.3 * 0.035);
+  const std::string error = LoadError(spec);
+  EXPECT_NE(error.find("cover at most 7"), std::string::npos) << error;
+  EXPECT_NE(error.find("below min_window_coverage = 90 %"), std::string::npos) << error;
+  spec.min_window_coverage = 0.7;
+  EXPECT_EQ(LoadError(spec), "");
+}
+
+TEST(CalibrationProblemLocations, RailChannelsBeyondTheRailAreRejected) {
+  // twin-short: the paper's 31 sleepers, 10 elements per bay: rail nodes 1 to 301.
+  CalibrationSpec spec = SmallSpec();
+  spec.traces[0].channels[0].node = 302;
+  EXPECT_NE(LoadError(spec).find("trace.channel.node: s8: node 302 is beyond the rail, which "
+                                 "has nodes 1 to 301"),
+            std::string::npos)
+      << LoadError(spec);
+  spec.traces[0].channels[0].node = 0;
+  spec.traces[0].channels[0].position = 17.0;
+  EXPECT_NE(LoadError(spec).find("trace.channel.position"), std::string::npos) << LoadError(spec);
+}
+
+// --- The contact zone follows a fitted flat length --------------------------------------------
+
+CalibrationSpec FlatLengthSpec(double upper) {
+  CalibrationSpec spec = SmallSpec();
+  spec.parameters = {spec.parameters[2]};  // the depth
+  FreeParameter length;
+  length.key = "wheel.defect.length";
+  length.initial = 0.08;  // twin-short's, inside its 0.06 m zone
+  length.lower = 0.05;
+  length.upper = upper;
+  spec.parameters.push_back(length);
+  return spec;
+}
+
+TEST(CalibrationProblemFlatLength, TheZoneWidensWithALongerFlatAndStaysOtherwise) {
+  const CalibrationProblem problem(FlatLengthSpec(0.14));
+  std::vector<double> u = problem.InitialPoint();
+  EXPECT_EQ(problem.CaseAt(u).contact.zone_half_width, 0.06);  // covered: unchanged
+  u[1] = 0.13;  // half of it, 0.065 m, is beyond the case's 0.06 m zone
+  EXPECT_DOUBLE_EQ(problem.CaseAt(u).contact.zone_half_width, 1.05 * 0.065);
+  std::vector<double> r(problem.num_residuals());
+  std::string error;
+  EXPECT_TRUE(problem.Residuals(u, r, &error)) << error;
+}
+
+TEST(CalibrationProblemFlatLength, AnUpperBoundNoZoneCanCoverIsRejectedAtLoad) {
+  // 0.8 m asks for a 0.42 m zone: more beam elements than the contact solve takes.
+  const std::string error = LoadError(FlatLengthSpec(0.8));
+  EXPECT_NE(error.find("parameter[1].upper"), std::string::npos) << error;
+  EXPECT_NE(error.find("needs contact.zone_half_width = 0.42"), std::string::npos) << error;
 }
 
 }  // namespace
