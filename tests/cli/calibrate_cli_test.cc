@@ -13,11 +13,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <regex>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "base/format.h"
 #include "cli/cli_test_support.h"
 #include "model/case_io.h"
 
@@ -248,6 +251,90 @@ TEST(CliCalibrateGoodPath, SynthThenCalibrateWritesTheResultFolder) {
                                            scratch.path());
   EXPECT_EQ(simulate.exit_code, 0) << simulate.err;
   EXPECT_TRUE(fs::exists(scratch.path() / "sim" / "summary.json"));
+}
+
+// --- No false success ------------------------------------------------------------------------
+
+// The good path's trace and spec, with the spec's text edited and the trace's time column
+// shifted.
+struct TinyRun {
+  explicit TinyRun(const std::string& name) : scratch("calibrate-" + name) {}
+  ScratchDir scratch;
+  RunResult result;
+};
+
+using Edits = std::vector<std::pair<std::string, std::string>>;  // {from, to} in TinySpec()
+
+std::unique_ptr<TinyRun> RunTiny(const std::string& name, const Edits& edits,
+                                 double time_shift = 0.0) {
+  auto run = std::make_unique<TinyRun>(name);
+  const fs::path dir = run->scratch.path();
+  const RunResult synth = RunWheeltrack(
+      {"synth", kTwinCase.string(), "--channel", "s8=rail_accel:node=71", "--rate", "25600",
+       "--noise", "10", "--seed", "3", "--out", (dir / "trace.csv").string()},
+      dir);
+  EXPECT_EQ(synth.exit_code, 0) << synth.err;
+  if (time_shift != 0.0) {  // the time column moved by time_shift
+    std::string shifted;
+    const std::vector<std::string> lines = Lines(ReadFile(dir / "trace.csv"));
+    for (size_t i = 0; i < lines.size(); ++i) {
+      const size_t comma = lines[i].find(',');
+      shifted += i == 0 ? lines[i]
+                        : FormatShortest(std::stod(lines[i].substr(0, comma)) + time_shift) +
+                              lines[i].substr(comma);
+      shifted += "\n";
+    }
+    WriteFile(dir / "trace.csv", shifted);
+  }
+  std::string spec = TinySpec();
+  for (const auto& [from, to] : edits) spec.replace(spec.find(from), from.size(), to);
+  WriteFile(dir / "spec.toml", spec);
+  run->result = RunWheeltrack({"calibrate", "spec.toml", "--out", (dir / "out").string()}, dir);
+  return run;
+}
+
+TEST(CliCalibrateNoFalseSuccess, ANoiseSdThreeTimesTooSmallExitsWith5AndSaysWhy) {
+  // The synth noise is 10 m/s^2; the spec states 10/3: s^2 ~ 9, above the 99.9 % band.
+  const auto run = RunTiny("noise-understated", {{"noise_sd = 10.0", "noise_sd = 3.333"}});
+  EXPECT_EQ(run->result.exit_code, 5) << run->result.out << run->result.err;
+  EXPECT_NE(run->result.out.find("warning: s^2 = "), std::string::npos) << run->result.out;
+  EXPECT_NE(run->result.out.find("above the 99.9 % band"), std::string::npos) << run->result.out;
+  const Json json = Json::Parse(ReadFile(run->scratch.path() / "out" / "calibration.json"));
+  EXPECT_FALSE(json["success"].boolean);
+  EXPECT_TRUE(json["converged"].boolean);
+  EXPECT_FALSE(json["describes_data"].boolean);
+  EXPECT_EQ(json["noise_test"]["verdict"].string, "above");
+  // The final line counts evaluations and simulations apart.
+  const std::regex counts("[0-9]+ evaluations, [0-9]+ simulations \\(0 failed\\)");
+  EXPECT_TRUE(std::regex_search(run->result.out, counts)) << run->result.out;
+}
+
+TEST(CliCalibrateNoFalseSuccess, ADepthOnItsBoundExitsWith5UnlessAllowed) {
+  // The truth (1 mm) beyond the upper bound, 0.9 mm: the fit ends on it.
+  const Edits kOnBound = {{"initial = 0.0013", "initial = 0.0007"},
+                          {"upper = 0.003", "upper = 0.0009"}};
+  const auto run = RunTiny("depth-on-bound", kOnBound);
+  EXPECT_EQ(run->result.exit_code, 5) << run->result.out << run->result.err;
+  EXPECT_NE(run->result.out.find("wheel.defect.depth = 0.0009 ended at its upper bound"),
+            std::string::npos)
+      << run->result.out;
+  const auto allowed = RunTiny(
+      "depth-on-bound-allowed",
+      {kOnBound[0], kOnBound[1], {"upper = 0.0009", "upper = 0.0009\nallow_at_bound = true"}});
+  // Allowed on its bound, the depth is still a poor fit: s^2 decides.
+  EXPECT_NE(allowed->result.out.find("allow_at_bound is set"), std::string::npos)
+      << allowed->result.out;
+}
+
+TEST(CliCalibrateNoFalseSuccess, ATraceOutsideTheSimulatedWindowIsBadInput) {
+  // A measured time base starting at 12.3 s, the offset held at 0.
+  const auto run = RunTiny("late-trace", {}, 12.3);
+  EXPECT_EQ(run->result.exit_code, 2) << run->result.out << run->result.err;
+  EXPECT_NE(run->result.err.find("trace.csv: s8: the trace's times 12.3 to"), std::string::npos)
+      << run->result.err;
+  EXPECT_NE(run->result.err.find("lie entirely outside the simulated window"), std::string::npos)
+      << run->result.err;
+  EXPECT_FALSE(fs::exists(run->scratch.path() / "out"));
 }
 
 }  // namespace
