@@ -181,9 +181,10 @@ void CalibrationProblem::AddChannel(const Trace& trace, const ChannelMap& map) {
   const int channel = static_cast<int>(channels_.size());
   if (map.offset.fit) {
     c.offset_index = static_cast<int>(parameters_.size());
+    const double origin = map.offset.initial;
     parameters_.push_back({ParameterInfo::Kind::kOffset, map.column + ".offset", false,
-                           map.offset.lower, map.offset.upper, map.offset.initial, channel,
-                           map.offset.allow_at_bound});
+                           map.offset.lower - origin, map.offset.upper - origin, 0.0, channel,
+                           map.offset.allow_at_bound, origin});
   }
   if (map.gain.fit) {
     c.gain_index = static_cast<int>(parameters_.size());
@@ -265,11 +266,11 @@ std::vector<double> CalibrationProblem::InitialPoint() const {
 }
 
 double CalibrationProblem::ToPhysical(int i, double u) const {
-  return parameters_[i].log ? std::exp(u) : u;
+  return parameters_[i].log ? std::exp(u) : u + parameters_[i].origin;
 }
 
 double CalibrationProblem::ToScaled(int i, double x) const {
-  return parameters_[i].log ? std::log(x) : x;
+  return parameters_[i].log ? std::log(x) : x - parameters_[i].origin;
 }
 
 std::vector<double> CalibrationProblem::ModelValues(std::span<const double> u) const {
@@ -374,7 +375,8 @@ bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> 
   std::vector<double> shifted;
   for (size_t k = 0; k < channels_.size(); ++k) {
     const ChannelData& c = channels_[k];
-    const double offset = c.offset_index >= 0 ? u[c.offset_index] : c.map->offset.initial;
+    const double offset =
+        c.offset_index >= 0 ? ToPhysical(c.offset_index, u[c.offset_index]) : c.map->offset.initial;
     const double gain = c.gain_index >= 0 ? u[c.gain_index] : c.map->gain.initial;
     shifted.resize(c.time.size());
     for (size_t i = 0; i < c.time.size(); ++i) shifted[i] = c.time[i] + offset;
@@ -475,7 +477,8 @@ std::vector<FittedChannel> CalibrationProblem::FittedTraces(std::span<const doub
   if (!model->ok) return result;
   for (size_t k = 0; k < channels_.size(); ++k) {
     const ChannelData& c = channels_[k];
-    const double offset = c.offset_index >= 0 ? u[c.offset_index] : c.map->offset.initial;
+    const double offset =
+        c.offset_index >= 0 ? ToPhysical(c.offset_index, u[c.offset_index]) : c.map->offset.initial;
     const double gain = c.gain_index >= 0 ? u[c.gain_index] : c.map->gain.initial;
     FittedChannel f;
     f.column = c.map->column;

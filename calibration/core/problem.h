@@ -2,7 +2,7 @@
 //
 // Optimiser coordinates u: one entry per free parameter, in spec order (u = log x for
 // log-scaled ones, u = x otherwise), then, per trace channel in spec order, its time offset
-// (s) and its gain (-) when they are fitted. Bounds apply to u.
+// (s, relative to its initial value) and its gain (-) when they are fitted. Bounds apply to u.
 //
 // Residual layout (all dimensionless, in units of the standard deviation):
 //   1. for each trace channel in spec order, for each of its samples i:
@@ -38,6 +38,10 @@ struct ParameterInfo {
   double lower = 0, upper = 0, initial = 0;  // optimiser coordinates
   int channel = -1;                          // for nuisance parameters
   bool allow_at_bound = false;               // the spec's allow_at_bound
+  // Offsets: physical = u + origin, origin = the spec's initial offset. Centred coordinates keep
+  // Ceres' relative parameter tolerance on the offset's change, not on a trigger delay of
+  // seconds (an offset of -12.3 s +- 2 ms would otherwise stop it after one step).
+  double origin = 0.0;
 };
 
 struct EvaluationRecord {
