@@ -326,7 +326,7 @@ TEST(CliCalibrateNoFalseSuccess, ADepthOnItsBoundExitsWith5UnlessAllowed) {
       << allowed->result.out;
 }
 
-TEST(CliCalibrateNoFalseSuccess, ATraceOutsideTheSimulatedWindowIsBadInput) {
+TEST(CliCalibrateNoFalseSuccess, ATraceOutsideTheSimulatedWindowIsBadInputAndTheOffsetFixesIt) {
   // A measured time base starting at 12.3 s, the offset held at 0.
   const auto run = RunTiny("late-trace", {}, 12.3);
   EXPECT_EQ(run->result.exit_code, 2) << run->result.out << run->result.err;
@@ -335,6 +335,21 @@ TEST(CliCalibrateNoFalseSuccess, ATraceOutsideTheSimulatedWindowIsBadInput) {
   EXPECT_NE(run->result.err.find("lie entirely outside the simulated window"), std::string::npos)
       << run->result.err;
   EXPECT_FALSE(fs::exists(run->scratch.path() / "out"));
+
+  // What the user sets (model time = measured time + offset): the offset at -12.3 s, fitted
+  // within +-2 ms. The fit then succeeds, the offset found within 1 us of -12.3 s (the synth
+  // trace has no offset; the offset's SE is ~0.2 us).
+  const auto fixed = RunTiny("late-trace-offset",
+                             {{"noise_sd = 10.0",
+                               "noise_sd = 10.0\noffset = { initial = -12.3, "
+                               "lower = -12.302, upper = -12.298, fit = true }"}},
+                             12.3);
+  EXPECT_EQ(fixed->result.exit_code, 0) << fixed->result.out << fixed->result.err;
+  const Json json = Json::Parse(ReadFile(fixed->scratch.path() / "out" / "calibration.json"));
+  ASSERT_EQ(json["parameters"].array.size(), 2u);
+  EXPECT_EQ(json["parameters"].array[1]["name"].string, "s8.offset");
+  constexpr double kOffsetResolution = 1e-6;  // s: 5 SE
+  EXPECT_NEAR(json["parameters"].array[1]["value"].number, -12.3, kOffsetResolution);
 }
 
 }  // namespace
