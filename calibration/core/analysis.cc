@@ -252,7 +252,10 @@ FitAnalysis AnalyzeFit(const CalibrationProblem& problem, const std::vector<doub
   a.parameters = DescribeParameters(problem, u);
   CheckBounds(problem, u, a);
   if (!problem.Residuals(u, r, &error, "analysis") || !problem.Jacobian(u, r, jacobian, &error)) {
-    a.warnings.push_back("the Jacobian at the best point could not be computed: " + error);
+    // Neither convergence nor the noise can be checked: not a success.
+    a.converged = false;
+    a.warnings.push_back("the Jacobian at the best point could not be computed: " + error +
+                         "; convergence and the noise test cannot be checked");
     return a;
   }
   a.jacobian_ok = true;

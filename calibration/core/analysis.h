@@ -63,7 +63,9 @@ struct FitAnalysis {
   double residual_lag1_autocorrelation = NAN;  // of the trace residuals
   std::vector<std::string> warnings;
   bool jacobian_ok = false;
-  bool converged = true;  // the Gauss-Newton step from the fit is below 0.5 SE everywhere
+  // The Gauss-Newton step from the fit is below 0.5 SE everywhere (false as well when the
+  // Jacobian at the fit could not be computed).
+  bool converged = true;
   NoiseTest noise;
   bool bounds_ok = true;  // no parameter at a bound without allow_at_bound
   // The residuals are consistent with the stated noise (or the test was not applied) and no
