@@ -57,12 +57,8 @@ TEST(ChiSquaredQuantile, WilsonHilfertyTailsAgreeWithTheExactDistribution) {
   }
 }
 
-// The flat depth free, the offset held at its truth; evaluated at the truth.
-struct AtTruth {
-  CalibrationProblem problem;
-  FitAnalysis analysis;
-};
-
+// The flat depth free, the offset held at its truth; AnalyzeAtTruth evaluates at the spec's
+// initial point (the truth unless a test moves it).
 CalibrationSpec DepthSpec(double noise_sd_factor) {
   const std::vector<twin::Free> free = {
       {twin::kDepth, twin::kTrueDepth, twin::kTrueDepth, 0.0005, 0.002}};
@@ -155,6 +151,20 @@ TEST(FitAnalysisConvergence, ANoiseFreeExactFitIsConverged) {
   EXPECT_TRUE(a.converged) << testing::PrintToString(a.warnings);
   EXPECT_TRUE(a.noise.below);
   EXPECT_TRUE(a.DescribesData());
+}
+
+TEST(FitAnalysisConvergence, TheAdviceFitsTheMethodUsed) {
+  // 30 % off the truth: far from the minimum, whatever the method.
+  CalibrationSpec spec = DepthSpec(1.0);
+  spec.parameters[0].initial = 1.3 * twin::kTrueDepth;
+  const FitAnalysis ceres = AnalyzeAtTruth(spec);  // the spec's initial point
+  EXPECT_FALSE(ceres.converged);
+  EXPECT_TRUE(HasWarning(ceres, "the fit has not converged"));
+  EXPECT_TRUE(HasWarning(ceres, "optimizer.starts"));
+  EXPECT_FALSE(HasWarning(ceres, "use ceres_lm")) << testing::PrintToString(ceres.warnings);
+  spec.optimizer.method = Method::kBobyqa;
+  const FitAnalysis bobyqa = AnalyzeAtTruth(spec);
+  EXPECT_TRUE(HasWarning(bobyqa, "use ceres_lm")) << testing::PrintToString(bobyqa.warnings);
 }
 
 }  // namespace
