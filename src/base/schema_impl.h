@@ -165,7 +165,11 @@ void Schema<Owner>::Choice(std::string key, std::vector<std::pair<std::string, E
   f.encode = [name_of, key](const Owner& o, toml::table& t) {
     schema_detail::InsertDotted(t, key, toml::value<std::string>(name_of(o)));
   };
-  f.to_text = [name_of](const Owner& o) { return "\"" + name_of(o) + "\""; };
+  f.to_text = [name_of](const Owner& o) {
+    std::string text = "\"";  // not "\"" + name_of(o): GCC 12's false -Wrestrict (PR 105329)
+    text += name_of(o);
+    return text + "\"";
+  };
   fields_.push_back(std::move(f));
 }
 

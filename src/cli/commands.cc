@@ -173,6 +173,11 @@ std::string SweepCsv(const std::string& key, const std::vector<std::string>& mas
                     "contact_loss_intervals,contact_loss_total_s";
   for (const std::string& n : mass_names) csv += "," + n + "_accel_g";
   csv += ",wall_time_s,error\n";
+  // One field after a comma (appended in place: GCC 12 warns falsely on "," + string&&).
+  auto field = [&csv](const std::string& text) {
+    csv += ',';
+    csv += text;
+  };
   for (const SweepRow& r : rows) {
     csv += ValueText(r.value) + "," + (r.ok ? "ok" : "failed");
     if (r.ok) {
@@ -184,12 +189,14 @@ std::string SweepCsv(const std::string& key, const std::vector<std::string>& mas
       for (double x : {s.peak_force, s.peak_time, s.peak_force / s.static_state.wheel_load,
                        s.static_state.wheel_load, static_cast<double>(s.impacts.size()), first_time,
                        first_peak, static_cast<double>(s.contact_loss.size()), loss})
-        csv += "," + (std::isfinite(x) ? Format(x) : std::string());
-      for (const MassPeak& m : s.accelerations) csv += "," + Format(m.max_abs_accel / 9.81);
-      csv += "," + Format(s.wall_time) + ",\n";
+        field(std::isfinite(x) ? Format(x) : std::string());
+      for (const MassPeak& m : s.accelerations) field(Format(m.max_abs_accel / 9.81));
+      field(Format(s.wall_time));
+      csv += ",\n";
     } else {
       for (int k = 0; k < 9 + static_cast<int>(mass_names.size()) + 1; ++k) csv += ",";
-      csv += "," + CsvSafeField(r.error, ",\n") + "\n";
+      field(CsvSafeField(r.error, ",\n"));
+      csv += '\n';
     }
   }
   return csv;
