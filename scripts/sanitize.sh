@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds with AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/) and runs the unit
-# tests and the bad-input suites under them. The long runs (full paper case, twin
-# calibrations) are left out to keep the time small; they run in the normal build.
+# tests and the bad-input suites under them. The long runs (full paper case, twin and
+# multi-start calibrations, whole calibrations through the binary) are left out to keep the
+# time small; they run in the normal build, and their parts run here as unit tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # -O1 without debug info: the instrumented build compiles about twice as fast as -O2 -g.
@@ -11,4 +12,4 @@ cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
-  -E '^(PaperCase60|Impacts|Twin|CalibrationPaperTargets|VerificationMovingLoad|SolverAgreement)'
+  -E '^(PaperCase60|Impacts|Twin|CalibrationPaperTargets|VerificationMovingLoad|SolverAgreement|RunCalibrationStarts|CliCalibrateNoFalseSuccess)'
