@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <random>
 
 #include "base/format.h"
@@ -24,9 +25,10 @@ bool IsGlobal(Method m) {
   return m == Method::kDirectL || m == Method::kCrs2 || m == Method::kIsres || m == Method::kMlsl;
 }
 
-// Latin-hypercube starts in optimiser coordinates; the first is the initial point.
+// Latin-hypercube starts in optimiser coordinates; the first is the initial point. Offsets
+// that the start aligns keep their initial value.
 std::vector<std::vector<double>> DesignStarts(const CalibrationProblem& problem, int starts,
-                                              unsigned seed) {
+                                              unsigned seed, bool aligned_offsets) {
   std::vector<std::vector<double>> design{problem.InitialPoint()};
   const int n = problem.num_parameters(), extra = starts - 1;
   if (extra <= 0) return design;
@@ -43,7 +45,11 @@ std::vector<std::vector<double>> DesignStarts(const CalibrationProblem& problem,
   }
   for (int k = 0; k < extra; ++k) {
     std::vector<double> u(n);
-    for (int j = 0; j < n; ++j) u[j] = columns[j][k];
+    for (int j = 0; j < n; ++j) {
+      const ParameterInfo& p = problem.parameters()[j];
+      const bool keep = aligned_offsets && p.kind == ParameterInfo::Kind::kOffset;
+      u[j] = keep ? p.initial : columns[j][k];
+    }
     design.push_back(u);
   }
   return design;
@@ -103,6 +109,68 @@ void DescribeSpread(const CalibrationProblem& problem, CalibrationRun& run) {
   }
 }
 
+SolverOutcome Solve(const CalibrationProblem& problem, std::span<const double> u0,
+                    const OptimizerSettings& settings, double band_hz) {
+  return IsCeres(settings.method) ? SolveWithCeres(problem, u0, settings, band_hz)
+                                  : SolveWithNlopt(problem, u0, settings, band_hz);
+}
+
+// A band stage only needs to reach the basin of the next: it stops at this relative change
+// of its cost (or the spec's tolerance, if looser).
+constexpr double kBandStageTolerance = 1e-4;
+// Each band stage may use at most this fraction of the start's budget.
+constexpr double kBandStageBudget = 0.25;
+
+bool HasFittedOffsets(const CalibrationProblem& problem) {
+  for (const ParameterInfo& p : problem.parameters())
+    if (p.kind == ParameterInfo::Kind::kOffset) return true;
+  return false;
+}
+
+// One start of the staged strategy (spec.h, Strategy): align, band stages, full band.
+SolverOutcome SolveStaged(const CalibrationProblem& problem, const std::vector<double>& u0,
+                          const OptimizerSettings& settings, StartLog* log) {
+  std::vector<double> u = u0;
+  if (HasFittedOffsets(problem)) {
+    log->alignment = problem.AlignOffsets(u, settings.envelope_hz, &log->alignment_error);
+    for (const OffsetAlignment& a : log->alignment) {
+      u[a.parameter] = problem.ToScaled(a.parameter, a.offset);
+      std::cerr << "calibrate: aligned " << a.name << ": " << FormatSignificant(a.from, 6) << " -> "
+                << FormatSignificant(a.offset, 6) << " s (envelope correlation "
+                << FormatSignificant(a.correlation, 3) << ")\n";
+    }
+  }
+  long used = 0;
+  int iterations = 0;
+  const bool local = !IsGlobal(settings.method);
+  for (double band : local ? settings.band_stages_hz : std::vector<double>{}) {
+    if (InterruptRequested() || band >= problem.max_channel_cutoff_hz()) break;
+    OptimizerSettings stage = settings;
+    stage.max_evaluations =
+        std::max(1, static_cast<int>(kBandStageBudget * settings.max_evaluations));
+    stage.relative_tolerance = std::max(settings.relative_tolerance, kBandStageTolerance);
+    const SolverOutcome outcome = Solve(problem, u, stage, band);
+    std::cerr << "calibrate: band " << FormatSignificant(band, 6) << " Hz: cost "
+              << FormatSignificant(outcome.cost, 6) << " (" << outcome.termination << ")\n";
+    log->stages.push_back({band, outcome.cost, outcome.evaluations, outcome.termination});
+    used += outcome.evaluations;
+    iterations += outcome.iterations;
+    if (outcome.termination == "interrupted") break;
+    if (std::isfinite(outcome.cost)) u = outcome.u;
+  }
+  OptimizerSettings full = settings;
+  full.max_evaluations = std::max(1, settings.max_evaluations - static_cast<int>(used));
+  SolverOutcome outcome = Solve(problem, u, full, 0.0);
+  log->stages.push_back({0.0, outcome.cost, outcome.evaluations, outcome.termination});
+  if (used > 0 && outcome.termination.rfind("evaluation budget", 0) == 0)
+    outcome.termination = "evaluation budget of " + std::to_string(settings.max_evaluations) +
+                          " exhausted (optimizer.max_evaluations, per start; " +
+                          std::to_string(used) + " of them in the band stages)";
+  outcome.evaluations += used;
+  outcome.iterations += iterations;
+  return outcome;
+}
+
 }  // namespace
 
 CalibrationRun RunCalibration(const CalibrationProblem& problem) {
@@ -110,21 +178,42 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
   const OptimizerSettings& settings = problem.spec().optimizer;
   CalibrationRun run;
   const int starts = IsGlobal(settings.method) ? 1 : settings.starts;
-  for (const std::vector<double>& u0 : DesignStarts(problem, starts, settings.seed)) {
+  const bool staged = settings.strategy == Strategy::kStaged;
+  const std::vector<std::vector<double>> design =
+      DesignStarts(problem, starts, settings.seed, staged);
+  std::optional<FitAnalysis> best_analysis;  // of run.best, once computed
+  for (const std::vector<double>& u0 : design) {
     if (InterruptRequested()) break;
-    SolverOutcome outcome = IsCeres(settings.method) ? SolveWithCeres(problem, u0, settings)
-                                                     : SolveWithNlopt(problem, u0, settings);
+    StartLog log;
+    SolverOutcome outcome =
+        staged ? SolveStaged(problem, u0, settings, &log) : Solve(problem, u0, settings, 0.0);
+    if (!staged)
+      log.stages.push_back({0.0, outcome.cost, outcome.evaluations, outcome.termination});
     outcome.start = u0;
     std::cerr << "calibrate: start " << run.starts.size() + 1 << "/" << starts << ": cost "
               << outcome.cost << " (" << outcome.termination << ")\n";
-    if (run.starts.empty() || (std::isfinite(outcome.cost) && !(outcome.cost >= run.best.cost))) {
+    const bool better =
+        run.starts.empty() || (std::isfinite(outcome.cost) && !(outcome.cost >= run.best.cost));
+    if (better) {
       run.best = outcome;
       run.best_start = static_cast<int>(run.starts.size());
+      best_analysis.reset();
     }
     run.starts.push_back(std::move(outcome));
+    run.start_logs.push_back(std::move(log));
+    const int remaining = static_cast<int>(design.size() - run.starts.size());
+    if (settings.stop_at_success && remaining > 0 && better && !InterruptRequested()) {
+      best_analysis = AnalyzeFit(problem, run.best.u);
+      if (run.best.success && best_analysis->converged && best_analysis->DescribesData()) {
+        run.starts_skipped = remaining;
+        std::cerr << "calibrate: start " << run.starts.size() << " is a successful fit; the other "
+                  << remaining << " start(s) are skipped (optimizer.stop_at_success)\n";
+        break;
+      }
+    }
   }
   if (!run.best.u.empty()) {
-    run.analysis = AnalyzeFit(problem, run.best.u);
+    run.analysis = best_analysis ? std::move(*best_analysis) : AnalyzeFit(problem, run.best.u);
     // The initial values reported are the winning start's.
     for (int j = 0; j < problem.num_parameters(); ++j)
       run.analysis.parameters[j].initial = problem.ToPhysical(j, run.best.start[j]);

@@ -21,12 +21,31 @@ struct StartSpread {
   std::vector<double> min, max;  // per parameter
 };
 
+// One stage of a start (Strategy::kStaged): a band-limited fit or the full band.
+struct StageSummary {
+  double band_hz = 0.0;  // 0: the full band
+  double cost = NAN;     // at the stage's end, in its own (band-limited) residuals
+  long evaluations = 0;
+  std::string termination;
+};
+
+// What a start did before and during its optimisation.
+struct StartLog {
+  std::vector<OffsetAlignment> alignment;  // the offsets aligned at the start
+  std::string alignment_error;             // when the start's simulation failed
+  std::vector<StageSummary> stages;        // in order; the last is the full band
+};
+
 struct CalibrationRun {
   SolverOutcome best;
-  int best_start = -1;                // index of `best` in starts
-  std::vector<SolverOutcome> starts;  // one per start of the design
-  FitAnalysis analysis;               // at best.u; parameters' initial = the winning start's
-  StartSpread spread;                 // with more than one start
+  int best_start = -1;  // index of `best` in starts
+  // One per start of the design: start = the design's point (before alignment), u, cost and
+  // termination of its full-band stage, evaluations and iterations of all its stages.
+  std::vector<SolverOutcome> starts;
+  std::vector<StartLog> start_logs;  // parallel to starts
+  int starts_skipped = 0;            // after a successful start (optimizer.stop_at_success)
+  FitAnalysis analysis;              // at best.u; parameters' initial = the winning start's
+  StartSpread spread;                // with more than one start
   double wall_s = 0.0;
   // Converged (the optimiser's outcome usable and the Gauss-Newton check passed) and the fit
   // describes the data (FitAnalysis::DescribesData): calibrate's exit 0.
@@ -34,9 +53,12 @@ struct CalibrationRun {
 };
 
 // Runs the spec's optimiser from the initial point and, with optimizer.starts > 1, from a
-// Latin-hypercube design of further starts (seeded), keeping the best; each start has its own
-// budget of optimizer.max_evaluations. With several starts, the spread of the best minima is
-// computed and a distinct minimum close in cost to the best is a warning.
+// Latin-hypercube design of further starts (seeded; with the staged strategy the design spreads
+// the model parameters and gains, and every start aligns its offsets), keeping the best; each
+// start has its own budget of optimizer.max_evaluations, shared by its stages (each band stage
+// at most a quarter of it). With optimizer.stop_at_success, the starts end once one is a
+// successful fit (CalibrationRun::Successful). With several starts, the spread of the best
+// minima is computed and a distinct minimum close in cost to the best is a warning.
 CalibrationRun RunCalibration(const CalibrationProblem& problem);
 
 std::string MethodName(Method method);

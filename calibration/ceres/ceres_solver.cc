@@ -17,7 +17,8 @@ namespace {
 // functions (Ceres evaluates all residual blocks at the same parameters in turn).
 class SharedEvaluation {
  public:
-  explicit SharedEvaluation(const CalibrationProblem& problem) : problem_(problem) {}
+  SharedEvaluation(const CalibrationProblem& problem, double band_hz)
+      : problem_(problem), band_hz_(band_hz) {}
 
   // Row `row` of r and (if wanted) of J at u; false if the simulation failed.
   bool Row(const double* u, int row, double* residual, double* jacobian_row) {
@@ -27,13 +28,13 @@ class SharedEvaluation {
     if (!same) {
       u_.assign(u, u + n);
       r_.assign(m, 0.0);
-      ok_ = problem_.Residuals(u_, r_, &error_);
+      ok_ = problem_.Residuals(u_, r_, &error_, "residual", band_hz_);
       has_jacobian_ = false;
     }
     if (!ok_) return false;
     if (jacobian_row && !has_jacobian_) {
       jacobian_.assign(static_cast<size_t>(m) * n, 0.0);
-      jacobian_ok_ = problem_.Jacobian(u_, r_, jacobian_, &error_);
+      jacobian_ok_ = problem_.Jacobian(u_, r_, jacobian_, &error_, band_hz_);
       has_jacobian_ = true;
     }
     *residual = r_[row];
@@ -47,6 +48,7 @@ class SharedEvaluation {
 
  private:
   const CalibrationProblem& problem_;
+  const double band_hz_;
   std::mutex mutex_;
   std::vector<double> u_, r_, jacobian_;  // jacobian_ column-major m x n
   bool ok_ = false, has_jacobian_ = false, jacobian_ok_ = false;
@@ -119,11 +121,11 @@ class Progress final : public ceres::IterationCallback {
 }  // namespace
 
 SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const double> u0,
-                             const OptimizerSettings& settings) {
+                             const OptimizerSettings& settings, double band_hz) {
   const int n = problem.num_parameters(), m = problem.num_residuals();
   const long evaluations_before = static_cast<long>(problem.evaluations().size());
   std::vector<double> u(u0.begin(), u0.end());
-  SharedEvaluation shared(problem);
+  SharedEvaluation shared(problem, band_hz);
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -154,6 +156,11 @@ SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const 
   // stop when the trust region has collapsed instead of shrinking it to 1e-32.
   options.min_trust_region_radius = 1e-9;
   options.max_consecutive_nonmonotonic_steps = 0;
+  // With bounds, Ceres runs a projected line search along each trust-region step; its default
+  // cubic interpolation asks for the gradient at every trial point, i.e. our whole
+  // finite-difference Jacobian (n simulations) for a step that is then often rejected.
+  // Bisection needs costs only: a rejected step costs one simulation.
+  options.line_search_interpolation_type = ceres::BISECTION;
   options.num_threads = 1;  // our Jacobian is already parallel
   options.logging_type = ceres::SILENT;
   options.update_state_every_iteration = true;

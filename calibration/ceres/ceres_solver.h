@@ -12,7 +12,8 @@ namespace wt::calib {
 
 // A failed simulation makes the cost function return false: Ceres rejects the step and shrinks
 // the trust region. Ctrl-C ends the solve with the best point so far ("interrupted").
+// band_hz > 0: the band-limited residuals of a strategy stage (CalibrationProblem::Residuals).
 SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const double> u0,
-                             const OptimizerSettings& settings);
+                             const OptimizerSettings& settings, double band_hz = 0.0);
 
 }  // namespace wt::calib

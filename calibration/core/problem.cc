@@ -11,6 +11,7 @@
 #include "base/errors.h"
 #include "base/format.h"
 #include "base/interrupt.h"
+#include "core/alignment.h"
 #include "core/sensors.h"
 #include "model/case_io.h"
 #include "post/filters.h"
@@ -85,6 +86,7 @@ void CalibrationProblem::LoadBaseCase() {
       throw InputError(spec_.source, where, "'" + p.key + "' cannot be set: " + e.reason());
     }
   }
+  WidenZoneForInitialFlat(initial_doc);
   base_case_ = CaseFromToml(initial_doc, spec_.base_case);
   for (const FreeParameter& p : spec_.parameters) {
     const std::optional<Schema<Case>::RealSlot> slot = CaseSchema().FindReal(p.key);
@@ -94,6 +96,21 @@ void CalibrationProblem::LoadBaseCase() {
     changed_paths_.push_back(p.key);
   }
   CheckFlatLengthZone();
+}
+
+void CalibrationProblem::WidenZoneForInitialFlat(toml::table& doc) const {
+  // WidenZoneForFlat, applied to the tree of the initial values before it is decoded and
+  // validated: a flat that starts longer than the base case's zone allows is not an error.
+  for (const FreeParameter& p : spec_.parameters) {
+    if (p.key != kFlatLengthKey) continue;
+    const Case defaults;
+    const double zone = doc.at_path("contact.zone_half_width")
+                            .value<double>()
+                            .value_or(defaults.contact.zone_half_width);
+    if (zone < 0.5 * p.initial)
+      SetCaseValue(doc, "contact.zone_half_width", Exact(kFlatZoneMargin * 0.5 * p.initial),
+                   spec_.source);
+  }
 }
 
 void CalibrationProblem::WidenZoneForFlat(Case& c) const {
@@ -173,6 +190,7 @@ void CalibrationProblem::AddChannel(const Trace& trace, const ChannelMap& map) {
                      "the trace covers " + Exact(span) + " s, shorter than the simulated window " +
                          Exact(duration) + " s");
   const double rate = (trace.time.size() - 1) / span;
+  c.rate_hz = rate;
   c.cutoff_hz = map.lowpass_hz > 0 ? map.lowpass_hz : 0.4 * rate;
   if (c.cutoff_hz >= 0.5 * model_rate)
     throw InputError(spec_.source, "trace.channel.lowpass_hz",
@@ -351,7 +369,7 @@ void CalibrationProblem::Record(std::span<const double> u, double cost, const st
 }
 
 bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> residuals,
-                                   std::string* error, const char* purpose) const {
+                                   std::string* error, const char* purpose, double band_hz) const {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -380,7 +398,15 @@ bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> 
     const double gain = c.gain_index >= 0 ? u[c.gain_index] : c.map->gain.initial;
     shifted.resize(c.time.size());
     for (size_t i = 0; i < c.time.size(); ++i) shifted[i] = c.time[i] + offset;
-    const std::vector<double> simulated = ResampleLinear(model->time, model->channel[k], shifted);
+    std::vector<double> simulated = ResampleLinear(model->time, model->channel[k], shifted);
+    if (band_hz > 0 && band_hz < c.cutoff_hz && band_hz < 0.45 * c.rate_hz) {
+      simulated = LowPassZeroPhase(simulated, c.rate_hz, band_hz, 4, "band_hz");
+      const std::vector<double> measured =
+          LowPassZeroPhase(c.values, c.rate_hz, band_hz, 4, "band_hz");
+      for (size_t i = 0; i < c.time.size(); ++i)
+        residuals[row++] = (gain * simulated[i] - measured[i]) * c.scale;
+      continue;
+    }
     for (size_t i = 0; i < c.time.size(); ++i)
       residuals[row++] = (gain * simulated[i] - c.values[i]) * c.scale;
   }
@@ -430,7 +456,8 @@ bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> 
 }
 
 bool CalibrationProblem::Jacobian(std::span<const double> u, std::span<const double> r0,
-                                  std::span<double> jacobian, std::string* error) const {
+                                  std::span<double> jacobian, std::string* error,
+                                  double band_hz) const {
   const int n = num_parameters(), m = num_residuals();
   // Steps: a fraction of each parameter's range (in optimiser coordinates), inwards at the
   // upper bound. With the default 1e-4 this is far above the simulator's noise (~1e-10).
@@ -448,7 +475,7 @@ bool CalibrationProblem::Jacobian(std::span<const double> u, std::span<const dou
     std::vector<double> perturbed(u.begin(), u.end());
     perturbed[j] += step[j];
     std::span<double> col(jacobian.data() + static_cast<size_t>(j) * m, m);
-    if (!Residuals(perturbed, col, &errors[j], "jacobian")) {
+    if (!Residuals(perturbed, col, &errors[j], "jacobian", band_hz)) {
       ok[j] = 0;
       return;
     }
@@ -469,6 +496,44 @@ bool CalibrationProblem::Jacobian(std::span<const double> u, std::span<const dou
     }
   }
   return true;
+}
+
+double CalibrationProblem::max_channel_cutoff_hz() const {
+  double cutoff = 0.0;
+  for (const ChannelData& c : channels_) cutoff = std::max(cutoff, c.cutoff_hz);
+  return cutoff;
+}
+
+std::vector<OffsetAlignment> CalibrationProblem::AlignOffsets(std::span<const double> u,
+                                                              double envelope_hz,
+                                                              std::string* error) const {
+  std::vector<OffsetAlignment> result;
+  const std::shared_ptr<const ModelOutputs> model = RunModel(ModelValues(u));
+  if (!model->ok) {
+    if (error) *error = model->error;
+    return result;
+  }
+  const double model_step = base_case_.simulation.time_step;
+  for (size_t k = 0; k < channels_.size(); ++k) {
+    const ChannelData& c = channels_[k];
+    if (c.offset_index < 0) continue;
+    const ParameterInfo& p = parameters_[c.offset_index];
+    const std::vector<double> model_envelope =
+        EnergyEnvelope(model->channel[k], 1.0 / model_step, envelope_hz);
+    const std::vector<double> measured_envelope = EnergyEnvelope(c.values, c.rate_hz, envelope_hz);
+    const double step = std::min(model_step, 1.0 / c.rate_hz);
+    const EnvelopeAlignment a = AlignEnvelopes(
+        model->time, model_envelope, c.time, measured_envelope, ToPhysical(c.offset_index, p.lower),
+        ToPhysical(c.offset_index, p.upper), step);
+    OffsetAlignment out;
+    out.parameter = c.offset_index;
+    out.name = p.name;
+    out.from = ToPhysical(c.offset_index, u[c.offset_index]);
+    out.offset = std::isfinite(a.correlation) ? a.offset : out.from;
+    out.correlation = a.correlation;
+    result.push_back(out);
+  }
+  return result;
 }
 
 std::vector<FittedChannel> CalibrationProblem::FittedTraces(std::span<const double> u) const {

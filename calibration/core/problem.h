@@ -8,7 +8,9 @@
 //   1. for each trace channel in spec order, for each of its samples i:
 //        (gain * y_model(t_i + offset) - y_i) / noise_sd        (or * weight)
 //      where y_model is the model output low-pass filtered at lowpass_hz and resampled
-//      linearly at the measured times shifted by the offset;
+//      linearly at the measured times shifted by the offset. In a band-limited stage of the
+//      strategy (band_hz > 0, below the channel's lowpass_hz) both the resampled model and
+//      the measured samples are low-passed at band_hz first (the same zero-phase filter);
 //   2. for each target: (model value - value) / sd;
 //   3. for each free parameter with a prior: (x - prior_mean) / prior_sd.
 #pragma once
@@ -42,6 +44,15 @@ struct ParameterInfo {
   // Ceres' relative parameter tolerance on the offset's change, not on a trigger delay of
   // seconds (an offset of -12.3 s +- 2 ms would otherwise stop it after one step).
   double origin = 0.0;
+};
+
+// The offset of one channel found by AlignOffsets (core/alignment.h).
+struct OffsetAlignment {
+  int parameter = -1;        // index in parameters()
+  std::string name;          // "<column>.offset"
+  double from = 0.0;         // s, the offset before alignment
+  double offset = 0.0;       // s, the aligned offset (physical)
+  double correlation = NAN;  // of the envelopes at `offset`
 };
 
 struct EvaluationRecord {
@@ -80,12 +91,23 @@ class CalibrationProblem {
 
   // r(u). Returns false and fills *error if the simulation fails (never throws for that).
   // Thread-safe.
+  // band_hz > 0: the band-limited residuals of a strategy stage (layout above).
   bool Residuals(std::span<const double> u, std::span<double> residuals, std::string* error,
-                 const char* purpose = "residual") const;
-  // Forward-difference Jacobian (column-major, m x n) around u with residuals r0, the model
-  // columns in parallel threads; steps go inwards at a bound.
+                 const char* purpose = "residual", double band_hz = 0.0) const;
+  // Forward-difference Jacobian (column-major, m x n) around u with residuals r0 (of the same
+  // band_hz), the model columns in parallel threads; steps go inwards at a bound.
   bool Jacobian(std::span<const double> u, std::span<const double> r0, std::span<double> jacobian,
-                std::string* error) const;
+                std::string* error, double band_hz = 0.0) const;
+  // The highest anti-alias cut-off of the trace channels (Hz; 0 without traces): a band stage
+  // at or above it changes nothing.
+  double max_channel_cutoff_hz() const;
+
+  // For each fitted offset, the value within its bounds that best overlays the channel's
+  // energy envelope (envelope_hz) on the model's at the model parameters of u (one simulation,
+  // cached), with a grid of the finer of the measured and the model sampling intervals.
+  // Empty, with *error filled, if the simulation fails.
+  std::vector<OffsetAlignment> AlignOffsets(std::span<const double> u, double envelope_hz,
+                                            std::string* error) const;
 
   // The base case with the model parameters of u applied (ready for simulate): typed edits
   // of the case loaded at construction, no TOML.
@@ -127,6 +149,7 @@ class CalibrationProblem {
   // widest contact zone it needs (WidenZoneForFlat) is one the case allows.
   void CheckFlatLengthZone();
   void WidenZoneForFlat(Case& c) const;
+  void WidenZoneForInitialFlat(toml::table& doc) const;
 
   // The base case with the model parameters at `model_values` (physical units): their range
   // checks and the rules they concern. Throws InputError.
@@ -146,6 +169,7 @@ class CalibrationProblem {
     double scale;                      // 1/sd or weight
     int offset_index = -1, gain_index = -1;
     double cutoff_hz = 0.0;
+    double rate_hz = 0.0;  // measured sampling rate (samples - 1) / span
     std::string unit;
   };
   std::vector<Trace> traces_;

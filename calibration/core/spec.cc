@@ -140,6 +140,8 @@ std::shared_ptr<const Schema<Target>> TargetSchema() {
   return s;
 }
 
+void AddOptimizerKeys(Schema<CalibrationSpec>& s);
+
 Schema<CalibrationSpec> MakeSchema() {
   Schema<CalibrationSpec> s;
   using S = CalibrationSpec;
@@ -161,7 +163,17 @@ Schema<CalibrationSpec> MakeSchema() {
       "trace", "A measured trace file.", TraceSchema(), [](S & c) -> auto& { return c.traces; });
   s.Tables<Target>(
       "target", "A scalar target.", TargetSchema(), [](S & c) -> auto& { return c.targets; });
-  using O = OptimizerSettings;
+  AddOptimizerKeys(s);
+  s.Real(
+      "min_window_coverage", "-", Range{0.0, 1.0, true, false},
+      "Fraction of the simulated window each trace must cover (model time = measured time "
+      "+ offset).",
+      [](S & c) -> auto& { return c.min_window_coverage; });
+  return s;
+}
+
+void AddOptimizerKeys(Schema<CalibrationSpec>& s) {
+  using S = CalibrationSpec;
   s.Choice<Method>(
       "optimizer.method",
       {{"ceres_lm", Method::kCeresLevenbergMarquardt},
@@ -176,6 +188,20 @@ Schema<CalibrationSpec> MakeSchema() {
        {"mlsl", Method::kMlsl}},
       "Optimiser: Ceres (least squares with our Jacobian) or NLopt.",
       [](S & c) -> auto& { return c.optimizer.method; });
+  s.Choice<Strategy>(
+      "optimizer.strategy", {{"staged", Strategy::kStaged}, {"direct", Strategy::kDirect}},
+      "Per start: staged = align the offsets, fit in the bands of band_stages_hz, then the full "
+      "band; direct = the full band from the start as given.",
+      [](S & c) -> auto& { return c.optimizer.strategy; });
+  s.Real(
+      "optimizer.envelope_hz", "Hz", Range::Positive(),
+      "Low-pass cut-off of the energy envelopes that align each fitted offset (staged).",
+      [](S & c) -> auto& { return c.optimizer.envelope_hz; });
+  s.RealList(
+      "optimizer.band_stages_hz", "Hz", Range::Positive(),
+      "Bands of a continuation (staged, local methods), increasing; the residuals are "
+      "low-passed at each in turn before the full band. Default none.",
+      [](S & c) -> auto& { return c.optimizer.band_stages_hz; });
   s.Integer(
       "optimizer.max_evaluations", Range::Closed(1, 1000000),
       "Limit on residual evaluations per start (Jacobian columns included).",
@@ -185,8 +211,14 @@ Schema<CalibrationSpec> MakeSchema() {
       [](S & c) -> auto& { return c.optimizer.max_iterations; });
   s.Integer(
       "optimizer.starts", Range::Closed(1, 1000),
-      "Starts from a space-filling design (1 = the initial values only).",
+      "Starts at most: the initial values, then a seeded Latin-hypercube design over the "
+      "bounds (1 = the initial values only).",
       [](S & c) -> auto& { return c.optimizer.starts; });
+  s.Bool(
+      "optimizer.stop_at_success",
+      "End the starts at the first successful fit (false: run them all, for the spread of "
+      "their minima).",
+      [](S & c) -> auto& { return c.optimizer.stop_at_success; });
   s.Integer(
       "optimizer.seed", Range::AtLeast(0), "Seed of the design and of NLopt.",
       [](S & c) -> auto& { return c.optimizer.seed; });
@@ -218,13 +250,6 @@ Schema<CalibrationSpec> MakeSchema() {
       "optimizer.bound_tolerance", "-", Range{0.0, 0.5, false, true},
       "A parameter this close to a bound (fraction of its range) is at the bound.",
       [](S & c) -> auto& { return c.optimizer.bound_tolerance; });
-  s.Real(
-      "min_window_coverage", "-", Range{0.0, 1.0, true, false},
-      "Fraction of the simulated window each trace must cover (model time = measured time "
-      "+ offset).",
-      [](S & c) -> auto& { return c.min_window_coverage; });
-  (void)sizeof(O);
-  return s;
 }
 
 }  // namespace
@@ -261,6 +286,10 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path,
     if (t.channels.empty())
       throw InputError(path, "trace.channel", t.file + ": map at least one channel");
   }
+  const std::vector<double>& bands = spec.optimizer.band_stages_hz;
+  for (size_t i = 1; i < bands.size(); ++i)
+    if (!(bands[i] > bands[i - 1]))
+      throw InputError(path, "optimizer.band_stages_hz", "the bands must increase");
   if (spec.parameters.empty() && spec.traces.empty())
     throw InputError(path, "parameter", "nothing to fit: no [[parameter]] and no offsets");
   if (spec.traces.empty() && spec.targets.empty())

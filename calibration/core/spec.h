@@ -78,12 +78,27 @@ enum class Method {
   kMlsl
 };
 enum class RobustLoss { kNone, kHuber, kCauchy };
+// How each start proceeds (docs/calibration.md, "The strategy"):
+//  kStaged: (1) each fitted offset aligned by the energy envelopes at the start's parameters,
+//    (2) one fit per band of band_stages_hz, if any (residuals low-passed there; local methods
+//    only), (3) the fit of the full-band residuals from the last stage's point;
+//  kDirect: (3) alone, from the start as given.
+enum class Strategy { kStaged, kDirect };
 
 struct OptimizerSettings {
   Method method = Method::kCeresLevenbergMarquardt;
+  Strategy strategy = Strategy::kStaged;
+  double envelope_hz = 200.0;  // Hz, cut-off of the envelopes that align the offsets
+  // Hz, increasing: the continuation's bands before the full band (none by default: measured
+  // not to help once the offsets are aligned, docs/calibration.md). Bands at or above every
+  // channel's anti-alias cut-off are skipped.
+  std::vector<double> band_stages_hz;
   int max_evaluations = 300;  // residual evaluations per start (Jacobian columns included)
   int max_iterations = 50;
-  int starts = 1;  // multi-start from a space-filling design
+  int starts = 4;  // at most: the initial point, then a seeded space-filling design
+  // End the starts at the first successful fit (converged, s^2 in its band, no parameter on a
+  // bound): a start that fails is followed by the next.
+  bool stop_at_success = true;
   int seed = 1;
   RobustLoss robust_loss = RobustLoss::kNone;
   double robust_scale = 1.0;         // residuals are in units of sd

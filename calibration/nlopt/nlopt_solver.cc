@@ -430,7 +430,7 @@ SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vect
 }
 
 SolverOutcome SolveWithNlopt(const CalibrationProblem& problem, std::span<const double> u0,
-                             const OptimizerSettings& settings) {
+                             const OptimizerSettings& settings, double band_hz) {
   const int n = problem.num_parameters();
   std::vector<double> lower(n), upper(n);
   std::vector<std::string> names(n);
@@ -442,7 +442,7 @@ SolverOutcome SolveWithNlopt(const CalibrationProblem& problem, std::span<const 
   }
   std::vector<double> residuals(problem.num_residuals());
   NloptObjective objective = [&](std::span<const double> u, double* cost, std::string* error) {
-    if (!problem.Residuals(u, residuals, error)) return false;
+    if (!problem.Residuals(u, residuals, error, "residual", band_hz)) return false;
     double sum = 0.0;
     for (double r : residuals) sum += 0.5 * r * r;
     *cost = sum;

@@ -79,8 +79,9 @@ SolverOutcome MinimiseWithNlopt(const NloptObjective& objective, const std::vect
 
 // Minimises 0.5 |r(u)|^2 within the bounds of problem.parameters() with NLopt (see above);
 // evaluations is the growth of problem.evaluations().
+// band_hz > 0: the band-limited residuals of a strategy stage (CalibrationProblem::Residuals).
 SolverOutcome SolveWithNlopt(const CalibrationProblem& problem, std::span<const double> u0,
-                             const OptimizerSettings& settings);
+                             const OptimizerSettings& settings, double band_hz = 0.0);
 
 // The spec's name of a method ("bobyqa", "direct_l", "ceres_lm", ...), for reports.
 std::string NloptMethodName(Method method);

@@ -85,6 +85,27 @@ Json NoiseTestJson(const NoiseTest& t) {
                                     : "inside"}};
 }
 
+// What a start did before its fit: the aligned offsets, and the cost of each stage.
+void AddStartLog(const StartLog& log, Json* start) {
+  if (!log.alignment.empty() || !log.alignment_error.empty()) {
+    Json aligned = Json::array();
+    for (const OffsetAlignment& a : log.alignment)
+      aligned.push_back(Json{{"name", a.name},
+                             {"from_s", a.from},
+                             {"offset_s", a.offset},
+                             {"envelope_correlation", FiniteOr(a.correlation, -2.0)}});
+    (*start)["alignment"] = std::move(aligned);
+    if (!log.alignment_error.empty()) (*start)["alignment_error"] = log.alignment_error;
+  }
+  Json stages = Json::array();
+  for (const StageSummary& st : log.stages)
+    stages.push_back(Json{{"band_hz", st.band_hz},
+                          {"cost", FiniteOr(st.cost, -1.0)},
+                          {"evaluations", static_cast<int64_t>(st.evaluations)},
+                          {"termination", st.termination}});
+  (*start)["stages"] = std::move(stages);
+}
+
 // The starts (each with its initial point) and the spread of those that reached the best.
 void AddStarts(const CalibrationProblem& problem, const CalibrationRun& run, Json* t) {
   auto physical = [&](const std::vector<double>& u) {
@@ -94,14 +115,17 @@ void AddStarts(const CalibrationProblem& problem, const CalibrationRun& run, Jso
     return values;
   };
   Json starts = Json::array();
-  for (const SolverOutcome& s : run.starts)
-    starts.push_back(Json{{"cost", FiniteOr(s.cost, -1.0)},
-                          {"termination", s.termination},
-                          {"iterations", s.iterations},
-                          {"evaluations", static_cast<int64_t>(s.evaluations)},
-                          {"initial", physical(s.start)},
-                          {"value", physical(s.u)}});
+  for (size_t k = 0; k < run.starts.size(); ++k) {
+    const SolverOutcome& s = run.starts[k];
+    Json start{
+        {"cost", FiniteOr(s.cost, -1.0)}, {"termination", s.termination},
+        {"iterations", s.iterations},     {"evaluations", static_cast<int64_t>(s.evaluations)},
+        {"initial", physical(s.start)},   {"value", physical(s.u)}};
+    if (k < run.start_logs.size()) AddStartLog(run.start_logs[k], &start);
+    starts.push_back(std::move(start));
+  }
   (*t)["starts"] = std::move(starts);
+  (*t)["starts_skipped"] = run.starts_skipped;
   (*t)["best_start"] = run.best_start + 1;  // 1-based, as in the progress lines
   const StartSpread& spread = run.spread;
   if (spread.starts.empty()) return;

@@ -12,6 +12,7 @@
 #include "base/schema.h"
 #include "calibration/twin_support.h"
 #include "model/case_io.h"
+#include "post/filters.h"
 
 namespace wt::calib {
 namespace {
@@ -182,6 +183,52 @@ TEST(CalibrationProblemFlatLength, AnUpperBoundNoZoneCanCoverIsRejectedAtLoad) {
   const std::string error = LoadError(FlatLengthSpec(0.8));
   EXPECT_NE(error.find("parameter[1].upper"), std::string::npos) << error;
   EXPECT_NE(error.find("needs contact.zone_half_width = 0.42"), std::string::npos) << error;
+}
+
+TEST(CalibrationProblemFlatLength, AnInitialLengthBeyondTheBaseZoneWidensItAtLoad) {
+  // Starting at 0.13 m (half 0.065 m beyond the case's 0.06 m zone) is a start like any other,
+  // not an error in the base case.
+  CalibrationSpec spec = FlatLengthSpec(0.14);
+  spec.parameters[1].initial = 0.13;
+  const CalibrationProblem problem(spec);
+  EXPECT_DOUBLE_EQ(problem.CaseAt(problem.InitialPoint()).contact.zone_half_width, 1.05 * 0.065);
+}
+
+// The band-limited residuals of a strategy stage are the full-band residuals low-passed at the
+// band: the filter is linear, so LP((g sim - meas) / sd) = (g LP(sim) - LP(meas)) / sd, and the
+// two computations agree to rounding (1e-9 of the residuals' scale).
+TEST(CalibrationProblemBand, BandResidualsAreTheLowPassedFullBandResiduals) {
+  const CalibrationProblem problem(SmallSpec());
+  std::vector<double> u = problem.InitialPoint();
+  u.back() = 0.0005;  // offset
+  const int m = problem.num_residuals();
+  std::vector<double> full(m), band(m), above(m);
+  std::string error;
+  ASSERT_TRUE(problem.Residuals(u, full, &error)) << error;
+  ASSERT_TRUE(problem.Residuals(u, band, &error, "residual", 500.0)) << error;
+  const std::vector<double> expected = LowPassZeroPhase(full, twin::kRateHz, 500.0);
+  double scale = 0;
+  for (double r : full) scale = std::max(scale, std::abs(r));
+  for (int i = 0; i < m; ++i) ASSERT_NEAR(band[i], expected[i], 1e-9 * scale) << i;
+  // A band at or above the channel's anti-alias cut-off (0.4 x 25.6 kHz) changes nothing.
+  ASSERT_TRUE(problem.Residuals(u, above, &error, "residual", 0.4 * twin::kRateHz)) << error;
+  EXPECT_EQ(above, full);
+  EXPECT_DOUBLE_EQ(problem.max_channel_cutoff_hz(), 0.4 * twin::kRateHz);
+}
+
+// AlignOffsets finds the twin trace's clock offset (0.8 ms) from 0 at parameters 20 % off,
+// within the envelope alignment's tolerance (alignment_test.cc: 0.15 ms).
+TEST(CalibrationProblemAlignment, TheTwinOffsetIsFoundFromZero) {
+  const CalibrationProblem problem(SmallSpec());
+  std::string error;
+  const std::vector<OffsetAlignment> a =
+      problem.AlignOffsets(problem.InitialPoint(), 200.0, &error);
+  ASSERT_EQ(a.size(), 1u) << error;
+  EXPECT_EQ(a[0].name, "s8.offset");
+  EXPECT_EQ(a[0].parameter, 3);
+  EXPECT_EQ(a[0].from, 0.0);
+  EXPECT_NEAR(a[0].offset, twin::kTrueOffset, 1.5e-4);
+  EXPECT_GT(a[0].correlation, 0.8);
 }
 
 }  // namespace

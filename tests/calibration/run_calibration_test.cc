@@ -14,12 +14,13 @@
 namespace wt::calib {
 namespace {
 
-CalibrationSpec DepthSpec(int starts, int max_evaluations) {
+CalibrationSpec DepthSpec(int starts, int max_evaluations, bool stop_at_success = false) {
   const std::vector<twin::Free> free = {{twin::kDepth, twin::kTrueDepth, 0.0013, 0.0005, 0.002}};
   OptimizerSettings settings;
   settings.threads = 2;
   settings.starts = starts;
   settings.max_evaluations = max_evaluations;
+  settings.stop_at_success = stop_at_success;
   return twin::TwinSpec("run-calibration-test", free, false, twin::kTrueOffset, settings);
 }
 
@@ -59,6 +60,19 @@ TEST(RunCalibrationStarts, TheInitialValuesAreTheWinningStartsAndTheSpreadIsRepo
   EXPECT_TRUE(run.Successful());
   for (const std::string& w : run.analysis.warnings)
     EXPECT_EQ(w.find("distinct minimum"), std::string::npos) << w;
+}
+
+// optimizer.stop_at_success (the default): the first start is a successful fit here (one
+// minimum, the noise sd the true one), so the other two are not run, and the result is the
+// one the first start of the full design gives.
+TEST(RunCalibrationStarts, AfterASuccessfulStartTheOthersAreSkipped) {
+  const CalibrationProblem problem(DepthSpec(3, 300, true));
+  const CalibrationRun run = RunCalibration(problem);
+  ASSERT_EQ(run.starts.size(), 1u);
+  EXPECT_EQ(run.starts_skipped, 2);
+  EXPECT_EQ(run.best_start, 0);
+  EXPECT_TRUE(run.Successful());
+  EXPECT_EQ(run.start_logs.size(), 1u);
 }
 
 }  // namespace

@@ -29,8 +29,10 @@ TEST(CliCalibrateInterrupt, SigintWritesTheBestPointAndTheLog) {
                 "[[trace]]\nfile = \"trace.csv\"\n[[trace.channel]]\ncolumn = \"s8\"\n"
                 "output = \"rail_accel\"\nnode = 71\nnoise_sd = 11.63\n"
                 "offset = { initial = 0.0, lower = -0.002, upper = 0.002, fit = true }\n"
-                "[optimizer]\nmethod = \"ceres_lm\"\nthreads = 2\n");
-  // SIGINT after 3 s, well inside the ~15 s the fit takes; --preserve-status returns our code.
+                "[optimizer]\nmethod = \"ceres_lm\"\nthreads = 2\n"
+                // Eight starts, all run, from offsets as given: ~40 s of work.
+                "strategy = \"direct\"\nstarts = 8\nstop_at_success = false\n");
+  // SIGINT after 3 s, well inside the time the fit takes; --preserve-status returns our code.
   const std::string command =
       "cd " + ShellQuote(dir.path().string()) + " && timeout --preserve-status -s INT 3 " +
       ShellQuote(kBinary.string()) + " calibrate spec.toml --out fit >out.txt 2>err.txt";
