@@ -305,6 +305,30 @@ toml::table CalibrationProblem::CaseTableAt(std::span<const double> u) const {
   return doc;
 }
 
+CalibrationSpec CalibrationProblem::SpecAt(std::span<const double> u) const {
+  CalibrationSpec spec = spec_;
+  auto at = [&](int index, double lower, double upper) {
+    return std::clamp(ToPhysical(index, u[index]), lower, upper);
+  };
+  for (size_t i = 0; i < spec.parameters.size(); ++i) {
+    FreeParameter& p = spec.parameters[i];
+    p.initial = at(model_parameter_index_[i], p.lower, p.upper);
+  }
+  // channels_ follow the spec's traces and channels in order (the constructor's loops).
+  size_t k = 0;
+  for (TraceSpec& t : spec.traces) {
+    for (ChannelMap& map : t.channels) {
+      const ChannelData& c = channels_[k++];
+      if (c.offset_index >= 0) {
+        map.offset.initial = at(c.offset_index, map.offset.lower, map.offset.upper);
+        map.align_offset = false;  // already aligned by this fit
+      }
+      if (c.gain_index >= 0) map.gain.initial = at(c.gain_index, map.gain.lower, map.gain.upper);
+    }
+  }
+  return spec;
+}
+
 Case CalibrationProblem::CaseAt(std::span<const double> u) const {
   return CaseWith(ModelValues(u));
 }
@@ -516,7 +540,7 @@ std::vector<OffsetAlignment> CalibrationProblem::AlignOffsets(std::span<const do
   const double model_step = base_case_.simulation.time_step;
   for (size_t k = 0; k < channels_.size(); ++k) {
     const ChannelData& c = channels_[k];
-    if (c.offset_index < 0) continue;
+    if (c.offset_index < 0 || !c.map->align_offset) continue;
     const ParameterInfo& p = parameters_[c.offset_index];
     const std::vector<double> model_envelope =
         EnergyEnvelope(model->channel[k], 1.0 / model_step, envelope_hz);

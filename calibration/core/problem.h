@@ -102,9 +102,9 @@ class CalibrationProblem {
   // at or above it changes nothing.
   double max_channel_cutoff_hz() const;
 
-  // For each fitted offset, the value within its bounds that best overlays the channel's
-  // energy envelope (envelope_hz) on the model's at the model parameters of u (one simulation,
-  // cached), with a grid of the finer of the measured and the model sampling intervals.
+  // For each fitted offset with align_offset, the value within its bounds that best overlays the
+  // channel's energy envelope (envelope_hz) on the model's at the model parameters of u (one
+  // simulation, cached), with a grid of the finer of the measured and the model sampling intervals.
   // Empty, with *error filled, if the simulation fails.
   std::vector<OffsetAlignment> AlignOffsets(std::span<const double> u, double envelope_hz,
                                             std::string* error) const;
@@ -114,6 +114,10 @@ class CalibrationProblem {
   Case CaseAt(std::span<const double> u) const;
   // The same as a TOML tree (the base case file with the values written as text).
   toml::table CaseTableAt(std::span<const double> u) const;
+  // The spec with every free parameter's and fitted nuisance's initial value at u (physical,
+  // clamped into its bounds) and align_offset false: a spec that starts where this fit ended
+  // (spec.fitted.toml).
+  CalibrationSpec SpecAt(std::span<const double> u) const;
   std::vector<FittedChannel> FittedTraces(std::span<const double> u) const;
   RunSummary SummaryAt(std::span<const double> u) const;
 

@@ -102,6 +102,11 @@ std::shared_ptr<const Schema<ChannelMap>> ChannelSchema() {
       [](C & c) -> auto& { return c.weight; });
   AddNuisance<C>(*s, "offset", "s", [](C& c) -> Nuisance& { return c.offset; });
   AddNuisance<C>(*s, "gain", "-", [](C& c) -> Nuisance& { return c.gain; });
+  s->Bool(
+      "align_offset",
+      "With the staged strategy, a fitted offset is first aligned by the energy envelopes "
+      "(false: it starts from offset.initial, e.g. in a spec.fitted.toml).",
+      [](C & c) -> auto& { return c.align_offset; });
   return s;
 }
 
@@ -277,7 +282,7 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path,
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   auto resolve = [&](const std::string& file) {
     const std::filesystem::path p(file);
-    return (p.is_absolute() ? p : folder / p).lexically_normal().string();
+    return std::filesystem::absolute(p.is_absolute() ? p : folder / p).lexically_normal().string();
   };
   spec.base_case = resolve(spec.base_case);
   for (TraceSpec& t : spec.traces) {

@@ -49,6 +49,7 @@ struct ChannelMap {
   double weight = 1.0;      // used when noise_sd = 0
   Nuisance offset{0.0, -0.005, 0.005, false};  // s: model time = measured time + offset
   Nuisance gain{1.0, 0.5, 2.0, false};
+  bool align_offset = true;  // Strategy::kStaged aligns a fitted offset before the fit
 };
 
 struct TraceSpec {

@@ -252,6 +252,11 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
       WriteCsv(staged.path() / ("fitted_" + f.column + ".csv"), f.time, channels);
     }
     WriteText(staged.path() / "case.fitted.toml", CaseToToml(problem.CaseAt(run.best.u)));
+    std::ostringstream seeded;
+    seeded << "# The spec " << spec.source
+           << " with every initial value at this fit: calibrate it again to restart from here.\n"
+           << CalibrationSpecSchema().Encode(problem.SpecAt(run.best.u)) << "\n";
+    WriteText(staged.path() / "spec.fitted.toml", seeded.str());
   }
   staged.Commit();
   std::ostringstream report;
@@ -264,7 +269,8 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
            << (e.well_determined ? "" : "  (poorly determined)") << "\n";
   for (const std::string& w : run.analysis.warnings) report << "  warning: " << w << "\n";
   report << "results: " << staged.target().string()
-         << "/ (calibration.json, evaluations.csv, fitted_*.csv, case.fitted.toml)\n";
+         << "/ (calibration.json, evaluations.csv, fitted_*.csv, case.fitted.toml, "
+            "spec.fitted.toml)\n";
   std::cout << report.str();
   if (InterruptRequested()) return 130;
   // docs/user-guide.md, "Exit codes": 4 not converged, 5 converged but the fit does not

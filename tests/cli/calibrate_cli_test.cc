@@ -187,7 +187,7 @@ TEST(CliCalibrateGoodPath, SynthThenCalibrateWritesTheResultFolder) {
   for (const auto& entry : fs::directory_iterator(out))
     files.insert(entry.path().filename().string());
   EXPECT_EQ(files, (std::set<std::string>{"calibration.json", "evaluations.csv", "fitted_s8.csv",
-                                          "case.fitted.toml"}));
+                                          "case.fitted.toml", "spec.fitted.toml"}));
   EXPECT_EQ(scratch.Entries(), (std::set<std::string>{"trace.csv", "spec.toml", "out"}));
 
   // calibration.json
@@ -251,6 +251,51 @@ TEST(CliCalibrateGoodPath, SynthThenCalibrateWritesTheResultFolder) {
                                            scratch.path());
   EXPECT_EQ(simulate.exit_code, 0) << simulate.err;
   EXPECT_TRUE(fs::exists(scratch.path() / "sim" / "summary.json"));
+}
+
+// spec.fitted.toml seeds a new calibration where the last one ended, offsets included: the
+// depth and the clock offset (0.8 ms, started at 0 and aligned by the first run) start at their
+// fitted values, the offset is not aligned again (align_offset = false), and the second run
+// converges from its first start in fewer evaluations to the same point (within 0.05 SE: both
+// stop within the cost tolerance of one minimum).
+TEST(CliCalibrateGoodPath, SpecFittedTomlRestartsFromTheFitOffsetsIncluded) {
+  ScratchDir scratch("calibrate-seed");
+  const RunResult synth =
+      RunWheeltrack({"synth", kTwinCase.string(), "--channel", "s8=rail_accel:node=71", "--rate",
+                     "25600", "--noise", "10", "--offset", "0.0008", "--seed", "3", "--out",
+                     (scratch.path() / "trace.csv").string()},
+                    scratch.path());
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  std::string spec = TinySpec();
+  spec.replace(spec.find("noise_sd = 10.0\n"), 16,
+               "noise_sd = 10.0\noffset = { initial = 0.0, lower = -0.002, upper = 0.002, "
+               "fit = true }\n");
+  spec.replace(spec.find("max_iterations = 5"), 18, "max_iterations = 30");
+  WriteFile(scratch.path() / "spec.toml", spec);
+  const RunResult first =
+      RunWheeltrack({"calibrate", "spec.toml", "--out", "first"}, scratch.path());
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const std::string seeded = ReadFile(scratch.path() / "first/spec.fitted.toml");
+  EXPECT_NE(seeded.find("align_offset = false"), std::string::npos) << seeded;
+  const RunResult second = RunWheeltrack(
+      {"calibrate", (scratch.path() / "first/spec.fitted.toml").string(), "--out", "second"},
+      scratch.path());
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(second.err.find("aligned s8.offset"), std::string::npos) << second.err;
+  const Json a = Json::Parse(ReadFile(scratch.path() / "first/calibration.json"));
+  const Json b = Json::Parse(ReadFile(scratch.path() / "second/calibration.json"));
+  ASSERT_EQ(a["parameters"].array.size(), 2u);
+  ASSERT_EQ(b["parameters"].array.size(), 2u);
+  for (size_t j = 0; j < 2; ++j) {
+    const Json& pa = a["parameters"].array[j];
+    const Json& pb = b["parameters"].array[j];
+    EXPECT_EQ(pb["initial"].number, pa["value"].number) << pa["name"].string;
+    EXPECT_NEAR(pb["value"].number, pa["value"].number, 0.05 * pa["standard_error"].number)
+        << pa["name"].string;
+  }
+  EXPECT_NEAR(a["parameters"].array[1]["value"].number, 0.0008, 1e-5);
+  EXPECT_LT(b["evaluations"].number, a["evaluations"].number);
+  EXPECT_EQ(b["best_start"].number, 1);
 }
 
 // --- No false success ------------------------------------------------------------------------
