@@ -129,9 +129,9 @@ bool HasFittedOffsets(const CalibrationProblem& problem) {
 
 // One start of the staged strategy (spec.h, Strategy): align, band stages, full band.
 SolverOutcome SolveStaged(const CalibrationProblem& problem, const std::vector<double>& u0,
-                          const OptimizerSettings& settings, StartLog* log) {
+                          const OptimizerSettings& settings, bool align, StartLog* log) {
   std::vector<double> u = u0;
-  if (HasFittedOffsets(problem)) {
+  if (align && HasFittedOffsets(problem)) {
     log->alignment = problem.AlignOffsets(u, settings.envelope_hz, &log->alignment_error);
     for (const OffsetAlignment& a : log->alignment) {
       u[a.parameter] = problem.ToScaled(a.parameter, a.offset);
@@ -182,11 +182,22 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
   const std::vector<std::vector<double>> design =
       DesignStarts(problem, starts, settings.seed, staged);
   std::optional<FitAnalysis> best_analysis;  // of run.best, once computed
-  for (const std::vector<double>& u0 : design) {
+  // A start that ended inside the noise band and off the bounds but short of the minimum (the
+  // Gauss-Newton check failed: typical of a derivative-free method stopping on its cost
+  // tolerance) is polished: the next start continues from its end point, as it is (no
+  // alignment), instead of the design's next point.
+  bool polish = false;
+  for (size_t k = 0; k < design.size(); ++k) {
     if (InterruptRequested()) break;
+    const std::vector<double> u0 = polish ? run.best.u : design[k];
+    if (polish)
+      std::cerr << "calibrate: start " << k + 1 << " continues from start " << run.best_start + 1
+                << "'s end point, which is inside the noise band but short of the minimum\n";
     StartLog log;
-    SolverOutcome outcome =
-        staged ? SolveStaged(problem, u0, settings, &log) : Solve(problem, u0, settings, 0.0);
+    log.polish = polish;
+    SolverOutcome outcome = staged ? SolveStaged(problem, u0, settings, !polish, &log)
+                                   : Solve(problem, u0, settings, 0.0);
+    polish = false;
     if (!staged)
       log.stages.push_back({0.0, outcome.cost, outcome.evaluations, outcome.termination});
     outcome.start = u0;
@@ -204,6 +215,7 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
     const int remaining = static_cast<int>(design.size() - run.starts.size());
     if (settings.stop_at_success && remaining > 0 && better && !InterruptRequested()) {
       best_analysis = AnalyzeFit(problem, run.best.u);
+      polish = run.best.success && !best_analysis->converged && best_analysis->DescribesData();
       if (run.best.success && best_analysis->converged && best_analysis->DescribesData()) {
         run.starts_skipped = remaining;
         std::cerr << "calibrate: start " << run.starts.size() << " is a successful fit; the other "

@@ -34,6 +34,7 @@ struct StartLog {
   std::vector<OffsetAlignment> alignment;  // the offsets aligned at the start
   std::string alignment_error;             // when the start's simulation failed
   std::vector<StageSummary> stages;        // in order; the last is the full band
+  bool polish = false;  // the start continued from the best start's end point (not aligned)
 };
 
 struct CalibrationRun {
@@ -57,8 +58,9 @@ struct CalibrationRun {
 // the model parameters and gains, and every start aligns its offsets), keeping the best; each
 // start has its own budget of optimizer.max_evaluations, shared by its stages (each band stage
 // at most a quarter of it). With optimizer.stop_at_success, the starts end once one is a
-// successful fit (CalibrationRun::Successful). With several starts, the spread of the best
-// minima is computed and a distinct minimum close in cost to the best is a warning.
+// successful fit (CalibrationRun::Successful); a start that only failed the convergence check
+// is followed by one from its end point (StartLog::polish). With several starts, the spread of the
+// best minima is computed and a distinct minimum close in cost to the best is a warning.
 CalibrationRun RunCalibration(const CalibrationProblem& problem);
 
 std::string MethodName(Method method);

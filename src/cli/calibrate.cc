@@ -97,6 +97,7 @@ void AddStartLog(const StartLog& log, Json* start) {
     (*start)["alignment"] = std::move(aligned);
     if (!log.alignment_error.empty()) (*start)["alignment_error"] = log.alignment_error;
   }
+  if (log.polish) (*start)["polish"] = true;
   Json stages = Json::array();
   for (const StageSummary& st : log.stages)
     stages.push_back(Json{{"band_hz", st.band_hz},

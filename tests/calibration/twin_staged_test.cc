@@ -246,7 +246,9 @@ TEST(TwinStagedWrongSetups, AFinerMeshOnTheRailChannelOnlyIsNotASuccess) {
 
 // A rail-only fit whose noise sd is stated 3x too small: s^2 ~ 9, far above the band.
 TEST(TwinStagedWrongSetups, AnUnderstatedNoiseSdIsFlagged) {
-  const CalibrationProblem problem(Spec(Data(), Truth(), {0}, 1.0 / 3.0));
+  CalibrationSpec spec = Spec(Data(), Truth(), {0}, 1.0 / 3.0);
+  spec.optimizer.starts = 2;  // every start fails the noise test: the default 4 takes twice as long
+  const CalibrationProblem problem(spec);
   const CalibrationRun run = RunCalibration(problem);
   PrintRun("TwinStagedUnderstatedSd", problem, run);
   EXPECT_FALSE(run.Successful());

@@ -5,10 +5,12 @@
 //
 // The measurement (twin_support.h): rail acceleration at sleeper 8 (node 71) sampled at
 // 25.6 kHz, white noise of 5 % of its RMS, a clock offset of 0.8 ms; 876 samples over the
-// 0.035 s window around one impact. One simulation takes ~0.24 s.
+// 0.035 s window around one impact. One simulation takes ~0.1 s.
 //
-// Runtime measured on a 2-core machine (threads = 2): Ceres 19 s, BOBYQA 26 s, DIRECT-L 19 s,
-// unidentifiable 11 s, ~76 s in all; the synthetic data (~0.5 s) is written once per process.
+// Runtime measured under ctest -j2 on a 2-core machine (threads = 2; 2026-12-18): Ceres 18 s,
+// BOBYQA 29 s, DIRECT-L 20 s, unidentifiable 12 s; the synthetic data is written once per
+// process. The specs use the default strategy (spec.h): the offset, where fitted, is aligned by
+// the energy envelopes before the fit, and the starts stop at the first successful one.
 #include <gtest/gtest.h>
 
 #include <cmath>
