@@ -11,6 +11,39 @@ function heatColor(r) {
   return "rgb(" + c.join(",") + ")";
 }
 
+// The chi-squared test of s^2 in words.
+function noiseTestText(t) {
+  if (!t) return undefined;
+  if (!t.applied) return "not applied: " + (t.reason || "");
+  const verdict = t.verdict === "inside" ? tag("inside", "ok") : tag(t.verdict, t.verdict === "above" ? "bad" : "warn");
+  return el("span", {}, verdict, " s\u00b2 = " + fmt(t.s2, 4) + ", band [" + fmt(t.band[0], 4) + ", " + fmt(t.band[1], 4) + "] for " +
+    t.degrees_of_freedom + " degrees of freedom (significance " + fmt(t.significance, 2) + ")");
+}
+
+// Each start: where it began, what the alignment and the stages did, where it ended.
+function calibrationStarts() {
+  const R = D.result;
+  const starts = R.starts || [];
+  if (!starts.length) return;
+  const card = section("Starts", "Each start of the multi-start (optimizer.starts): the spec's initial values first, then the design's points; " +
+    "a polish start continues from the best start's end point. The offsets of each start are aligned by the energy envelopes before its fit.");
+  const rows = starts.map((s, k) => {
+    const alignment = (s.alignment || []).map((a) => a.name + ": " + fmt(a.from_s, 4) + " \u2192 " + fmt(a.offset_s, 4) + " s (r " + fmt(a.envelope_correlation, 3) + ")");
+    const stages = (s.stages || []).map((st) => (st.band_hz ? fmt(st.band_hz, 4) + " Hz" : "full band") + ": " + fmt(st.cost, 6));
+    const best = k + 1 === R.best_start;
+    return { className: best ? "best" : "", cells: [String(k + 1) + (best ? " (best)" : ""), s.polish ? "polish" : k === 0 ? "spec" : "design",
+      el("strong", { text: fmt(s.cost, 6) }), String(s.evaluations), s.termination,
+      el("span", {}, alignment.map((a, i) => [i ? el("br") : "", a])), el("span", {}, stages.map((a, i) => [i ? el("br") : "", a]))] };
+  });
+  card.appendChild(table(["start", "from", "cost", "evaluations", "termination", "offsets aligned", "stages (cost)"], rows,
+    { numeric: [false, false, true, true, false, false, false] }));
+  if (R.start_spread) {
+    const sp = R.start_spread;
+    card.appendChild(el("p", { class: "note", text: "Starts " + sp.starts.join(", ") + " reached the best minimum (cost within " + fmt(sp.cost_tolerance, 3) + "): cost " +
+      fmt(sp.cost[0], 6) + " to " + fmt(sp.cost[1], 6) + "." }));
+  }
+}
+
 // The header card.
 function calibrationHeader() {
   const R = D.result, h = D.header;
@@ -21,15 +54,19 @@ function calibrationHeader() {
   head.appendChild(el("h1", { text: R.name || h.folder_name }));
   head.appendChild(el("p", { class: "subtitle", text: "Calibration report \u00b7 wheeltrack " + h.wheeltrack_version }));
   head.appendChild(meta([
-    ["Result", el("span", {}, R.success ? tag("converged", "ok") : tag("not converged", "bad"), " ", R.termination || "")],
+    ["Result", el("span", {}, R.success ? tag("successful fit", "ok")
+      : R.converged ? tag("converged, but the fit does not describe the data", "bad") : tag("not converged", "bad"),
+      " ", R.termination || "")],
+    ["Noise test", noiseTestText(R.noise_test)],
     ["Method", R.method],
     ["Cost", fmt(R.cost, 6) + " (half the sum of squared residuals; " + R.residuals + " residuals)"],
     ["s\u00b2", R.s2 !== undefined ? fmt(R.s2, 4) + " (residual variance factor; ~1 when the noise levels are right)" : undefined],
     ["Condition number", R.condition_number !== undefined ? fmt(R.condition_number, 4) : undefined],
     ["Residual lag-1 autocorrelation", R.residual_lag1_autocorrelation !== undefined ? fmt(R.residual_lag1_autocorrelation, 3) : undefined],
     ["Iterations", R.iterations],
-    ["Simulations", R.evaluations + " (" + R.failures + " failed)"],
-    ["Starts", (R.starts || []).length],
+    ["Evaluations", R.evaluations + " (" + R.failures + " failed; Jacobian columns of offsets and repeated points reuse a simulation)"],
+    ["Simulations", R.simulations !== undefined ? R.simulations + " (" + R.failed_simulations + " failed)" : undefined],
+    ["Starts", (R.starts || []).length + (R.starts_skipped ? " (" + R.starts_skipped + " skipped after a successful one)" : "")],
     ["Wall time", fmt(R.wall_time_s, 4) + " s"],
     ["Result folder", el("code", { text: h.folder })],
     ["Run finished", h.run_at],
@@ -55,7 +92,7 @@ function calibrationEstimates() {
     const status = [p.well_determined ? tag("well determined", "ok") : tag("poorly determined", "warn"), p.at_bound ? tag("at a bound", "bad") : null];
     return { cells: [el("code", { text: p.name }), u || "\u2013", p.scale, fmt(p.initial, 5), fmt(p.lower, 4), fmt(p.upper, 4),
       el("strong", { text: fmt(p.value, 6) }), p.standard_error !== undefined ? fmt(p.standard_error, 3) : "\u2013",
-      p.relative_error !== undefined ? fmt(p.relative_error * 100, 3) + " %" : "\u2013", fmt(p.sensitivity, 3),
+      p.relative_error !== undefined && !/\.offset$/.test(p.name) ? fmt(p.relative_error * 100, 3) + " %" : "\u2013", fmt(p.sensitivity, 3),
       p.prior ? fmt(p.prior.mean, 4) + " \u00b1 " + fmt(p.prior.sd, 3) : "\u2013", el("span", {}, status.filter(Boolean).map((t, i) => [i ? " " : "", t]))] };
   };
   pcard.appendChild(table(["parameter", "unit", "scale", "initial", "lower", "upper", "fitted", "std. error", "rel. error", "sensitivity", "prior", ""],
@@ -150,6 +187,7 @@ function calibrationAtTheFit() {
 function buildCalibration() {
   calibrationHeader();
   calibrationEstimates();
+  calibrationStarts();
   calibrationCost();
   fittedTraceSections();
   calibrationAtTheFit();

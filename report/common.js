@@ -60,6 +60,20 @@ function fmt(value, digits) {
   return (m === "1" ? "" : m === "-1" ? "-" : m + "\u00d7") + "10" + e;
 }
 
+// Tick labels with as many decimals as the tick spacing needs (uPlot's default keeps at most
+// three, so that 0.0008 and 0.0012 m both read "0.001"); very large or small values as fmt.
+function tickValues(u, splits, axisIdx, space, incr) {
+  return splits.map((v) => {
+    if (v === null || v === undefined) return "";
+    const a = Math.abs(v);
+    const decimals = incr > 0 ? Math.max(0, Math.ceil(-Math.log10(incr) - 1e-9)) : 0;
+    if (v === 0) return "0";
+    if (a >= 1e6 || decimals > 6) return fmt(v, 3);
+    const text = v.toFixed(decimals);
+    return a >= 1000 ? Number(text).toLocaleString("en-US", { maximumFractionDigits: decimals }) : text;
+  });
+}
+
 // Units as written in the CSV headers and the schema, for display.
 function unitText(unit) {
   if (!unit || unit === "-") return "";
@@ -211,10 +225,12 @@ function chart(container, spec) {
     xAxis.values = (u, splits) => splits.map((i) => categories[i] !== undefined ? prettyName(categories[i]) : "");
     xAxis.grid = { show: false };
   }
-  const yAxis = Object.assign({}, axisCommon, { scale: "y", label: spec.yLabel, size: axisSize });
+  if (!categories) xAxis.values = tickValues;
+  const yAxis = Object.assign({}, axisCommon, { scale: "y", label: spec.yLabel, size: axisSize, values: tickValues });
   if (spec.integerY) yAxis.incrs = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000];
   // Log scales: grid lines and labels at the decades only.
   if (spec.yLog) {
+    yAxis.values = (u, splits) => splits.map((v) => (v === null || v === undefined ? "" : fmt(v, 3)));
     yAxis.splits = (u, axisIdx, min, max) => {
       const out = [];
       for (let e = Math.floor(Math.log10(min)); e <= Math.ceil(Math.log10(max)); e++) {
