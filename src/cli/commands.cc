@@ -28,6 +28,7 @@ int RunSimulate(const SimulateOptions& options) {
   Simulation simulation(c);
   const SimulationResult result = simulation.Run();
   WriteRunFolder(staged.path(), c, simulation, result);
+  ThrowIfInterrupted();  // a signal while the files were written: nothing is kept
   staged.Commit();
   if (!options.quiet) {
     std::cout << BriefReport(c, result.summary);
@@ -94,9 +95,12 @@ struct SweepRow {
   double value = 0.0;
   std::optional<Case> input;
   bool ok = false;
+  bool not_run = false;  // the sweep was interrupted before or during this value's run
   std::string error;
   RunSummary summary;
 };
+
+const char* StatusOf(const SweepRow& r) { return r.ok ? "ok" : r.not_run ? "not run" : "failed"; }
 
 // Every value's case, read and validated up front (cheap): a value that cannot run is a failed
 // row, and a sweep where no value can run (a bad --set, say) fails at once.
@@ -141,19 +145,26 @@ int RunSweepRows(const std::string& key, int threads, std::vector<SweepRow>* row
     for (size_t i = next++; i < rows->size(); i = next++) {
       SweepRow& row = (*rows)[i];
       if (InterruptRequested()) {
+        row.not_run = true;
         row.error = "not run: the sweep was interrupted";
       } else if (row.input) {
         try {
           Simulation simulation(*row.input);
           row.summary = simulation.Run().summary;
           row.ok = true;
+        } catch (const Interrupted&) {
+          row.not_run = true;
+          row.error = "not run: the sweep was interrupted during this value's run";
         } catch (const std::exception& e) {
           row.error = e.what();
         }
       }
       std::lock_guard<std::mutex> lock(log_mutex);
       std::cerr << "sweep: " << key << " = " << ValueText(row.value) << ": "
-                << (row.ok ? "ok" : "failed: " + row.error) << "\n";
+                << (row.ok        ? "ok"
+                    : row.not_run ? row.error
+                                  : "failed: " + row.error)
+                << "\n";
     }
   };
   if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
@@ -179,7 +190,7 @@ std::string SweepCsv(const std::string& key, const std::vector<std::string>& mas
     csv += text;
   };
   for (const SweepRow& r : rows) {
-    csv += ValueText(r.value) + "," + (r.ok ? "ok" : "failed");
+    csv += ValueText(r.value) + "," + StatusOf(r);
     if (r.ok) {
       const RunSummary& s = r.summary;
       double loss = 0.0;
@@ -207,14 +218,19 @@ nlohmann::json SweepJson(const std::string& key, const std::string& case_file,
                          const std::vector<SweepRow>& rows) {
   nlohmann::json json_rows = nlohmann::json::array();
   for (const SweepRow& r : rows) {
-    nlohmann::json json = {{"value", r.value}, {"status", r.ok ? "ok" : "failed"}};
+    nlohmann::json json = {{"value", r.value}, {"status", StatusOf(r)}};
     if (r.ok)
       json["summary"] = SummaryJson(*r.input, r.summary);
     else
       json["error"] = r.error;
     json_rows.push_back(std::move(json));
   }
-  return {{"key", key}, {"case", case_file}, {"rows", std::move(json_rows)}};
+  bool interrupted = false;
+  for (const SweepRow& r : rows) interrupted = interrupted || r.not_run;
+  return {{"key", key},
+          {"case", case_file},
+          {"interrupted", interrupted},
+          {"rows", std::move(json_rows)}};
 }
 
 }  // namespace
@@ -234,11 +250,22 @@ int RunSweep(const SweepOptions& options) {
   WriteText(staged.path() / "sweep.csv", SweepCsv(key, first->vehicle.names, rows));
   WriteText(staged.path() / "sweep.json", ToJson(SweepJson(key, options.case_file, rows)));
   staged.Commit();
-  size_t failed = 0;
-  for (const SweepRow& r : rows) failed += !r.ok;
+  size_t failed = 0, not_run = 0;
+  for (const SweepRow& r : rows) {
+    failed += !r.ok && !r.not_run;
+    not_run += r.not_run;
+  }
   std::cout << "sweep of " << key << ": " << values.size() << " values, " << failed << " failed, "
             << threads << " threads\nresults: " << staged.target().string()
             << "/ (sweep.csv, sweep.json)\n";
+  // docs/user-guide.md, "Exit codes": an interrupted sweep keeps the values that finished and
+  // marks the others "not run" (sweep.json: interrupted = true).
+  if (not_run > 0 || InterruptRequested()) {
+    std::cerr << "wheeltrack: interrupted; " << values.size() - not_run << " of " << values.size()
+              << " values finished, kept in " << staged.target().string()
+              << "/ (the others are marked 'not run')\n";
+    return 130;
+  }
   return failed == values.size() ? 4 : 0;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "base/errors.h"
+#include "base/interrupt.h"
 #include "model/case_io.h"
 
 namespace wt {
@@ -54,7 +55,11 @@ void WriteRunFolder(const fs::path& folder, const Case& c, const Simulation& sim
                     const SimulationResult& result) {
   WriteText(folder / "summary.json", ToJson(SummaryJson(c, result.summary)));
   WriteText(folder / "case.resolved.toml", CaseToToml(c));
-  for (const ChannelGroup& g : result.groups) WriteCsv(folder / g.file, result.time, g.channels);
+  // A signal stops the writing between files (the caller removes the staged folder).
+  for (const ChannelGroup& g : result.groups) {
+    ThrowIfInterrupted();
+    WriteCsv(folder / g.file, result.time, g.channels);
+  }
   if (!result.load_values.empty()) {
     std::vector<Channel> channels;
     channels.push_back(Channel{"wheel_position", "m", result.load_wheel_positions});

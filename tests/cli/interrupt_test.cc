@@ -1,0 +1,91 @@
+// The interrupt contract of simulate and sweep through the real binary (docs/reliability.md):
+// SIGINT or SIGTERM ends the run with exit status 130 within a bounded time; simulate leaves no
+// folder; sweep keeps the values that finished, marks the others "not run" and says so in
+// sweep.json ("interrupted": true). calibrate's is in calibrate_interrupt_test.cc.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+
+#include "cli/cli_test_support.h"
+
+namespace wt::cli_test {
+namespace {
+
+const fs::path kPaperCase = kSourceDir / "data/cases/paper-60kmh.toml";
+
+// The time from the signal to the exit: the runs check the flag every 1024 steps (~0.05 s of
+// the paper case on this machine); 3 s leaves room for a loaded machine and the process start.
+constexpr double kExitWithinS = 3.0;
+
+struct Signalled {
+  int status = -1;    // exit status (WEXITSTATUS), -1 if killed by the signal itself
+  double wall_s = 0;  // from the start to the exit
+  std::string err;
+};
+
+// Runs `args` in `dir`, sends `signal` after `after_s` seconds (timeout --preserve-status).
+Signalled RunAndSignal(const fs::path& dir, const std::string& args, const char* signal,
+                       double after_s) {
+  const std::string command = "cd " + ShellQuote(dir.string()) +
+                              " && timeout --preserve-status -s " + signal + " " +
+                              std::to_string(after_s) + " " + ShellQuote(kBinary.string()) + " " +
+                              args + " >out.txt 2>err.txt";
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  Signalled s;
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (WIFEXITED(status)) s.status = WEXITSTATUS(status);
+  s.err = ReadFile(dir / "err.txt");
+  return s;
+}
+
+void ExpectNoPartialFolder(const ScratchDir& dir) {
+  for (const std::string& name : dir.Entries())
+    EXPECT_EQ(name.find(".partial"), std::string::npos) << name;
+}
+
+// The paper case takes ~3.5 s; SIGTERM after 1 s stops it mid-run.
+TEST(CliInterrupt, SimulateStopsOnSigtermWith130AndLeavesNoFolder) {
+  ScratchDir dir("interrupt-simulate");
+  const Signalled s = RunAndSignal(
+      dir.path(), "simulate " + ShellQuote(kPaperCase.string()) + " --out run", "TERM", 1.0);
+  EXPECT_EQ(s.status, 130) << s.err;
+  EXPECT_LT(s.wall_s, 1.0 + kExitWithinS);
+  EXPECT_NE(s.err.find("wheeltrack: interrupted; no output folder was written"), std::string::npos)
+      << s.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "run"));
+  ExpectNoPartialFolder(dir);
+}
+
+// Three values on one thread: 0.01 s of simulated time (~0.1 s of compute), then 0.21 s and
+// 0.41 s (seconds each). SIGINT after 1 s: the first has finished, the second is stopped during
+// its run, the third never starts.
+TEST(CliInterrupt, SweepStopsOnSigintWith130AndKeepsWhatFinished) {
+  ScratchDir dir("interrupt-sweep");
+  const Signalled s = RunAndSignal(dir.path(),
+                                   "sweep " + ShellQuote(kPaperCase.string()) +
+                                       " --range simulation.duration=0.01:0.41:0.2 --threads 1 "
+                                       "--out sweep",
+                                   "INT", 1.0);
+  EXPECT_EQ(s.status, 130) << s.err;
+  EXPECT_LT(s.wall_s, 1.0 + kExitWithinS);
+  EXPECT_NE(s.err.find("wheeltrack: interrupted; 1 of 3 values finished"), std::string::npos)
+      << s.err;
+  ASSERT_TRUE(fs::exists(dir.path() / "sweep/sweep.json")) << s.err;
+  const Json json = Json::Parse(ReadFile(dir.path() / "sweep/sweep.json"));
+  EXPECT_TRUE(json["interrupted"].boolean);
+  const std::vector<Json>& rows = json["rows"].array;
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0]["status"].string, "ok");
+  EXPECT_EQ(rows[1]["status"].string, "not run");
+  EXPECT_EQ(rows[2]["status"].string, "not run");
+  const std::string csv = ReadFile(dir.path() / "sweep/sweep.csv");
+  EXPECT_NE(csv.find(",not run,"), std::string::npos) << csv;
+  ExpectNoPartialFolder(dir);
+}
+
+}  // namespace
+}  // namespace wt::cli_test
