@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "base/errors.h"
+#include "base/interrupt.h"
 #include "post/filters.h"
 
 namespace wt {
@@ -56,8 +57,10 @@ RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
       snapshots_(load_distribution_every > 0) {
   WT_CHECK(every >= 1 && steps >= 0, "recorder stride");
   const long outputs = steps / every + 1;
+  ThrowIfInterrupted();
   result_.time.assign(outputs, 0.0);
   result_.step_time.assign(steps + 1, 0.0);
+  ThrowIfInterrupted();
   result_.step_force.assign(steps + 1, 0.0);
   if (snapshots_) {
     result_.load_offsets = contact.ray_offsets();
@@ -67,9 +70,13 @@ RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
     result_.load_values.reserve(snapshots);
   }
   for (const std::string& file : layout.files()) result_.groups.push_back({file, {}});
-  for (const ChannelInfo& c : layout.channels())
+  // One channel at a time, the signal checked before each: a long run's buffers take seconds
+  // to allocate and fill (8M steps: ~4 GB), which a Ctrl-C must not wait for.
+  for (const ChannelInfo& c : layout.channels()) {
+    ThrowIfInterrupted();
     result_.groups[c.group].channels.push_back(
         Channel{c.label, c.unit, std::vector<double>(outputs, 0.0)});
+  }
   for (const ChannelInfo& c : layout.channels()) {
     double* const out = result_.groups[c.group].channels[c.column].values.data();
     if (c.is_rail()) {

@@ -60,6 +60,22 @@ TEST(CliInterrupt, SimulateStopsOnSigtermWith130AndLeavesNoFolder) {
   ExpectNoPartialFolder(dir);
 }
 
+// An 8M-step run (the paper case at dt = 5e-8 s): its output buffers (~4 GB) take many seconds
+// to allocate and fill before the first step. SIGTERM after 1.5 s used to wait for all of them
+// (measured: exit 25 s after the signal, at 3.9 GB); the recorder now checks the flag between
+// channels.
+TEST(CliInterrupt, ALongRunStopsWhileItsBuffersAreAllocated) {
+  ScratchDir dir("interrupt-long");
+  const Signalled s = RunAndSignal(
+      dir.path(),
+      "simulate " + ShellQuote(kPaperCase.string()) + " --set simulation.time_step=5e-8 --out run",
+      "TERM", 1.5);
+  EXPECT_EQ(s.status, 130) << s.err;
+  EXPECT_LT(s.wall_s, 1.5 + kExitWithinS);
+  EXPECT_FALSE(fs::exists(dir.path() / "run"));
+  ExpectNoPartialFolder(dir);
+}
+
 // Three values on one thread: 0.01 s of simulated time (~0.1 s of compute), then 0.21 s and
 // 0.41 s (seconds each). SIGINT after 1 s: the first has finished, the second is stopped during
 // its run, the third never starts.
