@@ -4,7 +4,9 @@
 #include <barrier>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "base/errors.h"
@@ -40,11 +42,17 @@ struct Evaluation {
 Evaluation Evaluate(const Case& c, std::barrier<>* meeting = nullptr) {
   Evaluation e;
   e.start = std::chrono::steady_clock::now();
-  Simulation simulation(c);
-  simulation.PrepareSolver();
+  std::optional<Simulation> simulation;
+  try {
+    simulation.emplace(c);
+    simulation->PrepareSolver();
+  } catch (...) {
+    if (meeting) meeting->arrive_and_drop();  // the other thread must not wait for this one
+    throw;
+  }
   e.setup_done = std::chrono::steady_clock::now();
   if (meeting) meeting->arrive_and_wait();
-  simulation.Run();
+  simulation->Run();
   e.run_done = std::chrono::steady_clock::now();
   return e;
 }
@@ -85,10 +93,20 @@ ThroughputRound MeasureThroughput(const Case* cases) {
   std::barrier meeting(2);
   const auto begin = std::chrono::steady_clock::now();
   {
+    // An exception in a worker (Ctrl-C: wt::Interrupted) is rethrown here after both joined.
+    std::array<std::exception_ptr, 2> failure;
     std::vector<std::thread> workers;
     for (int w = 0; w < 2; ++w)
-      workers.emplace_back([&, w] { parallel[w] = Evaluate(cases[2 + w], &meeting); });
+      workers.emplace_back([&, w] {
+        try {
+          parallel[w] = Evaluate(cases[2 + w], &meeting);
+        } catch (...) {
+          failure[w] = std::current_exception();
+        }
+      });
     for (std::thread& t : workers) t.join();
+    for (const std::exception_ptr& f : failure)
+      if (f) std::rethrow_exception(f);
   }
   const auto setup_end = std::max(parallel[0].setup_done, parallel[1].setup_done);
   const auto end = std::max(parallel[0].run_done, parallel[1].run_done);

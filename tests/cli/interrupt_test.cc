@@ -103,5 +103,23 @@ TEST(CliInterrupt, SweepStopsOnSigintWith130AndKeepsWhatFinished) {
   ExpectNoPartialFolder(dir);
 }
 
+// bench runs its last phase in two threads: a signal there used to escape a worker thread
+// (std::terminate, exit 134). Signals at 0.5 s steps across the ~3 s of a twin-short bench hit
+// every phase; each run ends with 130 (or 0 if it finished first), never a crash.
+TEST(CliInterrupt, BenchEndsWith130InEveryPhase) {
+  ScratchDir dir("interrupt-bench");
+  const fs::path twin = kSourceDir / "data/cases/twin-short.toml";
+  int interrupted = 0;
+  for (double after = 0.5; after < 3.2; after += 0.5) {
+    const Signalled s = RunAndSignal(
+        dir.path(), "bench " + ShellQuote(twin.string()) + " --repeat 1 --quiet", "INT", after);
+    EXPECT_TRUE(s.status == 130 || s.status == 0)
+        << "signal after " << after << " s: status " << s.status << ", " << s.err;
+    EXPECT_LT(s.wall_s, after + kExitWithinS);
+    interrupted += s.status == 130;
+  }
+  EXPECT_GE(interrupted, 4);  // the bench takes ~3 s: most signals arrive before its end
+}
+
 }  // namespace
 }  // namespace wt::cli_test
