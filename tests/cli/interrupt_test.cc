@@ -104,21 +104,23 @@ TEST(CliInterrupt, SweepStopsOnSigintWith130AndKeepsWhatFinished) {
 }
 
 // bench runs its last phase in two threads: a signal there used to escape a worker thread
-// (std::terminate, exit 134). Signals at 0.5 s steps across the ~3 s of a twin-short bench hit
-// every phase; each run ends with 130 (or 0 if it finished first), never a crash.
+// (std::terminate, exit 134). One uninterrupted bench of twin-short measures its duration T
+// (~3 s); signals at T/5, 2T/5, 3T/5 and 4T/5 hit its phases, the last the two threads; each
+// run ends with 130, never a crash.
 TEST(CliInterrupt, BenchEndsWith130InEveryPhase) {
   ScratchDir dir("interrupt-bench");
-  const fs::path twin = kSourceDir / "data/cases/twin-short.toml";
-  int interrupted = 0;
-  for (double after = 0.5; after < 3.2; after += 0.5) {
-    const Signalled s = RunAndSignal(
-        dir.path(), "bench " + ShellQuote(twin.string()) + " --repeat 1 --quiet", "INT", after);
-    EXPECT_TRUE(s.status == 130 || s.status == 0)
-        << "signal after " << after << " s: status " << s.status << ", " << s.err;
+  const std::string args = "bench " +
+                           ShellQuote((kSourceDir / "data/cases/twin-short.toml").string()) +
+                           " --repeat 1 --quiet";
+  const Signalled whole = RunAndSignal(dir.path(), args, "INT", 600);
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  for (int k = 1; k <= 4; ++k) {
+    const double after = whole.wall_s * k / 5;
+    const Signalled s = RunAndSignal(dir.path(), args, "INT", after);
+    EXPECT_EQ(s.status, 130) << "signal after " << after << " s of " << whole.wall_s << ": "
+                             << s.err;
     EXPECT_LT(s.wall_s, after + kExitWithinS);
-    interrupted += s.status == 130;
   }
-  EXPECT_GE(interrupted, 4);  // the bench takes ~3 s: most signals arrive before its end
 }
 
 }  // namespace
