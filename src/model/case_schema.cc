@@ -100,6 +100,12 @@ Schema<Case> MakeCaseSchema() {
             [](const Case& c, const std::string& source) {
               CheckRailFoundation(c.rail, c.track, source);
             });
+  s.AddRule(
+      "a rail compressed below its buckling load",
+      {"rail.axial_force", "rail.youngs_modulus", "rail.second_moment", "rail.foundation_stiffness",
+       "track.sleeper_spacing", "track.discrete_supports", "track.support.pad_stiffness",
+       "track.support.ballast_stiffness"},
+      [](const Case& c, const std::string& source) { CheckRailBuckling(c.rail, c.track, source); });
   s.Mount<VehicleParams>(
       "vehicle.", VehicleSchema(), [](Case & c) -> auto& { return c.vehicle; });
   s.AddRule("memory of the run",

@@ -1,12 +1,19 @@
 #include "track/track_schema.h"
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "integration/second_order_system.h"
 
 namespace wt {
 namespace {
+
+// Support stiffnesses: at most 1e12 N/m, five times a 1 m cube of steel (E A / L = 2.1e11):
+// a larger value is a typo, and it leaves the contact iteration without a solution.
+const Range kStiffnessRange = Range::Closed(0.0, 1e12);
 
 Schema<RailParams> MakeRailSchema() {
   Schema<RailParams> s;
@@ -51,7 +58,7 @@ std::shared_ptr<const Schema<SupportOverride>> OverrideSchema() {
       "sleepers", Range::AtLeast(1), "Sleepers (1-based) that take these values.",
       [](O & o) -> auto& { return o.sleepers; });
   s->OptionalReal(
-      "pad_stiffness", "N/m", Range::NonNegative(), "Pad stiffness.",
+      "pad_stiffness", "N/m", kStiffnessRange, "Pad stiffness.",
       [](O & o) -> auto& { return o.pad_stiffness; });
   s->OptionalReal(
       "pad_damping", "N s/m", Range::NonNegative(), "Pad damping.",
@@ -63,7 +70,7 @@ std::shared_ptr<const Schema<SupportOverride>> OverrideSchema() {
       "ballast_mass", "kg", Range::Positive(), "Ballast layer masses, top down.",
       [](O & o) -> auto& { return o.ballast_mass; });
   s->OptionalRealList(
-      "ballast_stiffness", "N/m", Range::NonNegative(),
+      "ballast_stiffness", "N/m", kStiffnessRange,
       "Vertical stiffnesses sleeper-layer 1, ..., layer L-ground. A voided "
       "(hanging) sleeper has a small first value.",
       [](O & o) -> auto& { return o.ballast_stiffness; });
@@ -71,8 +78,7 @@ std::shared_ptr<const Schema<SupportOverride>> OverrideSchema() {
       "ballast_damping", "N s/m", Range::NonNegative(), "Vertical dampings, same pairs.",
       [](O & o) -> auto& { return o.ballast_damping; });
   s->OptionalRealList(
-      "shear_stiffness", "N/m", Range::NonNegative(),
-      "Shear stiffness to the next sleeper's layers.",
+      "shear_stiffness", "N/m", kStiffnessRange, "Shear stiffness to the next sleeper's layers.",
       [](O & o) -> auto& { return o.shear_stiffness; });
   s->OptionalRealList(
       "shear_damping", "N s/m", Range::NonNegative(), "Shear damping to the next sleeper's layers.",
@@ -133,7 +139,7 @@ void CheckSupports(const TrackParams& track, const std::string& source) {
 void DeclareSupport(Schema<TrackParams>& s) {
   using T = TrackParams;
   s.Real(
-      "support.pad_stiffness", "N/m", Range::NonNegative(), "Pad stiffness k_pad, rail to sleeper.",
+      "support.pad_stiffness", "N/m", kStiffnessRange, "Pad stiffness k_pad, rail to sleeper.",
       [](T & t) -> auto& { return t.support.pad_stiffness; });
   s.Real(
       "support.pad_damping", "N s/m", Range::NonNegative(), "Pad damping C_pad.",
@@ -147,7 +153,7 @@ void DeclareSupport(Schema<TrackParams>& s) {
       "length sets the number of layers L.",
       [](T & t) -> auto& { return t.support.ballast_mass; });
   s.RealList(
-      "support.ballast_stiffness", "N/m", Range::NonNegative(),
+      "support.ballast_stiffness", "N/m", kStiffnessRange,
       "Vertical stiffnesses k_s01 (sleeper-layer 1), k_s12, ..., k_sL(L+1) (layer "
       "L-ground): L+1 values.",
       [](T & t) -> auto& { return t.support.ballast_stiffness; });
@@ -156,7 +162,7 @@ void DeclareSupport(Schema<TrackParams>& s) {
       "Vertical dampings C_s01, ..., same pairs: L+1 values.",
       [](T & t) -> auto& { return t.support.ballast_damping; });
   s.RealList(
-      "support.shear_stiffness", "N/m", Range::NonNegative(),
+      "support.shear_stiffness", "N/m", kStiffnessRange,
       "Shear stiffness k_s11..k_sLL between the same layer of neighbouring columns: L "
       "values.",
       [](T & t) -> auto& { return t.support.shear_stiffness; });
@@ -216,6 +222,32 @@ const Schema<RailParams>& RailSchema() {
 const Schema<TrackParams>& TrackSchema() {
   static const Schema<TrackParams> schema = MakeTrackSchema();
   return schema;
+}
+
+void CheckRailBuckling(const RailParams& rail, const TrackParams& track,
+                       const std::string& source) {
+  if (rail.axial_force >= 0.0) return;                              // tension
+  const double bending = rail.youngs_modulus * rail.second_moment;  // E_R J_R, N m^2
+  // The rail's lowest buckling loads: the Euler load of one bay pinned at its sleepers,
+  // pi^2 EJ / L^2, and that of a beam on an elastic foundation of modulus k_f, 2 sqrt(k_f EJ)
+  // (Hetenyi), with k_f the continuous foundation plus the discrete supports' series stiffness
+  // (pad and ballast layers to the ground) per sleeper spacing.
+  constexpr double kPi = 3.14159265358979323846;
+  const double bay = track.sleeper_spacing;
+  double foundation = rail.foundation_stiffness;
+  if (track.discrete_supports) {
+    double compliance = track.support.pad_stiffness > 0 ? 1.0 / track.support.pad_stiffness : 0;
+    for (double k : track.support.ballast_stiffness) compliance += k > 0 ? 1.0 / k : 0.0;
+    if (compliance > 0) foundation += 1.0 / compliance / bay;
+  }
+  double critical = 2.0 * std::sqrt(foundation * bending);
+  if (track.discrete_supports) critical = std::min(critical, kPi * kPi * bending / (bay * bay));
+  if (-rail.axial_force >= critical)
+    throw InputError(source, "rail.axial_force",
+                     "a compression of " + FormatSignificant(-rail.axial_force, 4) +
+                         " N reaches the rail's buckling load " + FormatSignificant(critical, 4) +
+                         " N (the lower of pi^2 E_R J_R / L_p^2 for one bay and 2 sqrt(k_f E_R "
+                         "J_R) on its supports); a rail's thermal force is about 1e6 N");
 }
 
 void CheckRailFoundation(const RailParams& rail, const TrackParams& track,

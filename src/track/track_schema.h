@@ -18,6 +18,8 @@ int MaxContactElements();
 
 // The rule across [rail] and [track]: a rail without discrete supports needs a foundation
 // (k_S > 0 of eq. 3) or supported ends. Throws InputError.
+// A compressive rail.axial_force below the rail's buckling load (throws InputError naming it).
+void CheckRailBuckling(const RailParams& rail, const TrackParams& track, const std::string& source);
 void CheckRailFoundation(const RailParams& rail, const TrackParams& track,
                          const std::string& source);
 

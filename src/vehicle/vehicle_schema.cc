@@ -53,7 +53,8 @@ Schema<VehicleParams> MakeVehicleSchema() {
       "contact; 'none' = ignored.",
       [](V & v) -> auto& { return v.contact_damper; });
   s.Real(
-      "speed_kmh", "km/h", Range::Positive(), "Running speed V.",
+      "speed_kmh", "km/h", Range{0.0, 1000.0, true, false},
+      "Running speed V (at most 1000 km/h: faster than any railway vehicle is a typo).",
       [](V & v) -> auto& { return v.speed_kmh; });
   s.Real(
       "start_position", "m", Range::NonNegative(),

@@ -474,3 +474,49 @@ TEST(IoCaseValidate, ContactZoneElementLimitMatchesTheContactSolve) {
 
 }  // namespace
 }  // namespace wt
+
+// Values a typo makes implausible are refused naming the key that is wrong, not a rule
+// downstream of it (issue 13: speed 1e308 km/h blamed track.elements_per_bay through the
+// memory estimate; a pad stiffness of 1e300 N/m and a compression of 1e12 N failed in the
+// contact iteration with advice to reduce the time step).
+namespace wt {
+namespace {
+
+std::string WhereLoadFails(const std::vector<std::string>& overrides) {
+  try {
+    LoadCase(kPaperCase, overrides);
+  } catch (const InputError& e) {
+    return e.where() + ": " + e.reason();
+  }
+  return "(loaded)";
+}
+
+TEST(IoCaseImplausible, AnAbsurdValueIsBlamedOnItsOwnKey) {
+  EXPECT_EQ(WhereLoadFails({"vehicle.speed_kmh=1e308"}).rfind("vehicle.speed_kmh: must be", 0), 0u);
+  EXPECT_EQ(WhereLoadFails({"track.support.pad_stiffness=1e300"})
+                .rfind("track.support.pad_stiffness: must be [0, 1e+12]", 0),
+            0u);
+  EXPECT_EQ(WhereLoadFails({"track.support.ballast_stiffness[1]=1e13"})
+                .rfind("track.support.ballast_stiffness", 0),
+            0u);
+}
+
+// The buckling load of the paper's rail (E_R J_R = 206e9 x 3.54e-5 = 7.29e6 N m^2) on its
+// supports: series stiffness of the pad (140 MN/m) and the four ballast springs
+// (180, 170, 160, 150 MN/m) = 31.75 MN/m per 0.5435 m bay, k_f = 5.84e7 N/m^2, so
+// 2 sqrt(k_f E_R J_R) = 4.13e7 N (by hand); the bay's Euler load pi^2 E_R J_R / L^2 = 2.44e8 N
+// is higher.
+TEST(IoCaseImplausible, ACompressionBeyondTheBucklingLoadIsRefused) {
+  const std::string error = WhereLoadFails({"rail.axial_force=-1e12"});
+  EXPECT_EQ(error.rfind("rail.axial_force: a compression of 1e+12 N reaches the rail's buckling "
+                        "load 4.1",
+                        0),
+            0u)
+      << error;
+  EXPECT_EQ(WhereLoadFails({"rail.axial_force=-4e7"}), "(loaded)");  // just below
+  EXPECT_EQ(WhereLoadFails({"rail.axial_force=-1e6"}), "(loaded)");  // a thermal force
+  EXPECT_EQ(WhereLoadFails({"rail.axial_force=1e12"}), "(loaded)");  // tension never buckles
+}
+
+}  // namespace
+}  // namespace wt
