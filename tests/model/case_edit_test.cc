@@ -83,7 +83,7 @@ TEST(CaseEdit, SetChecksTheRangeWithTheDecodersWording) {
     ADD_FAILURE() << "a negative stiffness was accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "track.support.ballast_stiffness[1]");
-    EXPECT_EQ(e.reason(), "must be >= 0, got -1");
+    EXPECT_EQ(e.reason(), "must be [0, 1e+12], got -1");
   }
   EXPECT_EQ(c.track.support.ballast_stiffness[1], 2.5e8);  // unchanged by the refused edit
 }
