@@ -236,7 +236,7 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
   CalibrationSpec spec = LoadCalibrationSpec(options.spec_file, options.overrides);
   const fs::path out = options.out.empty() ? fs::path("runs") / spec.name : fs::path(options.out);
   CalibrationProblem problem(spec);
-  StagedDirectory staged(out, options.overwrite);
+  StagedDirectory staged(out, {options.overwrite, options.force_delete, "calibrate"});
   std::cerr << "calibrate: " << problem.num_parameters() << " parameters, "
             << problem.num_residuals() << " residuals, method "
             << MethodName(problem.spec().optimizer.method) << "\n";

@@ -11,6 +11,7 @@ struct CalibrateOptions {
   std::vector<std::string> overrides;  // --set on the spec
   std::string out;
   bool overwrite = false;
+  bool force_delete = false;  // --force-delete: replace any --out folder
 };
 int RunCalibrateCommand(const CalibrateOptions& options);
 

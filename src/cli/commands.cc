@@ -1,5 +1,7 @@
 #include "cli/commands.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -21,10 +23,79 @@
 namespace wt {
 namespace fs = std::filesystem;
 
+namespace {
+
+// Above this estimated CSV output a run says how much it will write (stderr, one line).
+constexpr double kOutputWarningBytes = 200e6;
+// Average bytes of one CSV number: 9 significant digits, sign, point, exponent, separator.
+constexpr double kBytesPerCsvNumber = 15.0;
+
+std::string Gigabytes(double bytes) {
+  std::ostringstream text;
+  text.precision(3);
+  text << bytes / 1e9 << " GB";
+  return text.str();
+}
+
+// The CSV files of a run folder: rows (every output.every-th step) and columns, from the case's
+// output settings (model/run_output.cc writes them).
+struct OutputEstimate {
+  double rows = 0, columns = 0, bytes = 0;
+};
+
+OutputEstimate EstimateOutput(const Case& c) {
+  const double steps = std::ceil(c.simulation.duration / c.simulation.time_step);
+  const double layers = static_cast<double>(c.track.support.ballast_mass.size());
+  OutputEstimate e;
+  e.rows = std::floor(steps / std::max(1, c.output.every)) + 1;
+  e.columns = 3.0 * (c.output.rail_nodes.size() + c.output.rail_positions.size()) +
+              (c.track.discrete_supports ? c.output.sleepers.size() * (1 + layers) : 0.0) +
+              2.0 * c.vehicle.masses.size() + 1 + 6 + 4;  // + contact.csv, the time columns
+  const double snapshots = steps / std::max(1, c.output.load_distribution_every);
+  e.bytes = (e.rows * e.columns + snapshots * (c.contact.points + 2)) * kBytesPerCsvNumber;
+  return e;
+}
+
+// Refuses a run above --max-output-gb, warns above kOutputWarningBytes.
+void CheckOutputSize(const Case& c, const SimulateOptions& options) {
+  const OutputEstimate e = EstimateOutput(c);
+  std::ostringstream figures;
+  figures.precision(10);
+  figures << "about " << Gigabytes(e.bytes) << " of CSV (" << e.rows << " rows x " << e.columns
+          << " columns)";
+  if (e.bytes > options.max_output_gb * 1e9)
+    throw InputError(options.case_file, "--max-output-gb",
+                     "the run would write " + figures.str() + ", above the limit of " +
+                         Gigabytes(options.max_output_gb * 1e9) +
+                         "; raise output.every, shorten simulation.duration, list fewer "
+                         "output.rail_nodes, or raise --max-output-gb");
+  if (e.bytes > kOutputWarningBytes)
+    std::cerr << "wheeltrack: warning: the run will write " << figures.str() << "\n";
+}
+
+// Refuses to start when the file system of `folder` has less free space than `bytes`.
+void CheckFreeSpace(const fs::path& folder, double bytes, const std::string& shown) {
+  std::error_code ec;
+  const fs::space_info space = fs::space(folder, ec);
+  if (ec || static_cast<double>(space.available) >= 1.05 * bytes) return;
+  throw InputError(shown, "--out",
+                   "the run would write about " + Gigabytes(bytes) + " but only " +
+                       Gigabytes(static_cast<double>(space.available)) +
+                       " is free there; the run is not started");
+}
+
+StagingOptions Staging(bool overwrite, bool force_delete, const char* command) {
+  return StagingOptions{overwrite, force_delete, command};
+}
+
+}  // namespace
+
 int RunSimulate(const SimulateOptions& options) {
   const Case c = LoadCase(options.case_file, options.overrides);
   const fs::path out = options.out.empty() ? fs::path("runs") / c.name : fs::path(options.out);
-  StagedDirectory staged(out, options.overwrite);
+  CheckOutputSize(c, options);
+  StagedDirectory staged(out, Staging(options.overwrite, options.force_delete, "simulate"));
+  CheckFreeSpace(staged.path(), EstimateOutput(c).bytes, out.string());
   Simulation simulation(c);
   const SimulationResult result = simulation.Run();
   WriteRunFolder(staged.path(), c, simulation, result);
@@ -133,8 +204,30 @@ std::vector<SweepRow> SweepCases(const SweepOptions& options, const std::string&
   return rows;
 }
 
-// Runs the rows with a case on `threads` threads, logging each outcome; returns the threads.
-int RunSweepRows(const std::string& key, int threads, std::vector<SweepRow>* rows) {
+// The threads a sweep of `rows` values runs on (--threads, 0 = every core).
+int SweepThreads(int requested, size_t rows) {
+  int threads = requested;
+  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min<int>(threads, static_cast<int>(rows)));
+}
+
+// The memory guard of a sweep: `threads` runs at once, each holding its case's histories.
+void CheckSweepMemory(const std::vector<SweepRow>& rows, int threads) {
+  double per_run = 0;
+  for (const SweepRow& r : rows)
+    if (r.input) per_run = std::max(per_run, EstimateMemoryBytes(*r.input));
+  const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGE_SIZE);
+  const double physical = pages > 0 && page_size > 0 ? static_cast<double>(pages) * page_size : 0;
+  const double limit = physical > 0 ? std::min(8e9, 0.75 * physical) : 8e9;
+  if (per_run * threads <= limit) return;
+  throw InputError("--threads", std::to_string(threads),
+                   "the sweep would need about " + Gigabytes(per_run * threads) + " of memory (" +
+                       std::to_string(threads) + " concurrent runs of " + Gigabytes(per_run) +
+                       "; limit " + Gigabytes(limit) + "); pass fewer --threads or a smaller case");
+}
+
+// Runs the rows with a case on `threads` threads, logging each outcome.
+void RunSweepRows(const std::string& key, int threads, std::vector<SweepRow>* rows) {
   std::atomic<size_t> next{0};
   std::mutex log_mutex;
   auto worker = [&]() {
@@ -156,12 +249,9 @@ int RunSweepRows(const std::string& key, int threads, std::vector<SweepRow>* row
                 << (row.ok ? "ok" : "failed: " + row.error) << "\n";
     }
   };
-  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(rows->size())));
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
-  return threads;
 }
 
 // sweep.csv: one row per value, the summary's figures or the error.
@@ -229,8 +319,10 @@ int RunSweep(const SweepOptions& options) {
     if (!first && r.input) first = &*r.input;
   const fs::path out =
       options.out.empty() ? fs::path("runs") / (first->name + "-sweep") : fs::path(options.out);
-  StagedDirectory staged(out, options.overwrite);
-  const int threads = RunSweepRows(key, options.threads, &rows);
+  const int threads = SweepThreads(options.threads, rows.size());
+  CheckSweepMemory(rows, threads);
+  StagedDirectory staged(out, Staging(options.overwrite, options.force_delete, "sweep"));
+  RunSweepRows(key, threads, &rows);
   WriteText(staged.path() / "sweep.csv", SweepCsv(key, first->vehicle.names, rows));
   WriteText(staged.path() / "sweep.json", ToJson(SweepJson(key, options.case_file, rows)));
   staged.Commit();

@@ -11,6 +11,8 @@ struct SimulateOptions {
   std::vector<std::string> overrides;  // --set key=value
   std::string out;                     // run folder; default runs/<name>
   bool overwrite = false;
+  bool force_delete = false;   // replace any existing --out folder
+  double max_output_gb = 2.0;  // refuse a run whose CSV output is estimated above this
   bool quiet = false;
 };
 int RunSimulate(const SimulateOptions& options);
@@ -21,6 +23,7 @@ struct SweepOptions {
   std::string range;  // KEY=FROM:TO:STEP
   std::string out;
   bool overwrite = false;
+  bool force_delete = false;
   int threads = 0;  // 0 = hardware concurrency
 };
 int RunSweep(const SweepOptions& options);

@@ -12,9 +12,9 @@
 
 #include "base/errors.h"
 #include "base/interrupt.h"
-#include "core/spec.h"  // calibration/
 #include "cli/calibrate.h"
 #include "cli/commands.h"
+#include "core/spec.h"  // calibration/
 #include "core/spec.h"
 #include "model/case_io.h"
 #include "report/report.h"
@@ -73,7 +73,13 @@ Command AddSimulateCommand(CLI::App& app) {
   sim->add_option("case", simulate->case_file, "Case file (TOML)")->required();
   sim->add_option("--set", simulate->overrides, "Override a setting: key=value (repeatable)");
   sim->add_option("--out", simulate->out, "Run folder (default runs/<case name>)");
-  sim->add_flag("--overwrite", simulate->overwrite, "Replace an existing run folder");
+  sim->add_flag("--overwrite", simulate->overwrite,
+                "Replace an existing run folder wheeltrack wrote (nothing a user added)");
+  sim->add_flag("--force-delete", simulate->force_delete,
+                "Replace the --out folder whatever it holds (deletes it whole)");
+  sim->add_option("--max-output-gb", simulate->max_output_gb,
+                  "Refuse a run whose CSV output is estimated above this (GB, default 2)")
+      ->check(CLI::PositiveNumber);
   sim->add_flag("--quiet", simulate->quiet, "Print nothing on success");
   sim->add_flag("--report", *report, "Also write the HTML report, RUN_DIR/report.html");
   return {sim, [simulate, report] {
@@ -95,7 +101,10 @@ Command AddSweepCommand(CLI::App& app) {
   sw->add_option("--out", sweep->out, "Sweep folder (default runs/<case name>-sweep)");
   sw->add_option("--threads", sweep->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(0, 4096));
-  sw->add_flag("--overwrite", sweep->overwrite, "Replace an existing folder");
+  sw->add_flag("--overwrite", sweep->overwrite,
+               "Replace an existing folder wheeltrack wrote (nothing a user added)");
+  sw->add_flag("--force-delete", sweep->force_delete,
+               "Replace the --out folder whatever it holds (deletes it whole)");
   sw->add_flag("--report", *report, "Also write the HTML report, DIR/report.html");
   return {sw, [sweep, report] {
             if (*report && sweep->out.empty())
@@ -129,7 +138,10 @@ Command AddCalibrateCommand(CLI::App& app) {
   cal->add_option("spec", calibrate->spec_file, "Calibration spec (TOML)")->required();
   cal->add_option("--set", calibrate->overrides, "Override a spec key: key=value (repeatable)");
   cal->add_option("--out", calibrate->out, "Result folder (default runs/<spec name>)");
-  cal->add_flag("--overwrite", calibrate->overwrite, "Replace an existing result folder");
+  cal->add_flag("--overwrite", calibrate->overwrite,
+                "Replace an existing result folder wheeltrack wrote (nothing a user added)");
+  cal->add_flag("--force-delete", calibrate->force_delete,
+                "Replace the --out folder whatever it holds (deletes it whole)");
   cal->add_flag("--report", *report, "Also write the HTML report, DIR/report.html");
   return {cal, [calibrate, report] {
             if (*report && calibrate->out.empty())

@@ -1,29 +1,313 @@
 #include "io/run_folder.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <ctime>
 #include <fstream>
+#include <iostream>
 #include <random>
+#include <sstream>
 
 #include "base/errors.h"
 #include "base/exit_cleanup.h"
 #include "base/format.h"
+#include "base/json.h"
 
 namespace wt {
 namespace fs = std::filesystem;
 
 namespace {
 
-// A run folder written by wheeltrack (or an empty folder): the only kind --overwrite replaces.
-bool IsReplaceable(const fs::path& folder) {
+// A staging folder without a marker (an older wheeltrack's, or one between its creation and its
+// marker) counts as stale only when it has not changed for this long.
+constexpr double kUnmarkedStaleSeconds = 60.0;
+
+// The file names wheeltrack writes in a run folder (simulate, sweep, calibrate, report): what a
+// legacy folder without a marker may hold.
+bool IsLegacyDataName(const std::string& relative) {
+  static const char* const kNames[] = {"summary.json",
+                                       "case.resolved.toml",
+                                       "rail.csv",
+                                       "track.csv",
+                                       "vehicle.csv",
+                                       "contact.csv",
+                                       "load_distribution.csv",
+                                       "wheel_profile.csv",
+                                       "sweep.csv",
+                                       "sweep.json",
+                                       "calibration.json",
+                                       "evaluations.csv",
+                                       "case.fitted.toml",
+                                       "spec.fitted.toml",
+                                       "report.html"};
+  for (const char* name : kNames)
+    if (relative == name) return true;
+  return relative.rfind("fitted_", 0) == 0 && relative.size() > 11 &&
+         relative.compare(relative.size() - 4, 4, ".csv") == 0 &&
+         relative.find('/') == std::string::npos;
+}
+
+bool HasLegacyResult(const fs::path& folder) {
   std::error_code ec;
-  if (fs::is_empty(folder, ec)) return true;
-  for (const char* marker : {"summary.json", "sweep.json", "calibration.json"})
-    if (fs::exists(folder / marker, ec)) return true;
+  for (const char* name : {"summary.json", "sweep.json", "calibration.json"})
+    if (fs::is_regular_file(folder / name, ec)) return true;
   return false;
+}
+
+std::string ErrnoText(int error) { return std::strerror(error); }
+
+// Field 22 of /proc/PID/stat (start time in clock ticks since boot), or -1.
+long long ProcessStartTime(long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t paren = stat.rfind(')');
+  if (paren == std::string::npos) return -1;
+  std::istringstream fields(stat.substr(paren + 1));
+  std::string field;
+  for (int index = 3; index <= 22 && fields >> field; ++index)
+    if (index == 22) return std::atoll(field.c_str());
+  return -1;
+}
+
+std::string MarkerText(const RunMarker& marker) {
+  Json json = {{"format", kRunMarkerFormat},
+               {"version", kRunMarkerVersion},
+               {"command", marker.command},
+               {"state", marker.staging ? "staging" : "complete"}};
+  if (marker.staging) {
+    json["pid"] = marker.pid;
+    json["process_start"] = marker.process_start;
+  }
+  json["files"] = marker.files;
+  return json.dump(2) + "\n";
+}
+
+// Every regular file (or other non-folder entry) below `folder`, relative, sorted.
+std::vector<std::string> FilesBelow(const fs::path& folder) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_directory(ec) && !it->is_symlink(ec)) continue;
+    files.push_back(it->path().lexically_relative(folder).generic_string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The command whose files `files` are, for a marker written without one.
+std::string GuessCommand(const std::vector<std::string>& files) {
+  for (const std::string& f : files) {
+    if (f == "summary.json") return "simulate";
+    if (f == "sweep.json") return "sweep";
+    if (f == "calibration.json") return "calibrate";
+  }
+  return "unknown";
+}
+
+// A failed write: the errno of the system call.
+struct WriteFailure {
+  int error = 0;
+};
+
+// POSIX writing, so that a failure reports the system's errno (ENOSPC, EISDIR, EACCES, ...):
+// throws WriteFailure.
+class FileWriter {
+ public:
+  explicit FileWriter(const fs::path& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd_ < 0) Fail(errno);
+  }
+  ~FileWriter() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FileWriter(const FileWriter&) = delete;
+  FileWriter& operator=(const FileWriter&) = delete;
+
+  void Write(std::string_view data) {
+    while (!data.empty()) {
+      const ssize_t written = ::write(fd_, data.data(), data.size());
+      if (written < 0 && errno == EINTR) continue;
+      if (written <= 0) Fail(written < 0 ? errno : ENOSPC);
+      data.remove_prefix(static_cast<size_t>(written));
+    }
+  }
+  void Close() {
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) Fail(errno);
+  }
+
+ private:
+  [[noreturn]] static void Fail(int error) { throw WriteFailure{error}; }
+  fs::path path_;
+  int fd_ = -1;
+};
+
+// A shell word for `rm -rf WORD`.
+std::string ShellQuoted(const std::string& text) {
+  std::string quoted = "'";
+  for (char ch : text) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return quoted + "'";
+}
+
+// True when `name` is ".X.partial-DIGITS" or ".X.partial-DIGITS.old".
+bool IsStagingName(const std::string& name) {
+  const size_t at = name.rfind(".partial-");
+  if (name.empty() || name[0] != '.' || at == std::string::npos || at < 2) return false;
+  std::string digits = name.substr(at + 9);
+  if (digits.size() > 4 && digits.compare(digits.size() - 4, 4, ".old") == 0)
+    digits.resize(digits.size() - 4);
+  return !digits.empty() &&
+         std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+}
+
+// Why the staging folder `folder` is stale, or "" when its run may still be writing it.
+std::string StaleReason(const fs::path& folder) {
+  const std::optional<RunMarker> marker = ReadRunMarker(folder);
+  if (marker && marker->staging && marker->pid > 0) {
+    if (::kill(static_cast<pid_t>(marker->pid), 0) != 0 && errno == ESRCH)
+      return "process " + std::to_string(marker->pid) + " that wrote it is gone";
+    const long long start = ProcessStartTime(marker->pid);
+    if (start >= 0 && start != marker->process_start)
+      return "process " + std::to_string(marker->pid) +
+             " that wrote it is gone (its pid is reused)";
+    return "";
+  }
+  struct stat info {};
+  if (::lstat(folder.c_str(), &info) != 0) return "";
+  if (std::difftime(std::time(nullptr), info.st_ctime) < kUnmarkedStaleSeconds) return "";
+  return marker ? "left by a run that stopped while replacing a folder"
+                : "it has no running owner (no marker: an older wheeltrack's)";
 }
 
 }  // namespace
 
-StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite) : overwrite_(overwrite) {
+std::optional<RunMarker> ReadRunMarker(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_regular_file(folder / kRunMarkerFile, ec)) return std::nullopt;
+  std::ifstream in(folder / kRunMarkerFile, std::ios::binary);
+  const Json json = Json::parse(in, nullptr, false);
+  try {
+    if (!json.is_object() || json.value("format", "") != kRunMarkerFormat ||
+        json.value("version", 0) != kRunMarkerVersion || !json.contains("files") ||
+        !json["files"].is_array())
+      return std::nullopt;
+    RunMarker marker;
+    marker.command = json.value("command", "");
+    marker.staging = json.value("state", "") == "staging";
+    marker.pid = json.value("pid", 0L);
+    marker.process_start = json.value("process_start", 0LL);
+    for (const Json& file : json["files"]) marker.files.push_back(file.get<std::string>());
+    return marker;
+  } catch (const Json::exception&) {  // a field of the wrong type
+    return std::nullopt;
+  }
+}
+
+bool IsWheeltrackReport(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  return head.find(kReportGeneratorTag) != std::string::npos;
+}
+
+std::string WhyNotReplaceable(const fs::path& folder) {
+  std::error_code ec;
+  if (fs::is_empty(folder, ec)) return "";
+  const std::optional<RunMarker> marker = ReadRunMarker(folder);
+  if (!marker && !HasLegacyResult(folder))
+    return "it has no " + std::string(kRunMarkerFile) +
+           " marker and no summary.json, sweep.json or calibration.json";
+  for (const std::string& file : FilesBelow(folder)) {
+    if (marker && (file == kRunMarkerFile || std::find(marker->files.begin(), marker->files.end(),
+                                                       file) != marker->files.end()))
+      continue;
+    if (!marker && IsLegacyDataName(file)) continue;
+    if (IsWheeltrackReport(folder / file)) continue;
+    return "it holds '" + file + "', which wheeltrack did not write";
+  }
+  return "";
+}
+
+bool IsRunFolderDataFile(const fs::path& file) {
+  const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  const std::string name = file.filename().string();
+  if (name == kRunMarkerFile) return true;
+  if (const std::optional<RunMarker> marker = ReadRunMarker(folder))
+    return std::find(marker->files.begin(), marker->files.end(), name) != marker->files.end() &&
+           name != "report.html";
+  return HasLegacyResult(folder) && IsLegacyDataName(name) && name != "report.html";
+}
+
+std::vector<std::pair<fs::path, std::string>> StaleStagingFolders(const fs::path& parent) {
+  std::vector<std::pair<fs::path, std::string>> stale;
+  std::error_code ec;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!IsStagingName(it->path().filename().string()) || it->is_symlink(ec) ||
+        !it->is_directory(ec))
+      continue;
+    const std::string reason = StaleReason(it->path());
+    if (!reason.empty()) stale.emplace_back(it->path(), reason);
+  }
+  std::sort(stale.begin(), stale.end());
+  return stale;
+}
+
+void StagedDirectory::CheckExistingTarget(const std::string& shown) const {
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(target_, ec);
+  if (!fs::exists(status)) return;
+  if (!options_.overwrite && !options_.force_delete)
+    throw InputError(shown, "--out",
+                     "the output folder already exists; choose another or pass --overwrite");
+  if (!fs::is_directory(status))
+    throw InputError(shown, "--out", "exists and is not a folder; it is left untouched");
+  const fs::path cwd = fs::current_path(ec);
+  const std::string relation = cwd.lexically_relative(target_).generic_string();
+  if (!ec && (relation == "." || (!relation.empty() && relation.rfind("..", 0) != 0)))
+    throw InputError(shown, "--out",
+                     "is the current folder or holds it; it is never replaced, not even with "
+                     "--force-delete");
+  if (options_.force_delete) return;
+  const std::string why = WhyNotReplaceable(target_);
+  if (!why.empty())
+    throw InputError(shown, "--out",
+                     "--overwrite only replaces a wheeltrack run folder, and " + why +
+                         "; the folder is left untouched (move that away, or pass "
+                         "--force-delete to delete the whole folder)");
+}
+
+void StagedDirectory::CreateParents() {
+  std::error_code ec;
+  for (fs::path p = target_.parent_path(); !p.empty() && !fs::exists(fs::symlink_status(p, ec));
+       p = p.parent_path()) {
+    created_parents_.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(target_.parent_path(), ec);
+  if (ec) {
+    const std::string reason = ec.message();
+    RemoveCreatedParents();
+    throw InputError(target_.parent_path().string(), "--out",
+                     "cannot create the folder: " + reason);
+  }
+}
+
+void StagedDirectory::RemoveCreatedParents() noexcept {
+  std::error_code ec;
+  for (const fs::path& p : created_parents_) fs::remove(p, ec);  // only empty ones go
+  created_parents_.clear();
+}
+
+StagedDirectory::StagedDirectory(const fs::path& target, const StagingOptions& options)
+    : options_(options) {
   std::error_code ec;
   const std::string shown = target.string();
   if (target.empty()) throw InputError("--out", "", "the output folder name is empty");
@@ -33,31 +317,31 @@ StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite) : overw
   const std::string name = target_.filename().string();
   if (name.empty() || name == "." || name == "..")
     throw InputError(shown, "--out", "name a folder to create, not '" + shown + "'");
-  const fs::file_status status = fs::status(target_, ec);
-  if (fs::exists(status)) {
-    if (!overwrite_)
-      throw InputError(shown, "--out",
-                       "the output folder already exists; choose another or pass --overwrite");
-    if (!fs::is_directory(status))
-      throw InputError(shown, "--out", "exists and is not a folder; it is left untouched");
-    if (!IsReplaceable(target_))
-      throw InputError(
-          shown, "--out",
-          "--overwrite only replaces a wheeltrack run folder (with summary.json or "
-          "sweep.json or calibration.json) or an empty folder; this one is left untouched");
-  }
+  CheckExistingTarget(shown);
   const fs::path parent = target_.parent_path();
-  fs::create_directories(parent, ec);
-  if (ec) throw InputError(parent.string(), "--out", "cannot create the folder: " + ec.message());
+  CreateParents();
+  for (const auto& [folder, reason] : StaleStagingFolders(parent))
+    std::cerr << "wheeltrack: warning: " << folder.string()
+              << " is a stale staging folder: " << reason
+              << "; wheeltrack never removes it: rm -rf " << ShellQuoted(folder.string()) << "\n";
   std::random_device random;
-  std::string staging_name = ".";
-  staging_name += name;
-  staging_name += ".partial-";
-  staging_name += std::to_string(random() % 1000000);
-  staging_ = parent / staging_name;
+  staging_ = parent / ("." + name + ".partial-" + std::to_string(random() % 1000000));
   fs::create_directory(staging_, ec);
-  if (ec) throw InputError(parent.string(), "--out", "the folder is not writable: " + ec.message());
+  if (ec) {
+    RemoveCreatedParents();
+    throw InputError(parent.string(), "--out", "the folder is not writable: " + ec.message());
+  }
   cleanup_token_ = RegisterExitCleanup(staging_);
+  RunMarker marker{
+      options_.command, true, static_cast<long>(getpid()), ProcessStartTime(getpid()), {}};
+  try {
+    WriteText(staging_ / kRunMarkerFile, MarkerText(marker));
+  } catch (const InputError&) {
+    UnregisterExitCleanup(cleanup_token_);
+    fs::remove_all(staging_, ec);
+    RemoveCreatedParents();
+    throw;
+  }
 }
 
 StagedDirectory::~StagedDirectory() {
@@ -65,15 +349,24 @@ StagedDirectory::~StagedDirectory() {
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
+  RemoveCreatedParents();
 }
 
 void StagedDirectory::Commit() {
+  std::vector<std::string> files = FilesBelow(staging_);
+  files.erase(std::remove(files.begin(), files.end(), kRunMarkerFile), files.end());
+  const std::string command = options_.command.empty() ? GuessCommand(files) : options_.command;
+  WriteText(staging_ / kRunMarkerFile, MarkerText(RunMarker{command, false, 0, 0, files}));
   std::error_code ec;
   fs::path old;
-  if (fs::exists(target_, ec)) {
-    if (!overwrite_)
+  size_t deleted_files = 0;
+  if (fs::exists(fs::symlink_status(target_, ec))) {
+    if (!options_.overwrite && !options_.force_delete)
       throw InputError(target_.string(), "--out",
                        "the output folder appeared during the run; the results are discarded");
+    // Checked again: a file may have been added to it during the run.
+    CheckExistingTarget(target_.string());
+    if (options_.force_delete) deleted_files = FilesBelow(target_).size();
     // Next to the staging folder, under a name no user folder has.
     old = staging_.string() + ".old";
     fs::rename(target_, old, ec);
@@ -86,22 +379,41 @@ void StagedDirectory::Commit() {
   }
   committed_ = true;
   UnregisterExitCleanup(cleanup_token_);
-  if (!old.empty()) fs::remove_all(old, ec);
+  if (old.empty()) return;
+  fs::remove_all(old, ec);
+  if (options_.force_delete)
+    std::cerr << "wheeltrack: warning: --force-delete: deleted the previous " << target_.string()
+              << " with everything in it (" << deleted_files << " files)\n";
 }
 
+namespace {
+
+// Writes `text` to `path`: 0, or the errno of the failure.
+int TryWriteText(const fs::path& path, std::string_view text) {
+  try {
+    FileWriter out(path);
+    out.Write(text);
+    out.Close();
+    return 0;
+  } catch (const WriteFailure& failure) {
+    return failure.error;
+  }
+}
+
+}  // namespace
+
 void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw InputError(path.string(), "", "cannot write the file");
+  if (const int error = TryWriteText(path, text))
+    throw InputError(path.string(), "", "cannot write the file: " + ErrnoText(error));
 }
 
 void WriteCsv(const fs::path& path, std::span<const double> first_values,
-              std::span<const Channel> channels, const std::string& first_column) {
-  std::ofstream out(path, std::ios::binary);
+              std::span<const Channel> channels, const std::string& first_column) try {
+  FileWriter out(path);
   std::string line = first_column;
   for (const Channel& c : channels) line += "," + c.name + " [" + c.unit + "]";
   line += "\n";
-  out << line;
+  out.Write(line);
   std::string block;
   block.reserve(1 << 20);
   for (size_t row = 0; row < first_values.size(); ++row) {
@@ -112,12 +424,14 @@ void WriteCsv(const fs::path& path, std::span<const double> first_values,
     }
     block += '\n';
     if (block.size() > (1 << 20) - 4096) {
-      out << block;
+      out.Write(block);
       block.clear();
     }
   }
-  out << block;
-  if (!out) throw InputError(path.string(), "", "cannot write the file");
+  out.Write(block);
+  out.Close();
+} catch (const WriteFailure& failure) {
+  throw InputError(path.string(), "", "cannot write the file: " + ErrnoText(failure.error));
 }
 
 void WriteCsvAtomically(const fs::path& path, std::span<const double> first_values,
@@ -133,7 +447,24 @@ void WriteCsvAtomically(const fs::path& path, std::span<const double> first_valu
   fs::rename(partial, path, ec);
   if (ec) {
     fs::remove(partial, ec);
-    throw InputError(path.string(), "", "cannot write the file");
+    throw InputError(path.string(), "", "cannot write the file: " + ec.message());
+  }
+}
+
+void WriteTextAtomically(const fs::path& path, const std::string& text, const std::string& what,
+                         const std::string& option) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw InputError(path.string(), option, "cannot write the " + what + ": " + ErrnoText(EISDIR));
+  const fs::path partial = path.string() + ".partial-" + std::to_string(getpid());
+  if (const int error = TryWriteText(partial, text)) {
+    fs::remove(partial, ec);
+    throw InputError(path.string(), option, "cannot write the " + what + ": " + ErrnoText(error));
+  }
+  fs::rename(partial, path, ec);
+  if (ec) {
+    fs::remove(partial, ec);
+    throw InputError(path.string(), option, "cannot write the " + what + ": " + ec.message());
   }
 }
 

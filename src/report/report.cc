@@ -1,12 +1,13 @@
 #include "report/report.h"
 
-#include <unistd.h>
-
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 
 #include "base/errors.h"
+#include "io/run_folder.h"
 #include "report/assets.h"
 #include "report/folder_data.h"
 
@@ -149,26 +150,30 @@ std::string RenderReportHtml(const Json& data) {
   return FillTemplate(assets.template_html, parts, blob.size() + uplot_script.size() + 65536);
 }
 
+// The one place a report may go: not over a user's file (only over a report wheeltrack wrote),
+// not over a data file of a run folder, not over a folder.
+void CheckReportTarget(const fs::path& target, const std::string& option) {
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(target, ec);
+  if (fs::is_directory(status) || (fs::is_symlink(status) && fs::is_directory(target, ec)))
+    throw InputError(target.string(), option,
+                     std::string("cannot write the report: ") + std::strerror(EISDIR));
+  if (IsRunFolderDataFile(target))
+    throw InputError(target.string(), option,
+                     "names a data file of its run folder; it is left untouched (write the "
+                     "report to report.html or another new file)");
+  if (fs::exists(status) && !IsWheeltrackReport(target))
+    throw InputError(target.string(), option,
+                     "exists and is not a report wheeltrack wrote; it is left untouched (choose "
+                     "another file or remove it)");
+}
+
 fs::path WriteReport(const fs::path& folder, const fs::path& out, const ReportOptions& options) {
   const fs::path target = out.empty() ? folder / "report.html" : out;
+  const std::string option = out.empty() ? "" : "-o";
+  CheckReportTarget(target, option);
   const std::string html = RenderReportHtml(BuildReportData(folder, options));
-  const fs::path partial = target.string() + ".partial-" + std::to_string(getpid());
-  {
-    std::ofstream file(partial, std::ios::binary);
-    file << html;
-    file.close();
-    if (!file) {
-      std::error_code ec;
-      fs::remove(partial, ec);
-      throw InputError(target.string(), "", "cannot write the report");
-    }
-  }
-  std::error_code ec;
-  fs::rename(partial, target, ec);
-  if (ec) {
-    fs::remove(partial, ec);
-    throw InputError(target.string(), "", "cannot write the report: " + ec.message());
-  }
+  WriteTextAtomically(target, html, "report", option);
   return target;
 }
 
