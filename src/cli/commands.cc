@@ -84,17 +84,13 @@ void CheckFreeSpace(const fs::path& folder, double bytes, const std::string& sho
                        " is free there; the run is not started");
 }
 
-StagingOptions Staging(bool overwrite, bool force_delete, const char* command) {
-  return StagingOptions{overwrite, force_delete, command};
-}
-
 }  // namespace
 
 int RunSimulate(const SimulateOptions& options) {
   const Case c = LoadCase(options.case_file, options.overrides);
   const fs::path out = options.out.empty() ? fs::path("runs") / c.name : fs::path(options.out);
   CheckOutputSize(c, options);
-  StagedDirectory staged(out, Staging(options.overwrite, options.force_delete, "simulate"));
+  StagedDirectory staged(out, {options.overwrite, options.force_delete, "simulate"});
   CheckFreeSpace(staged.path(), EstimateOutput(c).bytes, out.string());
   Simulation simulation(c);
   const SimulationResult result = simulation.Run();
@@ -321,7 +317,7 @@ int RunSweep(const SweepOptions& options) {
       options.out.empty() ? fs::path("runs") / (first->name + "-sweep") : fs::path(options.out);
   const int threads = SweepThreads(options.threads, rows.size());
   CheckSweepMemory(rows, threads);
-  StagedDirectory staged(out, Staging(options.overwrite, options.force_delete, "sweep"));
+  StagedDirectory staged(out, {options.overwrite, options.force_delete, "sweep"});
   RunSweepRows(key, threads, &rows);
   WriteText(staged.path() / "sweep.csv", SweepCsv(key, first->vehicle.names, rows));
   WriteText(staged.path() / "sweep.json", ToJson(SweepJson(key, options.case_file, rows)));

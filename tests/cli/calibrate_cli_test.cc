@@ -182,12 +182,13 @@ TEST(CliCalibrateGoodPath, SynthThenCalibrateWritesTheResultFolder) {
       RunWheeltrack({"calibrate", "spec.toml", "--out", out.string()}, scratch.path());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("wheel.defect.depth = "), std::string::npos) << run.out;
-  // Exactly the four result files, and no staging folder next to the result.
+  // Exactly the result files and the ownership marker, and no staging folder next to them.
   std::set<std::string> files;
   for (const auto& entry : fs::directory_iterator(out))
     files.insert(entry.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{"calibration.json", "evaluations.csv", "fitted_s8.csv",
-                                          "case.fitted.toml", "spec.fitted.toml"}));
+  EXPECT_EQ(files,
+            (std::set<std::string>{".wheeltrack-run.json", "calibration.json", "evaluations.csv",
+                                   "fitted_s8.csv", "case.fitted.toml", "spec.fitted.toml"}));
   EXPECT_EQ(scratch.Entries(), (std::set<std::string>{"trace.csv", "spec.toml", "out"}));
 
   // calibration.json
