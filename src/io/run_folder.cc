@@ -88,14 +88,18 @@ std::string MarkerText(const RunMarker& marker) {
   return json.dump(2) + "\n";
 }
 
-// Every regular file (or other non-folder entry) below `folder`, relative, sorted.
-std::vector<std::string> FilesBelow(const fs::path& folder) {
+// Every regular file (or other non-folder entry) below `folder`, relative, sorted; `error` (when
+// given) gets the reason the listing stopped early, e.g. an unreadable subfolder.
+std::vector<std::string> FilesBelow(const fs::path& folder, std::string* error = nullptr) {
   std::vector<std::string> files;
   std::error_code ec;
   for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->is_directory(ec) && !it->is_symlink(ec)) continue;
+    const fs::file_status status = it->symlink_status(ec);
+    if (ec) break;
+    if (fs::is_directory(status)) continue;
     files.push_back(it->path().lexically_relative(folder).generic_string());
   }
+  if (ec && error) *error = ec.message();
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -225,7 +229,10 @@ std::string WhyNotReplaceable(const fs::path& folder) {
   if (!marker && !HasLegacyResult(folder))
     return "it has no " + std::string(kRunMarkerFile) +
            " marker and no summary.json, sweep.json or calibration.json";
-  for (const std::string& file : FilesBelow(folder)) {
+  std::string error;
+  const std::vector<std::string> files = FilesBelow(folder, &error);
+  if (!error.empty()) return "it cannot be listed whole (" + error + ")";
+  for (const std::string& file : files) {
     if (marker && (file == kRunMarkerFile || std::find(marker->files.begin(), marker->files.end(),
                                                        file) != marker->files.end()))
       continue;
