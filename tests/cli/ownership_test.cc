@@ -252,5 +252,56 @@ TEST(CliOwnership, SweepMemoryGuardCountsTheConcurrentRuns) {
   EXPECT_TRUE(scratch.Entries().empty());  // refused before the folder was staged
 }
 
+TEST(CliOwnership, CalibrateTakesForceDeleteAndMarksItsFolder) {
+  ScratchDir scratch("own-calibrate");
+  const fs::path twin = kSourceDir / "data/cases/twin-short.toml";
+  const RunResult synth = RunWheeltrack(
+      {"synth", twin.string(), "--channel", "s8=rail_accel:node=71", "--rate", "25600", "--noise",
+       "10", "--seed", "3", "--out", (scratch.path() / "trace.csv").string()},
+      scratch.path());
+  ASSERT_EQ(synth.exit_code, 0) << synth.err;
+  // One free parameter and two iterations: the folder handling is what is tested.
+  std::string spec = R"(format_version = 1
+name = "tiny"
+base_case = "{case}"
+[[parameter]]
+key = "wheel.defect.depth"
+initial = 0.0013
+lower = 0.0003
+upper = 0.003
+[[trace]]
+file = "trace.csv"
+[[trace.channel]]
+column = "s8"
+output = "rail_accel"
+node = 71
+noise_sd = 10.0
+[optimizer]
+method = "ceres_lm"
+max_iterations = 2
+)";
+  spec.replace(spec.find("{case}"), 6, twin.string());
+  WriteFile(scratch.path() / "spec.toml", spec);
+  const fs::path folder = scratch.path() / "work";
+  WriteUserFolder(folder);
+  const RunResult refused = RunWheeltrack(
+      {"calibrate", "spec.toml", "--overwrite", "--out", folder.string()}, scratch.path());
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("'src/main.c', which wheeltrack did not write"), std::string::npos)
+      << refused.err;
+  ExpectUserFolderIntact(folder);
+
+  const RunResult forced = RunWheeltrack(
+      {"calibrate", "spec.toml", "--force-delete", "--out", folder.string()}, scratch.path());
+  ASSERT_TRUE(forced.exit_code == 0 || forced.exit_code == 4) << forced.err;
+  EXPECT_NE(forced.err.find("wheeltrack: warning: --force-delete: deleted the previous"),
+            std::string::npos)
+      << forced.err;
+  EXPECT_FALSE(fs::exists(folder / "thesis.tex"));
+  const std::string marker = ReadFile(folder / ".wheeltrack-run.json");
+  EXPECT_NE(marker.find("\"command\": \"calibrate\""), std::string::npos) << marker;
+  EXPECT_NE(marker.find("\"calibration.json\""), std::string::npos) << marker;
+}
+
 }  // namespace
 }  // namespace wt::cli_test
