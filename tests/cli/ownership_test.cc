@@ -218,6 +218,24 @@ TEST(CliOwnership, AnOutputAboveMaxOutputGbIsRefusedBeforeAnythingIsWritten) {
   EXPECT_TRUE(scratch.Entries().empty());
 }
 
+TEST(CliOwnership, AnOutputAbove200MbIsAnnouncedBeforeTheRun) {
+  ScratchDir scratch("own-warn-output");
+  std::error_code ec;
+  if (fs::space(scratch.path(), ec).available < 2e9) GTEST_SKIP() << "under 2 GB free";
+  // The 2M steps of every output (about 1.6 GB written), made to fail at its first step:
+  // the warning comes before the computation, and the failed run leaves nothing.
+  const RunResult result =
+      RunWheeltrack({"simulate", kPaperCase.string(), "--set", "simulation.time_step=2e-7", "--set",
+                     "contact.max_iterations=1", "--set", "contact.newton_tolerance=1e-30", "--out",
+                     (scratch.path() / "run").string()},
+                    scratch.path());
+  EXPECT_EQ(result.exit_code, 4) << result.err;
+  EXPECT_EQ(FirstLine(result.err),
+            "wheeltrack: warning: the run will write about 1.74 GB of CSV (2000002 rows x 54 "
+            "columns)");
+  EXPECT_TRUE(scratch.Entries().empty());
+}
+
 TEST(CliOwnership, SweepOverwriteRefusesAUserFolderToo) {
   ScratchDir scratch("own-sweep");
   const fs::path folder = scratch.path() / "work";
