@@ -66,9 +66,14 @@ TEST(CliInterrupt, SimulateStopsOnSigtermWith130AndLeavesNoFolder) {
 // channels.
 TEST(CliInterrupt, ALongRunStopsWhileItsBuffersAreAllocated) {
   ScratchDir dir("interrupt-long");
+  // simulate refuses to start a run whose ~7 GB of CSV the disk cannot take.
+  std::error_code ec;
+  const fs::space_info space = fs::space(dir.path(), ec);
+  if (ec || space.available < 10e9) GTEST_SKIP() << "less than 10 GB free for the estimate";
   const Signalled s = RunAndSignal(
       dir.path(),
-      "simulate " + ShellQuote(kPaperCase.string()) + " --set simulation.time_step=5e-8 --out run",
+      "simulate " + ShellQuote(kPaperCase.string()) +
+          " --set simulation.time_step=5e-8 --max-output-gb 100 --out run",  // ~7 GB of CSV
       "TERM", 1.5);
   EXPECT_EQ(s.status, 130) << s.err;
   EXPECT_LT(s.wall_s, 1.5 + kExitWithinS);
