@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "base/errors.h"
+#include "base/interrupt.h"
 #include "io/run_folder.h"
 #include "report/assets.h"
 #include "report/folder_data.h"
@@ -173,6 +174,7 @@ fs::path WriteReport(const fs::path& folder, const fs::path& out, const ReportOp
   const std::string option = out.empty() ? "" : "-o";
   CheckReportTarget(target, option);
   const std::string html = RenderReportHtml(BuildReportData(folder, options));
+  ThrowIfInterrupted();  // a signal while the folder was read: nothing is written
   WriteTextAtomically(target, html, "report", option);
   return target;
 }

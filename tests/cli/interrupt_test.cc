@@ -128,5 +128,23 @@ TEST(CliInterrupt, BenchEndsWith130InEveryPhase) {
   }
 }
 
+// report reads a whole run folder before it writes one file: a signal while it reads (after
+// 0.2 s of the ~0.7 s a paper-case report takes) ends it with 130 and no file.
+TEST(CliInterrupt, ReportStopsOnSigintWith130AndWritesNoFile) {
+  ScratchDir dir("interrupt-report");
+  const RunResult run =
+      RunWheeltrack({"simulate", kPaperCase.string(), "--out", "run", "--quiet"}, dir.path());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const Signalled whole = RunAndSignal(dir.path(), "report run -o whole.html", "INT", 600);
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  ASSERT_TRUE(fs::exists(dir.path() / "whole.html"));
+  if (whole.wall_s < 0.4) GTEST_SKIP() << "the report took " << whole.wall_s << " s only";
+  const Signalled s = RunAndSignal(dir.path(), "report run -o cut.html", "INT", 0.2);
+  EXPECT_EQ(s.status, 130) << s.err;
+  EXPECT_LT(s.wall_s, 0.2 + kExitWithinS);
+  EXPECT_FALSE(fs::exists(dir.path() / "cut.html"));
+  ExpectNoPartialFolder(dir);
+}
+
 }  // namespace
 }  // namespace wt::cli_test
