@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <set>
 #include <string>
 
 #include "cli/cli_test_support.h"
@@ -144,6 +145,19 @@ TEST(CliInterrupt, ReportStopsOnSigintWith130AndWritesNoFile) {
   EXPECT_LT(s.wall_s, 0.2 + kExitWithinS);
   EXPECT_FALSE(fs::exists(dir.path() / "cut.html"));
   ExpectNoPartialFolder(dir);
+}
+
+// synth simulates (~3.5 s for the paper case) before it writes its CSV: SIGTERM after 1 s ends
+// it with 130 and no file.
+TEST(CliInterrupt, SynthStopsOnSigtermWith130AndWritesNoFile) {
+  ScratchDir dir("interrupt-synth");
+  const Signalled s = RunAndSignal(dir.path(),
+                                   "synth " + ShellQuote(kPaperCase.string()) +
+                                       " --channel a=rail_accel:node=71 --rate 20000 --out t.csv",
+                                   "TERM", 1.0);
+  EXPECT_EQ(s.status, 130) << s.err;
+  EXPECT_LT(s.wall_s, 1.0 + kExitWithinS);
+  EXPECT_EQ(dir.Entries(), (std::set<std::string>{"out.txt", "err.txt"}));
 }
 
 }  // namespace
