@@ -85,6 +85,8 @@ void DescribeSpread(const CalibrationProblem& problem, CalibrationRun& run) {
       spread.max[j] = std::max(spread.max[j], x);
     }
     if (k == run.best_start) continue;
+    // A start that the next one polished ended near the best by construction, short of it.
+    if (k + 1 < static_cast<int>(run.start_logs.size()) && run.start_logs[k + 1].polish) continue;
     for (int j = 0; j < n; ++j) {
       const ParameterInfo& p = problem.parameters()[j];
       const ParameterEstimate& e = run.analysis.parameters[j];
@@ -118,8 +120,10 @@ SolverOutcome Solve(const CalibrationProblem& problem, std::span<const double> u
 // A band stage only needs to reach the basin of the next: it stops at this relative change
 // of its cost (or the spec's tolerance, if looser).
 constexpr double kBandStageTolerance = 1e-4;
-// Each band stage may use at most this fraction of the start's budget.
+// Each band stage may use at most this fraction of the start's budget, and all of them
+// together at most kBandStagesBudget: the full band keeps at least half.
 constexpr double kBandStageBudget = 0.25;
+constexpr double kBandStagesBudget = 0.5;
 
 bool HasFittedOffsets(const CalibrationProblem& problem) {
   for (const ParameterInfo& p : problem.parameters())
@@ -127,27 +131,39 @@ bool HasFittedOffsets(const CalibrationProblem& problem) {
   return false;
 }
 
-// One start of the staged strategy (spec.h, Strategy): align, band stages, full band.
+// One start of the staged strategy (spec.h, Strategy): align, band stages, full band. A polish
+// (fresh = false) is the full band alone, from u0 as it is.
 SolverOutcome SolveStaged(const CalibrationProblem& problem, const std::vector<double>& u0,
-                          const OptimizerSettings& settings, bool align, StartLog* log) {
+                          const OptimizerSettings& settings, bool fresh, StartLog* log) {
   std::vector<double> u = u0;
-  if (align && HasFittedOffsets(problem)) {
+  if (fresh && HasFittedOffsets(problem)) {
     log->alignment = problem.AlignOffsets(u, settings.envelope_hz, &log->alignment_error);
+    if (!log->alignment_error.empty())
+      std::cerr << "calibrate: the offsets keep their start values: the simulation at the start "
+                   "failed ("
+                << log->alignment_error << ")\n";
     for (const OffsetAlignment& a : log->alignment) {
       u[a.parameter] = problem.ToScaled(a.parameter, a.offset);
-      std::cerr << "calibrate: aligned " << a.name << ": " << FormatSignificant(a.from, 6) << " -> "
-                << FormatSignificant(a.offset, 6) << " s (envelope correlation "
-                << FormatSignificant(a.correlation, 3) << ")\n";
+      if (std::isfinite(a.correlation))
+        std::cerr << "calibrate: aligned " << a.name << ": " << FormatSignificant(a.from, 6)
+                  << " -> " << FormatSignificant(a.offset, 6) << " s (envelope correlation "
+                  << FormatSignificant(a.correlation, 3) << ")\n";
+      else
+        std::cerr << "calibrate: " << a.name << " keeps " << FormatSignificant(a.from, 6)
+                  << " s: an envelope is constant, there is no event to align\n";
     }
   }
   long used = 0;
   int iterations = 0;
   const bool local = !IsGlobal(settings.method);
-  for (double band : local ? settings.band_stages_hz : std::vector<double>{}) {
+  const std::vector<double> bands =
+      local && fresh ? settings.band_stages_hz : std::vector<double>{};
+  for (double band : bands) {
     if (InterruptRequested() || band >= problem.max_channel_cutoff_hz()) break;
     OptimizerSettings stage = settings;
-    stage.max_evaluations =
-        std::max(1, static_cast<int>(kBandStageBudget * settings.max_evaluations));
+    const double share = std::min(kBandStageBudget, kBandStagesBudget / bands.size());
+    stage.max_evaluations = std::max(1, static_cast<int>(share * settings.max_evaluations));
+    if (used + stage.max_evaluations > kBandStagesBudget * settings.max_evaluations) break;
     stage.relative_tolerance = std::max(settings.relative_tolerance, kBandStageTolerance);
     const SolverOutcome outcome = Solve(problem, u, stage, band);
     std::cerr << "calibrate: band " << FormatSignificant(band, 6) << " Hz: cost "
@@ -203,8 +219,9 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
     outcome.start = u0;
     std::cerr << "calibrate: start " << run.starts.size() + 1 << "/" << starts << ": cost "
               << outcome.cost << " (" << outcome.termination << ")\n";
-    const bool better =
-        run.starts.empty() || (std::isfinite(outcome.cost) && !(outcome.cost >= run.best.cost));
+    // A start with no cost (its first point failed) never replaces one with a cost.
+    const bool has_cost = std::isfinite(outcome.cost) && outcome.cost >= 0.0;
+    const bool better = run.starts.empty() || (has_cost && !(outcome.cost >= run.best.cost));
     if (better) {
       run.best = outcome;
       run.best_start = static_cast<int>(run.starts.size());

@@ -59,7 +59,8 @@ struct CalibrationRun {
 // start has its own budget of optimizer.max_evaluations, shared by its stages (each band stage
 // at most a quarter of it). With optimizer.stop_at_success, the starts end once one is a
 // successful fit (CalibrationRun::Successful); a start that only failed the convergence check
-// is followed by one from its end point (StartLog::polish). With several starts, the spread of the
+// is followed by one from its end point (StartLog::polish: no alignment, no band stages), which
+// takes the place of the design's next point. With several starts, the spread of the
 // best minima is computed and a distinct minimum close in cost to the best is a warning.
 CalibrationRun RunCalibration(const CalibrationProblem& problem);
 

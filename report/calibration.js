@@ -26,13 +26,14 @@ function calibrationStarts() {
   const starts = R.starts || [];
   if (!starts.length) return;
   const card = section("Starts", "Each start of the multi-start (optimizer.starts): the spec's initial values first, then the design's points; " +
-    "a polish start continues from the best start's end point. The offsets of each start are aligned by the energy envelopes before its fit.");
+    "a polish start continues from the best start's end point as it is. With the staged strategy, the fitted offsets of a fresh start are aligned by the energy envelopes before its fit.");
   const rows = starts.map((s, k) => {
-    const alignment = (s.alignment || []).map((a) => a.name + ": " + fmt(a.from_s, 4) + " \u2192 " + fmt(a.offset_s, 4) + " s (r " + fmt(a.envelope_correlation, 3) + ")");
-    const stages = (s.stages || []).map((st) => (st.band_hz ? fmt(st.band_hz, 4) + " Hz" : "full band") + ": " + fmt(st.cost, 6));
+    const alignment = (s.alignment || []).map((a) => a.name + ": " + fmt(a.from_s, 4) + " \u2192 " + fmt(a.offset_s, 4) + " s" +
+      (a.envelope_correlation >= -1 ? " (r " + fmt(a.envelope_correlation, 3) + ")" : " (no event to align)"));
+    const stages = (s.stages || []).map((st) => (st.band_hz ? fmt(st.band_hz, 4) + " Hz" : "full band") + ": " + (st.cost >= 0 ? fmt(st.cost, 6) : "\u2013"));
     const best = k + 1 === R.best_start;
     return { className: best ? "best" : "", cells: [String(k + 1) + (best ? " (best)" : ""), s.polish ? "polish" : k === 0 ? "spec" : "design",
-      el("strong", { text: fmt(s.cost, 6) }), String(s.evaluations), s.termination,
+      el("strong", { text: s.cost >= 0 ? fmt(s.cost, 6) : "\u2013" }), String(s.evaluations), s.termination,
       el("span", {}, alignment.map((a, i) => [i ? el("br") : "", a])), el("span", {}, stages.map((a, i) => [i ? el("br") : "", a]))] };
   });
   card.appendChild(table(["start", "from", "cost", "evaluations", "termination", "offsets aligned", "stages (cost)"], rows,

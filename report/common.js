@@ -60,13 +60,23 @@ function fmt(value, digits) {
   return (m === "1" ? "" : m === "-1" ? "-" : m + "\u00d7") + "10" + e;
 }
 
+// The decimals a tick spacing needs: 0.25 -> 2, 2.5 -> 1, 0.0005 -> 4, 200 -> 0 (at most 12).
+function decimalsOf(incr) {
+  if (!(incr > 0)) return 0;
+  for (let d = 0; d < 12; d++) {
+    const scaled = incr * Math.pow(10, d);
+    if (Math.abs(scaled - Math.round(scaled)) < 1e-9 * Math.max(1, scaled)) return d;
+  }
+  return 12;
+}
+
 // Tick labels with as many decimals as the tick spacing needs (uPlot's default keeps at most
 // three, so that 0.0008 and 0.0012 m both read "0.001"); very large or small values as fmt.
 function tickValues(u, splits, axisIdx, space, incr) {
   return splits.map((v) => {
     if (v === null || v === undefined) return "";
     const a = Math.abs(v);
-    const decimals = incr > 0 ? Math.max(0, Math.ceil(-Math.log10(incr) - 1e-9)) : 0;
+    const decimals = decimalsOf(incr);
     if (v === 0) return "0";
     if (a >= 1e6 || decimals > 6) return fmt(v, 3);
     const text = v.toFixed(decimals);

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -174,7 +175,10 @@ SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const 
 
   SolverOutcome outcome;
   outcome.u = u;
-  outcome.cost = summary.final_cost;
+  // Ceres leaves final_cost at -1 when it could not evaluate the start (a failed simulation,
+  // Ctrl-C): no cost, not a cost of -1 that would beat every other start.
+  const bool evaluated = !summary.iterations.empty() && summary.initial_cost >= 0.0;
+  outcome.cost = evaluated ? summary.final_cost : NAN;
   outcome.iterations = static_cast<int>(summary.iterations.size());
   outcome.evaluations = static_cast<long>(problem.evaluations().size()) - evaluations_before;
   if (interrupted)
@@ -184,7 +188,7 @@ SolverOutcome SolveWithCeres(const CalibrationProblem& problem, std::span<const 
                           " exhausted (optimizer.max_evaluations, per start)";
   else
     outcome.termination = summary.message;
-  outcome.success = summary.IsSolutionUsable() && !interrupted;
+  outcome.success = summary.IsSolutionUsable() && !interrupted && evaluated;
   for (const ceres::IterationSummary& it : summary.iterations)
     outcome.cost_history.push_back(it.cost);
   outcome.brief_report = summary.BriefReport();

@@ -72,7 +72,10 @@ EnvelopeAlignment AlignEnvelopes(std::span<const double> model_time,
   EnvelopeAlignment best;
   best.offset = std::clamp(0.0, lower, upper);
   const double range = upper - lower;
-  int points = range > 0 ? static_cast<int>(std::ceil(range / step)) + 1 : 1;
+  // Clamped in double first: range / step may exceed any int.
+  int points = range > 0 ? static_cast<int>(std::min(std::ceil(range / step) + 1.0,
+                                                     static_cast<double>(kMaxGridPoints)))
+                         : 1;
   const double work_cap = kMaxGridWork / static_cast<double>(measured_time.size());
   points = std::max(3, std::min({points, kMaxGridPoints, static_cast<int>(work_cap)}));
   if (!(range > 0)) points = 1;

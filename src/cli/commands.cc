@@ -233,10 +233,12 @@ void RunSweepRows(const std::string& key, int threads, std::vector<SweepRow>* ro
   auto worker = [&]() {
     for (size_t i = next++; i < rows->size(); i = next++) {
       SweepRow& row = (*rows)[i];
-      if (InterruptRequested()) {
+      if (!row.input) {
+        // Failed its validation: keeps that error.
+      } else if (InterruptRequested()) {
         row.not_run = true;
         row.error = "not run: the sweep was interrupted";
-      } else if (row.input) {
+      } else {
         try {
           Simulation simulation(*row.input);
           row.summary = simulation.Run().summary;

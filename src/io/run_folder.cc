@@ -187,7 +187,7 @@ std::string StaleReason(const fs::path& folder) {
   if (::lstat(folder.c_str(), &info) != 0) return "";
   if (std::difftime(std::time(nullptr), info.st_ctime) < kUnmarkedStaleSeconds) return "";
   return marker ? "left by a run that stopped while replacing a folder"
-                : "it has no running owner (no marker: an older wheeltrack's)";
+                : "it may be stale (no marker: an older wheeltrack's, unchanged for a minute)";
 }
 
 }  // namespace
@@ -215,6 +215,9 @@ std::optional<RunMarker> ReadRunMarker(const fs::path& folder) {
 }
 
 bool IsWheeltrackReport(const fs::path& file) {
+  // Only a regular file is opened: a FIFO or a device would block or never end.
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(file, ec))) return false;
   std::ifstream in(file, std::ios::binary);
   std::string head(4096, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
@@ -237,7 +240,9 @@ std::string WhyNotReplaceable(const fs::path& folder) {
                                                        file) != marker->files.end()))
       continue;
     if (!marker && IsLegacyDataName(file)) continue;
-    if (IsWheeltrackReport(folder / file)) continue;
+    // A report wheeltrack wrote there (report.html, its default name); a user's copy of a
+    // report under another name carries the same tag but is the user's.
+    if (file == "report.html" && IsWheeltrackReport(folder / file)) continue;
     return "it holds '" + file + "', which wheeltrack did not write";
   }
   return "";
@@ -276,9 +281,11 @@ void StagedDirectory::CheckExistingTarget(const std::string& shown) const {
                      "the output folder already exists; choose another or pass --overwrite");
   if (!fs::is_directory(status))
     throw InputError(shown, "--out", "exists and is not a folder; it is left untouched");
-  const fs::path cwd = fs::current_path(ec);
-  const std::string relation = cwd.lexically_relative(target_).generic_string();
-  if (!ec && (relation == "." || (!relation.empty() && relation.rfind("..", 0) != 0)))
+  // Compared as canonical paths (symbolic links resolved), component by component.
+  const fs::path cwd = fs::weakly_canonical(fs::current_path(ec), ec);
+  const fs::path target = fs::weakly_canonical(fs::absolute(target_, ec), ec);
+  const fs::path relation = cwd.lexically_relative(target);
+  if (!ec && !relation.empty() && (relation == "." || *relation.begin() != ".."))
     throw InputError(shown, "--out",
                      "is the current folder or holds it; it is never replaced, not even with "
                      "--force-delete");
@@ -331,9 +338,15 @@ StagedDirectory::StagedDirectory(const fs::path& target, const StagingOptions& o
     std::cerr << "wheeltrack: warning: " << folder.string()
               << " is a stale staging folder: " << reason
               << "; wheeltrack never removes it: rm -rf " << ShellQuoted(folder.string()) << "\n";
+  // A fresh name: create_directory returns false (no error) for a folder that exists, which
+  // may be another run's staging folder; try again with another number.
   std::random_device random;
-  staging_ = parent / ("." + name + ".partial-" + std::to_string(random() % 1000000));
-  fs::create_directory(staging_, ec);
+  bool created = false;
+  for (int attempt = 0; attempt < 100 && !created && !ec; ++attempt) {
+    staging_ = parent / ("." + name + ".partial-" + std::to_string(random() % 1000000));
+    created = fs::create_directory(staging_, ec);
+  }
+  if (!ec && !created) ec = std::make_error_code(std::errc::file_exists);
   if (ec) {
     RemoveCreatedParents();
     throw InputError(parent.string(), "--out", "the folder is not writable: " + ec.message());
@@ -342,7 +355,8 @@ StagedDirectory::StagedDirectory(const fs::path& target, const StagingOptions& o
   RunMarker marker{
       options_.command, true, static_cast<long>(getpid()), ProcessStartTime(getpid()), {}};
   try {
-    WriteText(staging_ / kRunMarkerFile, MarkerText(marker));
+    // Written whole or not at all (a temporary name renamed): a SIGKILL never leaves an empty one.
+    WriteTextAtomically(staging_ / kRunMarkerFile, MarkerText(marker), "ownership marker", "--out");
   } catch (const InputError&) {
     UnregisterExitCleanup(cleanup_token_);
     fs::remove_all(staging_, ec);
@@ -363,7 +377,8 @@ void StagedDirectory::Commit() {
   std::vector<std::string> files = FilesBelow(staging_);
   files.erase(std::remove(files.begin(), files.end(), kRunMarkerFile), files.end());
   const std::string command = options_.command.empty() ? GuessCommand(files) : options_.command;
-  WriteText(staging_ / kRunMarkerFile, MarkerText(RunMarker{command, false, 0, 0, files}));
+  WriteTextAtomically(staging_ / kRunMarkerFile, MarkerText(RunMarker{command, false, 0, 0, files}),
+                      "ownership marker", "--out");
   std::error_code ec;
   fs::path old;
   size_t deleted_files = 0;

@@ -236,18 +236,26 @@ void CheckRailBuckling(const RailParams& rail, const TrackParams& track,
   const double bay = track.sleeper_spacing;
   double foundation = rail.foundation_stiffness;
   if (track.discrete_supports) {
-    double compliance = track.support.pad_stiffness > 0 ? 1.0 / track.support.pad_stiffness : 0;
-    for (double k : track.support.ballast_stiffness) compliance += k > 0 ? 1.0 / k : 0.0;
-    if (compliance > 0) foundation += 1.0 / compliance / bay;
+    // Springs in series to the ground; a zero one disconnects the support.
+    bool connected = track.support.pad_stiffness > 0;
+    double compliance = connected ? 1.0 / track.support.pad_stiffness : 0.0;
+    for (double k : track.support.ballast_stiffness) {
+      connected = connected && k > 0;
+      if (k > 0) compliance += 1.0 / k;
+    }
+    if (connected) foundation += 1.0 / compliance / bay;
   }
-  double critical = 2.0 * std::sqrt(foundation * bending);
-  if (track.discrete_supports) critical = std::min(critical, kPi * kPi * bending / (bay * bay));
+  // Without discrete supports the rail's own length is the Euler span (its ends supported).
+  const double span = track.discrete_supports ? bay : (track.sleepers - 1) * bay;
+  const double critical =
+      std::min(2.0 * std::sqrt(foundation * bending), kPi * kPi * bending / (span * span));
   if (-rail.axial_force >= critical)
     throw InputError(source, "rail.axial_force",
                      "a compression of " + FormatSignificant(-rail.axial_force, 4) +
                          " N reaches the rail's buckling load " + FormatSignificant(critical, 4) +
-                         " N (the lower of pi^2 E_R J_R / L_p^2 for one bay and 2 sqrt(k_f E_R "
-                         "J_R) on its supports); a rail's thermal force is about 1e6 N");
+                         " N (the lower of pi^2 E_R J_R / L^2 for one bay, or the whole rail "
+                         "without discrete supports, and 2 sqrt(k_f E_R J_R) on its foundation); "
+                         "a rail's thermal force is about 1e6 N");
 }
 
 void CheckRailFoundation(const RailParams& rail, const TrackParams& track,
