@@ -3,23 +3,53 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <vector>
 
 #include "base/errors.h"
 #include "base/schema.h"
 
 namespace wt {
+namespace {
+
+std::string Megabytes(std::uintmax_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
+// The text of the file at `path`, after the checks of ReadTomlFile that need no reading.
+std::string ReadBoundedText(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);  // stat(): follows a symbolic link
+  if (fs::is_directory(status)) throw InputError(path, "", "is a folder, not a case file");
+  if (!fs::exists(status)) throw InputError(path, "", "cannot open the file");
+  if (!fs::is_regular_file(status)) {
+    const char* kind = fs::is_fifo(status) ? "a FIFO (named pipe)"
+                       : fs::is_character_file(status) || fs::is_block_file(status) ? "a device"
+                       : fs::is_socket(status)                                      ? "a socket"
+                                                                                    : "not a file";
+    throw InputError(path, "", std::string("is ") + kind + ", not a regular TOML file");
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  const std::string too_large =
+      "the file is larger than the limit of " + Megabytes(kTomlMaxFileBytes) + " for a TOML file";
+  if (!ec && size > kTomlMaxFileBytes) throw InputError(path, "", too_large);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  // Read in chunks up to the limit: a file may grow while read, or stat 0 bytes (/proc).
+  std::string text;
+  if (!ec) text.reserve(static_cast<size_t>(std::min(size, kTomlMaxFileBytes)));
+  std::vector<char> chunk(size_t{1} << 16);
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<size_t>(in.gcount()));
+    if (text.size() > kTomlMaxFileBytes) throw InputError(path, "", too_large);
+  }
+  if (in.bad()) throw InputError(path, "", "cannot read the file");
+  return text;
+}
+
+}  // namespace
 
 toml::table ReadTomlFile(const std::string& path) {
   ++schema_stats().parses;
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, "", "is a folder, not a case file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  std::string text = buffer.str();
+  std::string text = ReadBoundedText(path);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, "", "the file is empty");
   if (text.find('\0') != std::string::npos)

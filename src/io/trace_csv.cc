@@ -244,6 +244,10 @@ class Parser {
   void ReadHeaderFields(std::string_view line) {
     if (line.find('\r') != std::string_view::npos)
       Fail("header", "carriage return inside the header line: line ends must be LF or CRLF");
+    if (line.find(',') == std::string_view::npos && line.find(';') != std::string_view::npos)
+      Fail("header", "the header " + Quote(line) +
+                         " looks semicolon-separated: separate the fields with commas (and write "
+                         "numbers with a decimal point)");
     size_t pos = 0;
     while (pos <= line.size()) {
       size_t comma = line.find(',', pos);
@@ -397,9 +401,23 @@ Trace ParseTraceCsv(std::string_view text, const std::string& name,
 }
 
 Trace ReadTraceCsv(const std::string& path, const TraceCsvOptions& options) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, "", "is a folder, not a trace file");
+  const fs::file_status status = fs::status(path, ec);  // stat(): follows a symbolic link
+  if (fs::is_directory(status)) throw InputError(path, "", "is a folder, not a trace file");
+  if (!fs::exists(status)) throw InputError(path, "", "cannot open the file");
+  if (!fs::is_regular_file(status)) {
+    const char* kind = fs::is_fifo(status) ? "a FIFO (named pipe)"
+                       : fs::is_character_file(status) || fs::is_block_file(status) ? "a device"
+                       : fs::is_socket(status)                                      ? "a socket"
+                                                                                    : "not a file";
+    throw InputError(path, "", std::string("is ") + kind + ", not a regular CSV file");
+  }
+  if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > options.max_file_bytes)
+    throw InputError(path, "",
+                     "the file has " + std::to_string(size) + " bytes, more than the limit of " +
+                         std::to_string(options.max_file_bytes) +
+                         " for a trace (TraceCsvOptions::max_file_bytes)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file");
   FileLines lines(in, path);

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,13 +45,17 @@ struct Trace {
 struct TraceCsvOptions {
   // Files with more data rows are refused with an InputError (after reading max_rows + 1 rows).
   size_t max_rows = 5'000'000;
+  // ReadTraceCsv refuses a file larger than this (bytes, from stat(), before reading it).
+  std::uintmax_t max_file_bytes = std::uintmax_t{2} << 30;  // 2 GiB
 };
 
 // Longest accepted line in bytes (header or row); longer lines are refused before they are
 // buffered whole.
 inline constexpr size_t kTraceCsvMaxLineBytes = size_t{1} << 20;
 
-// Reads a trace file, line by line. Throws InputError.
+// Reads a trace file, line by line. Throws InputError, also (checked with stat() before the
+// file is opened) for anything but a regular file (a FIFO, a device such as /dev/zero, a
+// socket: none is opened, so none can block) and a file above max_file_bytes.
 Trace ReadTraceCsv(const std::string& path, const TraceCsvOptions& options = {});
 
 // The same from an in-memory buffer (for tests and fuzzing); `name` is used in messages and as

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "io/fifo_support.h"
 
 namespace wt {
 namespace {
@@ -243,7 +244,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrace{"time_duplicate.csv", 4, "time", "time 0.001 repeats the time 0.001 of line 3"},
         BadTrace{"blank_line_inside.csv", 3, "time", "empty line inside the data"},
         BadTrace{"header_only.csv", 1, "time", "no data rows; a trace needs at least 2"},
-        BadTrace{"one_row.csv", 2, "time", "only 1 data row; a trace needs at least 2"}),
+        BadTrace{"one_row.csv", 2, "time", "only 1 data row; a trace needs at least 2"},
+        // Once "text after the unit in the header", which did not say what was wrong.
+        BadTrace{"semicolon_separated.csv", 1, "header", "looks semicolon-separated"}),
     [](const ::testing::TestParamInfo<BadTrace>& info) {
       std::string name = info.param.file.substr(0, info.param.file.find('.'));
       for (char& c : name)
@@ -256,7 +259,7 @@ TEST(TraceCsvTest, EveryBadFixtureIsChecked) {
   size_t fixtures = 0;
   for (const auto& entry : fs::directory_iterator(kSourceDir + "/data/bad/traces"))
     if (entry.path().extension() == ".csv") ++fixtures;
-  EXPECT_EQ(fixtures, 28u);
+  EXPECT_EQ(fixtures, 29u);
 }
 
 TEST(TraceCsvTest, QuotesTextAndEscapesControlBytes) {
@@ -358,6 +361,41 @@ TEST(TraceCsvTest, MissingFileAndFolder) {
   EXPECT_TRUE(Contains(missing.reason(), "cannot open")) << missing.what();
   const InputError folder = ReadErrorOf(fs::temp_directory_path().string());
   EXPECT_TRUE(Contains(folder.reason(), "folder")) << folder.what();
+}
+
+// A FIFO as a trace file once blocked calibrate forever: refused from stat() alone, at once.
+TEST(TraceCsvTest, RefusesAFifoWithoutOpeningIt) {
+  const test::ScratchFifo fifo("trace.csv");
+  InputError error("", "", "");
+  const double seconds = test::SecondsOfCallOn(fifo, [&] { error = ReadErrorOf(fifo.path()); });
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(error.source(), fifo.path());
+  EXPECT_EQ(error.reason(), "is a FIFO (named pipe), not a regular CSV file");
+}
+
+// /dev/zero is a device: refused before it is opened, not after a 1 MiB line of NUL bytes.
+TEST(TraceCsvTest, RefusesADeviceBeforeReadingIt) {
+  const InputError error = ReadErrorOf("/dev/zero");
+  EXPECT_EQ(error.source(), "/dev/zero");
+  EXPECT_EQ(error.reason(), "is a device, not a regular CSV file");
+}
+
+// A file above max_file_bytes is refused from its size before a line is read (the default
+// limit is 2 GiB; here one byte less than a well-formed file).
+TEST(TraceCsvTest, RefusesAFileAboveMaxFileBytesFromItsSize) {
+  std::string text = "time [s],a [m]\n";
+  for (int i = 0; i < 100; ++i) text += std::to_string(i) + ",0\n";
+  TraceCsvOptions options;
+  options.max_file_bytes = text.size() - 1;
+  TempFile file("large.csv", text);
+  const InputError error = ReadErrorOf(file.path(), options);
+  EXPECT_EQ(error.source(), file.path());  // no line: nothing was read
+  EXPECT_EQ(error.reason(),
+            "the file has " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                std::to_string(text.size() - 1) + " for a trace (TraceCsvOptions::max_file_bytes)");
+  options.max_file_bytes = text.size();  // at the limit: read
+  EXPECT_EQ(ReadTraceCsv(file.path(), options).time.size(), 100u);
+  EXPECT_EQ(TraceCsvOptions{}.max_file_bytes, std::uintmax_t{2} << 30);
 }
 
 }  // namespace
