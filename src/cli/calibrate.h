@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+namespace wt {
+struct Case;
+}
+
 namespace wt::calib {
 
 struct CalibrateOptions {
@@ -27,5 +31,20 @@ struct SynthOptions {
   bool overwrite = false;
 };
 int RunSynthCommand(const SynthOptions& options);
+
+// Limits of synth's options (docs/reliability.md, "Input checks"): the offset lies below the
+// duration (the trace overlaps the window) and above -kSynthMaxLeadSeconds, and the trace's
+// last time stays below kSynthTimeResolutionLimit / rate, where the 9 significant digits of
+// the CSV still resolve a hundredth of the sample period (78 s at 25.6 kHz); the trace has at
+// least 2 and at most TraceCsvOptions::max_rows samples (so that `calibrate` reads it back).
+inline constexpr double kSynthMaxLeadSeconds = 3600.0;
+inline constexpr double kSynthTimeResolutionLimit = 2e6;  // 0.01 / 5e-9 (9 digits, rounded)
+
+// Checks every option of `synth` against the loaded case `c` before any simulation: the
+// rate, noise, offset and sample count, each channel's NAME (a CSV header name: no comma,
+// quote, bracket or control character, not "time", unique) and its output and location in
+// the model. Throws a one-line InputError naming the option. Returns the number of samples
+// the trace will have.
+long CheckSynthOptions(const SynthOptions& options, const Case& c);
 
 }  // namespace wt::calib

@@ -1,14 +1,18 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "cli/calibrate.h"
 #include "core/sensors.h"
 #include "io/run_folder.h"
+#include "io/trace_csv.h"
 #include "model/case_io.h"
 #include "model/output_layout.h"
 #include "post/filters.h"
@@ -18,44 +22,167 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// What a channel id may name in `c` (Simulation::output_dimensions(), without building the
+// model).
+OutputDimensions DimensionsOf(const Case& c) {
+  OutputDimensions d;
+  const TrackParams& track = c.track;
+  d.rail_nodes = (track.sleepers - 1) * track.elements_per_bay + 1;
+  d.rail_length = (track.sleepers - 1) * track.sleeper_spacing;
+  d.sleepers = track.discrete_supports ? track.sleepers : 0;
+  d.discrete_supports = track.discrete_supports;
+  d.ballast_layers = static_cast<int>(track.support.ballast_mass.size());
+  d.masses = c.vehicle.names;
+  return d;
+}
+
+// `text` for a one-line message: control characters as \xNN (an argument may hold a newline).
+std::string Printable(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (byte >= 0x20 && byte != 0x7f) {
+      out += ch;
+    } else {
+      static constexpr char kHex[] = "0123456789abcdef";
+      ((out += "\\x") += kHex[byte >> 4]) += kHex[byte & 0xf];
+    }
+  }
+  return out;
+}
+
+// NAME must read back as a column name of a trace CSV (io/trace_csv.h): the reader splits the
+// header at commas, takes '[' as the start of the unit and refuses quotes and control
+// characters; it trims blanks, and "time" is the first column's name.
+void CheckChannelName(const std::string& name, const std::string& text) {
+  auto fail = [&](const std::string& reason) {
+    throw InputError("--channel", Printable(text), "the name '" + Printable(name) + "' " + reason);
+  };
+  for (const char ch : name) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (byte < 0x20 || byte == 0x7f) fail("contains a control character");
+    if (ch == ',' || ch == '"' || ch == '[' || ch == ']')
+      fail(std::string("contains '") + ch + "', which a CSV header name cannot hold");
+  }
+  if (name.front() == ' ' || name.back() == ' ') fail("starts or ends with a space");
+  if (name == "time") fail("is the time column's; give the channel another name");
+}
+
 // NAME=CHANNEL, CHANNEL a sensor's id in the output layout (model/output_layout.h):
 // rail_accel:node=71, rail_accel:x=3.8, sleeper_displacement:sleeper=8, mass_accel:contact_mass,
-// contact_force.
-ChannelMap ParseChannel(const std::string& text) {
+// contact_force. The location is checked against the model.
+ChannelMap ParseChannel(const std::string& text, const OutputDimensions& dimensions) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--channel", text, "expected NAME=OUTPUT[:LOCATION]");
+    throw InputError("--channel", Printable(text), "expected NAME=OUTPUT[:LOCATION]");
+  CheckChannelName(text.substr(0, eq), text);
   try {
-    return SensorMapOf(text.substr(0, eq), ParseChannelId(text.substr(eq + 1)));
+    return SensorMapOf(text.substr(0, eq), ResolveChannel(text.substr(eq + 1), dimensions));
   } catch (const InputError& e) {
-    throw InputError("--channel", text, e.reason());  // the option and the whole argument
+    // The option and the whole argument.
+    throw InputError("--channel", Printable(text), Printable(e.reason()));
+  }
+}
+
+std::string Seconds(double s) { return FormatShortest(s) + " s"; }
+
+void CheckOffset(double offset, double duration, double rate) {
+  const std::string text = FormatShortest(offset);
+  if (!std::isfinite(offset)) throw InputError("--offset", text, "must be a finite number");
+  if (offset >= duration)
+    throw InputError("--offset", text,
+                     "leaves no sample in the simulated window [0, " + Seconds(duration) +
+                         "] (model time = measured time + offset); it must be below " +
+                         Seconds(duration));
+  if (offset < -kSynthMaxLeadSeconds)
+    throw InputError("--offset", text,
+                     "the trace would start " + Seconds(-offset) +
+                         " into the recording, more than the limit " +
+                         Seconds(kSynthMaxLeadSeconds));
+  const double last_time = duration - offset, max_time = kSynthTimeResolutionLimit / rate;
+  if (last_time > max_time)
+    throw InputError("--offset", text,
+                     "the trace's times would reach " + Seconds(last_time) +
+                         ", where the CSV's 9 significant digits no longer resolve 1/100 of the " +
+                         Seconds(1 / rate) + " sample period (at most " + Seconds(max_time) +
+                         " at " + FormatShortest(rate) + " Hz)");
+}
+
+// Samples k >= 0 with model time k / rate + offset in [0, duration] (rounded: the loop in
+// MeasuredTimes decides the edges).
+double SampleCount(double rate, double offset, double duration) {
+  const double first = offset < 0 ? std::ceil(-offset * rate) : 0.0;
+  return std::floor((duration - offset) * rate) - first + 1;
+}
+
+// Measured times t_k = k / rate, where the model time t_k + offset lies in the run, and those
+// model times. Starts at the first such k, so a large negative offset costs no empty loop.
+void MeasuredTimes(const SynthOptions& options, double duration, long samples,
+                   std::vector<double>& time, std::vector<double>& shifted) {
+  time.reserve(samples + 2);
+  shifted.reserve(samples + 2);
+  const double rate = options.rate_hz, offset = options.offset_s;
+  long k = offset < 0 ? std::max(0L, static_cast<long>(std::floor(-offset * rate)) - 1) : 0;
+  for (;; ++k) {
+    const double t = k / rate;
+    if (t + offset > duration) break;
+    if (t + offset < 0) continue;
+    time.push_back(t);
+    shifted.push_back(t + offset);
   }
 }
 
 }  // namespace
 
+long CheckSynthOptions(const SynthOptions& options, const Case& c) {
+  if (options.channels.empty()) throw InputError("--channel", "", "give at least one channel");
+  const double duration = c.simulation.duration, rate = options.rate_hz;
+  const double nyquist = 0.5 / c.simulation.time_step;
+  if (!std::isfinite(rate) || !(rate > 0) || rate >= nyquist)
+    throw InputError("--rate", FormatShortest(rate),
+                     "must be > 0 and below the model's Nyquist frequency " +
+                         FormatSignificant(nyquist, 6) + " Hz");
+  if (!std::isfinite(options.noise) || options.noise < 0)
+    throw InputError("--noise", FormatShortest(options.noise), "must be a finite number >= 0");
+  if (!std::isfinite(options.noise_fraction) || options.noise_fraction < 0)
+    throw InputError("--noise-fraction", FormatShortest(options.noise_fraction),
+                     "must be a finite number >= 0");
+  CheckOffset(options.offset_s, duration, rate);
+  const double samples = SampleCount(rate, options.offset_s, duration);
+  const double covered = duration - std::max(options.offset_s, 0.0);
+  if (samples < 2)
+    throw InputError("--rate", FormatShortest(rate),
+                     "gives fewer than 2 samples in the " + Seconds(covered) +
+                         " of the simulated window the trace covers; a trace needs at least 2");
+  const size_t max_rows = TraceCsvOptions{}.max_rows;
+  if (samples > static_cast<double>(max_rows))
+    throw InputError("--rate", FormatShortest(rate),
+                     "gives " + FormatShortest(samples) + " samples, more than a trace may have (" +
+                         std::to_string(max_rows) + " rows, io/trace_csv.h)");
+  const OutputDimensions dimensions = DimensionsOf(c);
+  std::set<std::string> names;
+  for (const std::string& text : options.channels) {
+    const ChannelMap map = ParseChannel(text, dimensions);
+    if (!names.insert(map.column).second)
+      throw InputError("--channel", Printable(text),
+                       "the name '" + map.column + "' is given twice");
+  }
+  if (options.out.empty()) throw InputError("--out", "", "give the output CSV file");
+  return static_cast<long>(samples);
+}
+
 int RunSynthCommand(const SynthOptions& options) {
   const Case c = LoadCase(options.case_file, options.overrides);
-  if (options.channels.empty()) throw InputError("--channel", "", "give at least one channel");
-  if (!(options.rate_hz > 0) || options.rate_hz >= 0.5 / c.simulation.time_step)
-    throw InputError("--rate", std::to_string(options.rate_hz),
-                     "must be > 0 and below the model's Nyquist frequency");
-  if (options.out.empty()) throw InputError("--out", "", "give the output CSV file");
+  const long samples = CheckSynthOptions(options, c);
   if (fs::exists(options.out) && !options.overwrite)
     throw InputError(options.out, "--out", "the file exists; pass --overwrite");
+  const OutputDimensions dimensions = DimensionsOf(c);
   std::vector<SensorRequest> requests;
   for (const std::string& text : options.channels)
-    requests.push_back({ParseChannel(text), 0.4 * options.rate_hz});
+    requests.push_back({ParseChannel(text, dimensions), 0.4 * options.rate_hz});
   const SensorSeries series = SimulateSensors(c, requests);
-  // Measured time t_k = k / rate, where the model time t_k + offset lies in the run.
   std::vector<double> time, shifted;
-  for (long k = 0;; ++k) {
-    const double t = k / options.rate_hz;
-    if (t + options.offset_s > c.simulation.duration) break;
-    if (t + options.offset_s < 0) continue;
-    time.push_back(t);
-    shifted.push_back(t + options.offset_s);
-  }
+  MeasuredTimes(options, c.simulation.duration, samples, time, shifted);
   std::mt19937 random(options.seed);
   std::vector<Channel> channels;
   for (size_t k = 0; k < requests.size(); ++k) {
@@ -67,6 +194,10 @@ int RunSynthCommand(const SynthOptions& options) {
     std::normal_distribution<double> noise(0.0, sd > 0 ? sd : 1.0);
     if (sd > 0)
       for (double& v : values) v += noise(random);
+    if (!std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); }))
+      throw InputError(options.noise > 0 ? "--noise" : "--noise-fraction", requests[k].map.column,
+                       "the noise sd " + FormatShortest(sd) +
+                           " makes samples overflow to infinity; give a smaller one");
     channels.push_back({requests[k].map.column, UnitOf(requests[k].map.output), values});
     std::cerr << "synth: " << requests[k].map.column << ": rms " << rms << " "
               << channels.back().unit << ", noise sd " << sd << "\n";
