@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <set>
 #include <thread>
 
@@ -28,6 +29,39 @@ constexpr const char* kFlatLengthKey = "wheel.defect.length";
 
 std::string Exact(double x) { return FormatShortest(x); }
 
+// Keeps the samples of a channel whose model time (measured time + offset) can lie in the
+// simulated window [0, duration] at some offset the bounds allow: the others are compared with the
+// model's end values at every offset, whatever the parameters, and only cost memory and time (a
+// trace 3000 x longer than the run). Warns on stderr when that drops more than half of the samples.
+void KeepSamplesInReach(const ChannelMap& map, const std::string& file, double duration,
+                        std::vector<double>& time, std::vector<double>& values) {
+  const double lo = map.offset.fit ? map.offset.lower : map.offset.initial;
+  const double hi = map.offset.fit ? map.offset.upper : map.offset.initial;
+  const double from = -hi, to = duration - lo;  // model time t + offset in [0, duration]
+  const auto first = std::lower_bound(time.begin(), time.end(), from);
+  const auto last = std::upper_bound(first, time.end(), to);
+  const size_t begin = static_cast<size_t>(first - time.begin());
+  const size_t end = static_cast<size_t>(last - time.begin());
+  const size_t total = time.size(), kept = end - begin;
+  const std::string reach = " samples lie outside the simulated window [0, " + Exact(duration) +
+                            "] s at every offset in [" + Exact(lo) + ", " + Exact(hi) + "] s";
+  if (kept < 2)
+    throw InputError(file, map.column,
+                     std::to_string(total - kept) + " of " + std::to_string(total) + reach +
+                         ": fewer than 2 remain to fit (model time = measured time + offset)");
+  if (kept == total) return;
+  if (2 * kept < total)
+    std::cerr << "wheeltrack: warning: " << file << ": " << map.column << ": " << total - kept
+              << " of " << total << reach << "; only the " << kept
+              << " in reach are fitted (and written to fitted_" << map.column << ".csv)\n";
+  time.erase(last, time.end());
+  time.erase(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(begin));
+  values.erase(values.begin() + static_cast<std::ptrdiff_t>(end), values.end());
+  values.erase(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(begin));
+  time.shrink_to_fit();
+  values.shrink_to_fit();
+}
+
 }  // namespace
 
 CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(spec)) {
@@ -36,6 +70,8 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
   for (const TraceSpec& t : spec_.traces) traces_.push_back(ReadTraceCsv(t.file));
   for (size_t ti = 0; ti < spec_.traces.size(); ++ti)
     for (const ChannelMap& map : spec_.traces[ti].channels) AddChannel(traces_[ti], map);
+  traces_.clear();  // each channel keeps its samples in reach of the window (channels_)
+  traces_.shrink_to_fit();
   for (const Target& t : spec_.targets) {
     if (t.kind == TargetKind::kMaxAccelG) {
       const auto& names = base_case_.vehicle.names;
@@ -53,6 +89,10 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
   stated_sd_rows_.resize(num_residuals_, 1);  // targets and priors: each has its sd
   threads_ = spec_.optimizer.threads > 0 ? spec_.optimizer.threads
                                          : std::max(1u, std::thread::hardware_concurrency());
+  if (num_parameters() == 0)  // LoadCalibrationSpec refuses such a spec; a spec built in code
+    throw InputError(spec_.source, "parameter",
+                     "nothing to fit: no [[parameter]] and no channel with offset.fit or "
+                     "gain.fit = true");
   if (num_residuals_ < num_parameters())
     throw InputError(spec_.source, "parameter",
                      std::to_string(num_parameters()) + " free parameters but only " +
@@ -211,70 +251,9 @@ void CalibrationProblem::AddChannel(const Trace& trace, const ChannelMap& map) {
   }
   CheckMapping(map);
   CheckWindow(trace, map);
+  KeepSamplesInReach(map, trace.file, duration, c.time, c.values);
   num_trace_residuals_ += static_cast<int>(c.time.size());
   channels_.push_back(std::move(c));
-}
-
-void CalibrationProblem::CheckMapping(const ChannelMap& map) const {
-  if (map.output == OutputKind::kMassAccel || map.output == OutputKind::kMassDisplacement) {
-    const auto& names = base_case_.vehicle.names;
-    if (std::find(names.begin(), names.end(), map.mass) == names.end())
-      throw InputError(spec_.source, "trace.channel.mass",
-                       "no vehicle mass named '" + map.mass + "'");
-  }
-  if ((map.output == OutputKind::kRailAccel || map.output == OutputKind::kRailDisplacement) &&
-      map.node == 0 && map.position < 0)
-    throw InputError(spec_.source, "trace.channel." + map.column,
-                     "a rail output needs a node or a position");
-  const TrackParams& track = base_case_.track;
-  if (map.output == OutputKind::kSleeperDisplacement &&
-      (map.sleeper < 1 || map.sleeper > track.sleepers))
-    throw InputError(spec_.source, "trace.channel.sleeper",
-                     map.column + ": no sleeper " + std::to_string(map.sleeper) +
-                         " (the track has sleepers 1 to " + std::to_string(track.sleepers) + ")");
-  if (map.output != OutputKind::kRailAccel && map.output != OutputKind::kRailDisplacement) return;
-  const int rail_nodes = (track.sleepers - 1) * track.elements_per_bay + 1;
-  const double rail_length = (track.sleepers - 1) * track.sleeper_spacing;
-  if (map.node > rail_nodes)
-    throw InputError(spec_.source, "trace.channel.node",
-                     map.column + ": node " + std::to_string(map.node) +
-                         " is beyond the rail, which has nodes 1 to " + std::to_string(rail_nodes));
-  if (map.node == 0 && map.position > rail_length)
-    throw InputError(spec_.source, "trace.channel.position",
-                     map.column + ": position " + Exact(map.position) +
-                         " m is beyond the rail, which spans 0 to " + Exact(rail_length) + " m");
-}
-
-void CalibrationProblem::CheckWindow(const Trace& trace, const ChannelMap& map) const {
-  // Model time = measured time + offset; the offset may take any value within its bounds.
-  const double duration = base_case_.simulation.duration;
-  const double first = trace.time.front(), last = trace.time.back();
-  const double lo = map.offset.fit ? map.offset.lower : map.offset.initial;
-  const double hi = map.offset.fit ? map.offset.upper : map.offset.initial;
-  auto covered = [&](double offset) {
-    return std::max(0.0, std::min(last + offset, duration) - std::max(first + offset, 0.0));
-  };
-  // The covered length is piecewise linear in the offset: its maximum is at a bound or where
-  // a trace end meets a window end.
-  double best = 0.0;
-  for (double offset : {lo, hi, std::clamp(-first, lo, hi), std::clamp(duration - last, lo, hi)})
-    best = std::max(best, covered(offset));
-  const std::string times = "the trace's times " + Exact(first) + " to " + Exact(last) +
-                            " s with the offset in [" + Exact(lo) + ", " + Exact(hi) + "] s";
-  const std::string advice =
-      " (model time = measured time + offset): set the channel's offset to about " + Exact(-first) +
-      " s, or shift the time column to start at 0";
-  if (last + hi < 0.0 || first + lo > duration || best <= 0.0)
-    throw InputError(trace.file, map.column,
-                     times + " lie entirely outside the simulated window [0, " + Exact(duration) +
-                         "] s" + advice);
-  const double fraction = best / duration;
-  if (fraction < spec_.min_window_coverage)
-    throw InputError(trace.file, map.column,
-                     times + " cover at most " + FormatSignificant(100 * fraction, 3) +
-                         " % of the simulated window [0, " + Exact(duration) +
-                         "] s, below min_window_coverage = " +
-                         FormatSignificant(100 * spec_.min_window_coverage, 3) + " %" + advice);
 }
 
 std::vector<double> CalibrationProblem::InitialPoint() const {

@@ -295,8 +295,16 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path,
   for (size_t i = 1; i < bands.size(); ++i)
     if (!(bands[i] > bands[i - 1]))
       throw InputError(path, "optimizer.band_stages_hz", "the bands must increase");
-  if (spec.parameters.empty() && spec.traces.empty())
-    throw InputError(path, "parameter", "nothing to fit: no [[parameter]] and no offsets");
+  // Something must be free: a [[parameter]], or a channel's fitted offset or gain (a spec of
+  // offsets only aligns the traces). With nothing free the optimisers have no variable (Ceres
+  // aborts on a parameter block of size 0): refused here, before any file is written.
+  bool any_nuisance_fitted = false;
+  for (const TraceSpec& t : spec.traces)
+    for (const ChannelMap& c : t.channels) any_nuisance_fitted |= c.offset.fit || c.gain.fit;
+  if (spec.parameters.empty() && !any_nuisance_fitted)
+    throw InputError(path, "parameter",
+                     "nothing to fit: no [[parameter]] and no channel with offset.fit or "
+                     "gain.fit = true");
   if (spec.traces.empty() && spec.targets.empty())
     throw InputError(path, "target", "nothing to fit to: give a [[trace]] or a [[target]]");
   std::set<std::string> keys;

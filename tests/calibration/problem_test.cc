@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "calibration/twin_support.h"
 #include "model/case_io.h"
 #include "post/filters.h"
+#include "run_calibration.h"
 
 namespace wt::calib {
 namespace {
@@ -229,6 +232,114 @@ TEST(CalibrationProblemAlignment, TheTwinOffsetIsFoundFromZero) {
   EXPECT_EQ(a[0].from, 0.0);
   EXPECT_NEAR(a[0].offset, twin::kTrueOffset, 1.5e-4);
   EXPECT_GT(a[0].correlation, 0.8);
+}
+
+// --- Zero model parameters; traces longer than the window (issue 13) ---------------------
+
+// The twin spec with no [[parameter]]: the offset alone free (the model at the case's values,
+// which are the twin's truth), or nothing free at all.
+CalibrationSpec OffsetOnlySpec(Method method, bool fit_offset) {
+  OptimizerSettings settings;
+  settings.method = method;
+  settings.threads = 1;
+  settings.starts = 1;
+  return twin::TwinSpec("offset-only", {}, fit_offset, 0.0, settings);
+}
+
+// Offsets only: both kinds of optimiser run on the one offset (no Ceres abort on an empty
+// parameter block) and find the twin's 0.8 ms. The model never changes, so this is one run.
+TEST(CalibrationProblemZeroParameters, OffsetsOnlyRunWithCeresAndBobyqa) {
+  for (const Method method : {Method::kCeresLevenbergMarquardt, Method::kBobyqa}) {
+    const CalibrationProblem problem(OffsetOnlySpec(method, true));
+    ASSERT_EQ(problem.num_parameters(), 1);
+    const CalibrationRun run = RunCalibration(problem);
+    ASSERT_EQ(run.best.u.size(), 1u) << MethodName(method);
+    const double offset = problem.ToPhysical(0, run.best.u[0]);
+    std::printf("[OffsetsOnly] %s: offset %.4g s (truth %g), cost %.6g, %s\n",
+                MethodName(method).c_str(), offset, twin::kTrueOffset, run.best.cost,
+                run.best.termination.c_str());
+    // The noise (5 % of the RMS) moves the minimum by well under a microsecond; 5 us is a
+    // tenth of a sample period.
+    EXPECT_NEAR(offset, twin::kTrueOffset, 5e-6) << MethodName(method);
+    EXPECT_EQ(problem.simulations(), 1) << "the model is run once, then cached";
+  }
+}
+
+// Nothing free in a spec built in code (LoadCalibrationSpec refuses it in a file): the
+// problem refuses it too, before an optimiser sees zero variables.
+TEST(CalibrationProblemZeroParameters, NothingFreeIsAnInputError) {
+  try {
+    const CalibrationProblem problem(OffsetOnlySpec(Method::kCeresLevenbergMarquardt, false));
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "parameter");
+    EXPECT_NE(std::string(e.reason()).find("nothing to fit"), std::string::npos) << e.what();
+  }
+}
+
+// The twin trace with `extra_s` more seconds of samples at its rate after its end (the
+// values repeated from the start), written next to it.
+std::string LongerTwinTrace(const std::string& name, double extra_s) {
+  namespace fs = std::filesystem;
+  const Trace trace = ReadTraceCsv(twin::Data().trace.string());
+  const fs::path path = twin::Data().dir->path() / (name + ".csv");
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  std::fprintf(out, "time [s],s8 [m/s^2]\n");
+  const std::vector<double>& v = trace.channels[0].values;
+  const long rows = static_cast<long>(trace.time.size() + extra_s * twin::kRateHz);
+  for (long i = 0; i < rows; ++i)
+    std::fprintf(out, "%.17g,%.17g\n", i / twin::kRateHz, v[static_cast<size_t>(i) % v.size()]);
+  std::fclose(out);
+  return path.string();
+}
+
+// A trace ten times longer than the simulated window: the samples out of reach at every
+// allowed offset (here beyond 0.035 + 0.002 s) are dropped at load with a one-line
+// warning, so the fit and fitted_*.csv hold only the samples in reach (once a 247 MB trace
+// took 1.8 GB and wrote a 220 MB fitted CSV).
+TEST(CalibrationProblemLongTrace, SamplesOutOfReachAreDroppedWithAWarning) {
+  CalibrationSpec spec = OffsetOnlySpec(Method::kCeresLevenbergMarquardt, true);
+  spec.traces[0].file = LongerTwinTrace("ten-times", 0.315);
+  const Trace full = ReadTraceCsv(spec.traces[0].file);
+  const double reach = 0.035 + 0.002;  // the window's end minus the lowest offset
+  long in_reach = 0;
+  for (double t : full.time) in_reach += t <= reach;
+  testing::internal::CaptureStderr();
+  const CalibrationProblem problem(spec);
+  const std::string warning = testing::internal::GetCapturedStderr();
+  std::printf("[LongTrace] %s", warning.c_str());
+  EXPECT_EQ(problem.num_residuals(), in_reach);
+  EXPECT_LT(4 * in_reach, static_cast<long>(full.time.size()));
+  EXPECT_EQ(warning, "wheeltrack: warning: " + spec.traces[0].file +
+                         ": s8: " + std::to_string(full.time.size() - in_reach) + " of " +
+                         std::to_string(full.time.size()) +
+                         " samples lie outside the simulated window [0, 0.035] s at every offset "
+                         "in [-0.002, 0.002] s; only the " +
+                         std::to_string(in_reach) +
+                         " in reach are fitted (and written to fitted_s8.csv)\n");
+  // The twin's own trace (all in reach) keeps every sample, silently.
+  testing::internal::CaptureStderr();
+  const CalibrationProblem twin(OffsetOnlySpec(Method::kCeresLevenbergMarquardt, true));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(twin.num_residuals(), twin::Data().samples);
+}
+
+// Samples either side of the window but none inside it at any allowed offset (a sparse
+// trace from -1 s to 1 s covers the window, yet has nothing to compare): refused.
+TEST(CalibrationProblemLongTrace, NoSampleInReachIsAnInputError) {
+  CalibrationSpec spec = OffsetOnlySpec(Method::kCeresLevenbergMarquardt, true);
+  const std::filesystem::path path = twin::Data().dir->path() / "sparse.csv";
+  { std::ofstream(path) << "time [s],s8 [m/s^2]\n-1,0\n1,0\n"; }
+  spec.traces[0].file = path.string();
+  try {
+    const CalibrationProblem problem(spec);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), path.string());
+    EXPECT_EQ(e.where(), "s8");
+    EXPECT_NE(std::string(e.reason()).find("fewer than 2 remain to fit"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
