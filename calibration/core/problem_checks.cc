@@ -60,8 +60,8 @@ void CalibrationProblem::CheckWindow(const Trace& trace, const ChannelMap& map) 
   const std::string times = "the trace's times " + Exact(first) + " to " + Exact(last) +
                             " s with the offset in [" + Exact(lo) + ", " + Exact(hi) + "] s";
   const std::string advice =
-      " (model time = measured time + offset): set the channel's offset to about " + Exact(-first) +
-      " s, or shift the time column to start at 0";
+      " (model time = measured time + offset): set the channel's offset to about " +
+      Exact(0.0 - first) + " s, or shift the time column to start at 0";
   if (last + hi < 0.0 || first + lo > duration || best <= 0.0)
     throw InputError(trace.file, map.column,
                      times + " lie entirely outside the simulated window [0, " + Exact(duration) +
