@@ -118,9 +118,10 @@ endif()
 # libFuzzer targets (tests/fuzz/), Clang only:
 #   CXX=clang++ cmake -S . -B build-fuzz -DWHEELTRACK_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 #     -DWHEELTRACK_BUILD_TESTS=OFF -DWHEELTRACK_BUILD_BENCHMARKS=OFF
-#   cmake --build build-fuzz -j --target fuzz_case_loader fuzz_trace_csv
+#   cmake --build build-fuzz -j --target fuzz_case_loader fuzz_trace_csv fuzz_spec_loader \
+#     fuzz_synth_options
 #   tests/fuzz/run-fuzzers.sh build-fuzz 60
-option(WHEELTRACK_FUZZ "Build the libFuzzer targets fuzz_case_loader and fuzz_trace_csv (Clang)"
+option(WHEELTRACK_FUZZ "Build the libFuzzer targets fuzz_* of tests/fuzz/ (Clang)"
        OFF)
 if(WHEELTRACK_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -144,9 +145,16 @@ if(WHEELTRACK_FUZZ)
                              WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(wheeltrack_fuzz_core PUBLIC Eigen3::Eigen CLI11::CLI11
                                              nlohmann_json::nlohmann_json Threads::Threads)
-  foreach(fuzz_target case_loader trace_csv)
+  # The calibration spec loader and synth's option checks, over the instrumented core.
+  add_library(wheeltrack_fuzz_calibration STATIC calibration/core/spec.cc
+              calibration/core/sensors.cc src/cli/synth.cc)
+  target_include_directories(wheeltrack_fuzz_calibration PUBLIC
+                             ${CMAKE_CURRENT_SOURCE_DIR}/calibration)
+  # synth.cc reaches the simulation, and so LAPACK (not called: the options are checked first).
+  target_link_libraries(wheeltrack_fuzz_calibration PUBLIC wheeltrack_fuzz_core LAPACK::LAPACK)
+  foreach(fuzz_target case_loader trace_csv spec_loader synth_options)
     add_executable(fuzz_${fuzz_target} tests/fuzz/${fuzz_target}_fuzz.cc)
-    target_link_libraries(fuzz_${fuzz_target} PRIVATE wheeltrack_fuzz_core)
+    target_link_libraries(fuzz_${fuzz_target} PRIVATE wheeltrack_fuzz_calibration)
     # --wrap=_Exit: a WT_CHECK failure becomes a crash libFuzzer records (fuzz_support.h).
     target_link_options(fuzz_${fuzz_target} PRIVATE -fsanitize=fuzzer,address,undefined
                         -Wl,--wrap=_Exit)
