@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <set>
 #include <thread>
 
@@ -28,6 +29,39 @@ constexpr const char* kFlatLengthKey = "wheel.defect.length";
 
 std::string Exact(double x) { return FormatShortest(x); }
 
+// Keeps the samples of a channel whose model time (measured time + offset) can lie in the
+// simulated window [0, duration] at some offset the bounds allow: the others are compared with the
+// model's end values at every offset, whatever the parameters, and only cost memory and time (a
+// trace 3000 x longer than the run). Warns on stderr when that drops more than half of the samples.
+void KeepSamplesInReach(const ChannelMap& map, const std::string& file, double duration,
+                        std::vector<double>& time, std::vector<double>& values) {
+  const double lo = map.offset.fit ? map.offset.lower : map.offset.initial;
+  const double hi = map.offset.fit ? map.offset.upper : map.offset.initial;
+  const double from = -hi, to = duration - lo;  // model time t + offset in [0, duration]
+  const auto first = std::lower_bound(time.begin(), time.end(), from);
+  const auto last = std::upper_bound(first, time.end(), to);
+  const size_t begin = static_cast<size_t>(first - time.begin());
+  const size_t end = static_cast<size_t>(last - time.begin());
+  const size_t total = time.size(), kept = end - begin;
+  const std::string reach = " samples lie outside the simulated window [0, " + Exact(duration) +
+                            "] s at every offset in [" + Exact(lo) + ", " + Exact(hi) + "] s";
+  if (kept < 2)
+    throw InputError(file, map.column,
+                     std::to_string(total - kept) + " of " + std::to_string(total) + reach +
+                         ": fewer than 2 remain to fit (model time = measured time + offset)");
+  if (kept == total) return;
+  if (2 * kept < total)
+    std::cerr << "wheeltrack: warning: " << file << ": " << map.column << ": " << total - kept
+              << " of " << total << reach << "; only the " << kept
+              << " in reach are fitted (and written to fitted_" << map.column << ".csv)\n";
+  time.erase(last, time.end());
+  time.erase(time.begin(), time.begin() + static_cast<std::ptrdiff_t>(begin));
+  values.erase(values.begin() + static_cast<std::ptrdiff_t>(end), values.end());
+  values.erase(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(begin));
+  time.shrink_to_fit();
+  values.shrink_to_fit();
+}
+
 }  // namespace
 
 CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(spec)) {
@@ -36,6 +70,8 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
   for (const TraceSpec& t : spec_.traces) traces_.push_back(ReadTraceCsv(t.file));
   for (size_t ti = 0; ti < spec_.traces.size(); ++ti)
     for (const ChannelMap& map : spec_.traces[ti].channels) AddChannel(traces_[ti], map);
+  traces_.clear();  // each channel keeps its samples in reach of the window (channels_)
+  traces_.shrink_to_fit();
   for (const Target& t : spec_.targets) {
     if (t.kind == TargetKind::kMaxAccelG) {
       const auto& names = base_case_.vehicle.names;
@@ -53,6 +89,10 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
   stated_sd_rows_.resize(num_residuals_, 1);  // targets and priors: each has its sd
   threads_ = spec_.optimizer.threads > 0 ? spec_.optimizer.threads
                                          : std::max(1u, std::thread::hardware_concurrency());
+  if (num_parameters() == 0)  // LoadCalibrationSpec refuses such a spec; a spec built in code
+    throw InputError(spec_.source, "parameter",
+                     "nothing to fit: no [[parameter]] and no channel with offset.fit or "
+                     "gain.fit = true");
   if (num_residuals_ < num_parameters())
     throw InputError(spec_.source, "parameter",
                      std::to_string(num_parameters()) + " free parameters but only " +
@@ -211,6 +251,7 @@ void CalibrationProblem::AddChannel(const Trace& trace, const ChannelMap& map) {
   }
   CheckMapping(map);
   CheckWindow(trace, map);
+  KeepSamplesInReach(map, trace.file, duration, c.time, c.values);
   num_trace_residuals_ += static_cast<int>(c.time.size());
   channels_.push_back(std::move(c));
 }
