@@ -37,6 +37,27 @@ SchemaStats& schema_stats() {
   return stats;
 }
 
+namespace {
+
+// The name as a message shows it: control characters (a NUL would end the message) as \xNN.
+std::string Printable(const std::string& name) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : name) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (byte < 0x20 || byte == 0x7f) {
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 void RequirePlainName(const std::string& name, const std::string& source, const std::string& key,
                       bool allow_dots_and_spaces) {
   if (name.empty()) throw InputError(source, key, "must not be empty");
@@ -45,11 +66,11 @@ void RequirePlainName(const std::string& name, const std::string& source, const 
                        (allow_dots_and_spaces && (ch == '.' || ch == ' '));
     if (!plain)
       throw InputError(source, key,
-                       "'" + name + "' may only contain letters, digits, " +
+                       "'" + Printable(name) + "' may only contain letters, digits, " +
                            (allow_dots_and_spaces ? "'_', '-', '.' and spaces" : "'_' and '-'"));
   }
   if (name.front() == '.' || name.front() == ' ')
-    throw InputError(source, key, "'" + name + "' must not start with '.' or a space");
+    throw InputError(source, key, "'" + Printable(name) + "' must not start with '.' or a space");
 }
 
 namespace schema_detail {

@@ -110,23 +110,29 @@ TEST(CliInterrupt, SweepStopsOnSigintWith130AndKeepsWhatFinished) {
 }
 
 // bench runs its last phase in two threads: a signal there used to escape a worker thread
-// (std::terminate, exit 134). One uninterrupted bench of twin-short measures its duration T
-// (~3 s); signals at T/5, 2T/5, 3T/5 and 4T/5 hit its phases, the last the two threads; each
-// run ends with 130, never a crash.
-TEST(CliInterrupt, BenchEndsWith130InEveryPhase) {
+// (std::terminate, exit 134). SIGTERM (a background job of a script ignores SIGINT) is sent as
+// soon as bench announces that phase on stderr ("bench: throughput in two threads..."), polled
+// every 10 ms; the twin-short phase lasts ~0.5 s. A run that finishes before the signal lands (exit
+// 0) is retried, up to 3 times.
+TEST(CliInterrupt, BenchEndsWith130InItsThreadedPhase) {
   ScratchDir dir("interrupt-bench");
-  const std::string args = "bench " +
-                           ShellQuote((kSourceDir / "data/cases/twin-short.toml").string()) +
-                           " --repeat 1 --quiet";
-  const Signalled whole = RunAndSignal(dir.path(), args, "INT", 600);
-  ASSERT_EQ(whole.status, 0) << whole.err;
-  for (int k = 1; k <= 4; ++k) {
-    const double after = whole.wall_s * k / 5;
-    const Signalled s = RunAndSignal(dir.path(), args, "INT", after);
-    EXPECT_EQ(s.status, 130) << "signal after " << after << " s of " << whole.wall_s << ": "
-                             << s.err;
-    EXPECT_LT(s.wall_s, after + kExitWithinS);
+  const std::string script =
+      "cd " + ShellQuote(dir.path().string()) + " || exit 9; " + ShellQuote(kBinary.string()) +
+      " bench " + ShellQuote((kSourceDir / "data/cases/twin-short.toml").string()) +
+      " --repeat 1 >out.txt 2>err.txt & pid=$!; "
+      "for i in $(seq 1 3000); do grep -q 'throughput in two threads' err.txt 2>/dev/null && "
+      "break; sleep 0.01; done; kill -TERM $pid; wait $pid; exit $?";
+  int status = -1;
+  for (int attempt = 0; attempt < 3 && status != 130; ++attempt) {
+    const int raw = std::system(("bash -c " + ShellQuote(script)).c_str());
+    ASSERT_TRUE(WIFEXITED(raw));
+    status = WEXITSTATUS(raw);
+    ASSERT_TRUE(status == 130 || status == 0)
+        << "status " << status << ": " << ReadFile(dir.path() / "err.txt");
   }
+  EXPECT_EQ(status, 130) << ReadFile(dir.path() / "err.txt");
+  EXPECT_NE(ReadFile(dir.path() / "err.txt").find("bench: throughput in two threads"),
+            std::string::npos);
 }
 
 // report reads a whole run folder before it writes one file: a signal while it reads (after

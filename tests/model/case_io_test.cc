@@ -520,3 +520,25 @@ TEST(IoCaseImplausible, ACompressionBeyondTheBucklingLoadIsRefused) {
 
 }  // namespace
 }  // namespace wt
+
+namespace wt {
+namespace {
+
+// A NUL in a name used to end the message there (it was printed as a C string): it is shown
+// as \x00 and the message goes on.
+TEST(IoCaseImplausible, AControlCharacterInTheNameIsShownEscaped) {
+  toml::table doc;
+  doc.insert("format_version", 1);
+  doc.insert("name", std::string("ab\0cd", 5));
+  try {
+    CaseFromToml(doc, "nul.toml");
+    ADD_FAILURE() << "a NUL in the name was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'ab\\x00cd' may only contain letters"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\0'), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace wt
