@@ -174,6 +174,10 @@ long CheckSynthOptions(const SynthOptions& options, const Case& c) {
 int RunSynthCommand(const SynthOptions& options) {
   const Case c = LoadCase(options.case_file, options.overrides);
   const long samples = CheckSynthOptions(options, c);
+  std::error_code ec;
+  if (fs::is_directory(options.out, ec))
+    throw InputError(options.out, "--out",
+                     "is a folder; name the CSV file to write (--overwrite replaces a file only)");
   if (fs::exists(options.out) && !options.overwrite)
     throw InputError(options.out, "--out", "the file exists; pass --overwrite");
   const OutputDimensions dimensions = DimensionsOf(c);

@@ -460,6 +460,8 @@ void WriteCsvAtomically(const fs::path& path, std::span<const double> first_valu
                         std::span<const Channel> channels, const std::string& first_column) {
   const fs::path partial = path.string() + ".partial";
   std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw InputError(path.string(), "", "cannot write the file: " + ErrnoText(EISDIR));
   try {
     WriteCsv(partial, first_values, channels, first_column);
   } catch (const InputError&) {

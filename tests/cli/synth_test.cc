@@ -186,6 +186,24 @@ TEST(CliSynth, ALargeNegativeOffsetShiftsTheTimesWithoutAnEmptyLoop) {
   }
 }
 
+// --out naming a folder, even with --overwrite: refused before the simulation (it used to run,
+// then say "cannot write the file: Success"), the folder and its contents untouched.
+TEST(CliSynth, AFolderAsOutIsRefusedBeforeTheSimulationAndKept) {
+  ScratchDir scratch("synth-out-folder");
+  fs::create_directories(scratch.path() / "data");
+  WriteFile(scratch.path() / "data" / "keep.txt", "mine\n");
+  const RunResult r =
+      RunWheeltrack({"synth", kTwinCase.string(), "--channel", kChannel, "--rate", "25600", "--out",
+                     (scratch.path() / "data").string(), "--overwrite"},
+                    scratch.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(LineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--out: is a folder; name the CSV file to write"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("synth: "), std::string::npos) << "it simulated first: " << r.err;
+  EXPECT_EQ(ReadFile(scratch.path() / "data" / "keep.txt"), "mine\n");
+}
+
 // The binary, killed after 10 s if it blocks (RunWheeltrack waits up to 300 s).
 RunResult RunBounded(const std::vector<std::string>& args, const fs::path& dir, double* seconds) {
   const fs::path out_file = dir / ".stdout.txt", err_file = dir / ".stderr.txt";
