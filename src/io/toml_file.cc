@@ -7,6 +7,7 @@
 
 #include "base/errors.h"
 #include "base/schema.h"
+#include "io/input_file.h"
 
 namespace wt {
 namespace {
@@ -16,17 +17,8 @@ std::string Megabytes(std::uintmax_t bytes) { return std::to_string(bytes >> 20)
 // The text of the file at `path`, after the checks of ReadTomlFile that need no reading.
 std::string ReadBoundedText(const std::string& path) {
   namespace fs = std::filesystem;
+  RequireRegularFile(path, "case file", "TOML");
   std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);  // stat(): follows a symbolic link
-  if (fs::is_directory(status)) throw InputError(path, "", "is a folder, not a case file");
-  if (!fs::exists(status)) throw InputError(path, "", "cannot open the file");
-  if (!fs::is_regular_file(status)) {
-    const char* kind = fs::is_fifo(status) ? "a FIFO (named pipe)"
-                       : fs::is_character_file(status) || fs::is_block_file(status) ? "a device"
-                       : fs::is_socket(status)                                      ? "a socket"
-                                                                                    : "not a file";
-    throw InputError(path, "", std::string("is ") + kind + ", not a regular TOML file");
-  }
   const std::uintmax_t size = fs::file_size(path, ec);
   const std::string too_large =
       "the file is larger than the limit of " + Megabytes(kTomlMaxFileBytes) + " for a TOML file";

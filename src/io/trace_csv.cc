@@ -10,6 +10,7 @@
 
 #include "base/errors.h"
 #include "base/format.h"
+#include "io/input_file.h"
 
 namespace wt {
 
@@ -402,17 +403,8 @@ Trace ParseTraceCsv(std::string_view text, const std::string& name,
 
 Trace ReadTraceCsv(const std::string& path, const TraceCsvOptions& options) {
   namespace fs = std::filesystem;
+  RequireRegularFile(path, "trace file", "CSV");
   std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);  // stat(): follows a symbolic link
-  if (fs::is_directory(status)) throw InputError(path, "", "is a folder, not a trace file");
-  if (!fs::exists(status)) throw InputError(path, "", "cannot open the file");
-  if (!fs::is_regular_file(status)) {
-    const char* kind = fs::is_fifo(status) ? "a FIFO (named pipe)"
-                       : fs::is_character_file(status) || fs::is_block_file(status) ? "a device"
-                       : fs::is_socket(status)                                      ? "a socket"
-                                                                                    : "not a file";
-    throw InputError(path, "", std::string("is ") + kind + ", not a regular CSV file");
-  }
   if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > options.max_file_bytes)
     throw InputError(path, "",
                      "the file has " + std::to_string(size) + " bytes, more than the limit of " +
