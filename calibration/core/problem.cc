@@ -404,8 +404,7 @@ bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> 
     std::vector<double> simulated = ResampleLinear(model->time, model->channel[k], shifted);
     if (band_hz > 0 && band_hz < c.cutoff_hz && band_hz < 0.45 * c.rate_hz) {
       simulated = LowPassZeroPhase(simulated, c.rate_hz, band_hz, 4, "band_hz");
-      const std::vector<double> measured =
-          LowPassZeroPhase(c.values, c.rate_hz, band_hz, 4, "band_hz");
+      const std::vector<double>& measured = MeasuredInBand(k, band_hz);
       for (size_t i = 0; i < c.time.size(); ++i)
         residuals[row++] = (gain * simulated[i] - measured[i]) * c.scale;
       continue;
@@ -501,42 +500,24 @@ bool CalibrationProblem::Jacobian(std::span<const double> u, std::span<const dou
   return true;
 }
 
+const std::vector<double>& CalibrationProblem::MeasuredInBand(size_t channel,
+                                                              double band_hz) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = band_measured_.find({channel, band_hz});
+  if (it == band_measured_.end()) {
+    const ChannelData& c = channels_[channel];
+    it = band_measured_
+             .emplace(std::make_pair(channel, band_hz),
+                      LowPassZeroPhase(c.values, c.rate_hz, band_hz, 4, "band_hz"))
+             .first;
+  }
+  return it->second;  // map nodes stay put: the reference outlives the lock
+}
+
 double CalibrationProblem::max_channel_cutoff_hz() const {
   double cutoff = 0.0;
   for (const ChannelData& c : channels_) cutoff = std::max(cutoff, c.cutoff_hz);
   return cutoff;
-}
-
-std::vector<OffsetAlignment> CalibrationProblem::AlignOffsets(std::span<const double> u,
-                                                              double envelope_hz,
-                                                              std::string* error) const {
-  std::vector<OffsetAlignment> result;
-  const std::shared_ptr<const ModelOutputs> model = RunModel(ModelValues(u));
-  if (!model->ok) {
-    if (error) *error = model->error;
-    return result;
-  }
-  const double model_step = base_case_.simulation.time_step;
-  for (size_t k = 0; k < channels_.size(); ++k) {
-    const ChannelData& c = channels_[k];
-    if (c.offset_index < 0 || !c.map->align_offset) continue;
-    const ParameterInfo& p = parameters_[c.offset_index];
-    const std::vector<double> model_envelope =
-        EnergyEnvelope(model->channel[k], 1.0 / model_step, envelope_hz);
-    const std::vector<double> measured_envelope = EnergyEnvelope(c.values, c.rate_hz, envelope_hz);
-    const double step = std::min(model_step, 1.0 / c.rate_hz);
-    const EnvelopeAlignment a = AlignEnvelopes(
-        model->time, model_envelope, c.time, measured_envelope, ToPhysical(c.offset_index, p.lower),
-        ToPhysical(c.offset_index, p.upper), step);
-    OffsetAlignment out;
-    out.parameter = c.offset_index;
-    out.name = p.name;
-    out.from = ToPhysical(c.offset_index, u[c.offset_index]);
-    out.offset = std::isfinite(a.correlation) ? a.offset : out.from;
-    out.correlation = a.correlation;
-    result.push_back(out);
-  }
-  return result;
 }
 
 std::vector<FittedChannel> CalibrationProblem::FittedTraces(std::span<const double> u) const {

@@ -187,7 +187,11 @@ class CalibrationProblem {
   std::vector<char> stated_sd_rows_;
   std::vector<std::string> weighted_channels_;
 
+  // The measured samples of a channel low-passed at a band stage's band, computed once.
+  const std::vector<double>& MeasuredInBand(size_t channel, double band_hz) const;
+
   mutable std::mutex mutex_;
+  mutable std::map<std::pair<size_t, double>, std::vector<double>> band_measured_;
   mutable std::map<std::vector<double>, std::shared_ptr<const ModelOutputs>> cache_;
   mutable std::vector<std::vector<double>> cache_order_;
   mutable std::vector<EvaluationRecord> log_;
