@@ -12,7 +12,6 @@
 #include "base/errors.h"
 #include "base/format.h"
 #include "base/interrupt.h"
-#include "core/alignment.h"
 #include "core/sensors.h"
 #include "model/case_io.h"
 #include "post/filters.h"

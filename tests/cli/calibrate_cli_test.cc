@@ -137,35 +137,7 @@ TEST(CliCalibrateBadInputFiles, EveryFileIsExercised) {
 
 constexpr double kTrueDepth = 0.001;  // m, twin-short's flat depth
 
-// One free parameter (the flat depth, from 30 % off), the offset not fitted, noise_sd = the
-// synth noise.
-std::string TinySpec() {
-  std::string spec = R"(format_version = 1
-name = "tiny"
-base_case = "{case}"
-
-[[parameter]]
-key = "wheel.defect.depth"
-initial = 0.0013
-lower = 0.0003
-upper = 0.003
-
-[[trace]]
-file = "trace.csv"
-[[trace.channel]]
-column = "s8"
-output = "rail_accel"
-node = 71
-noise_sd = 10.0
-
-[optimizer]
-method = "ceres_lm"
-max_iterations = 5
-threads = 2
-)";
-  spec.replace(spec.find("{case}"), 6, kTwinCase.string());
-  return spec;
-}
+std::string TinySpec() { return TinyDepthSpec(5); }
 
 TEST(CliCalibrateGoodPath, SynthThenCalibrateWritesTheResultFolder) {
   ScratchDir scratch("calibrate-good");

@@ -200,4 +200,36 @@ inline void ExpectCleanInputError(const RunResult& result, const std::vector<std
   EXPECT_EQ(scratch.Entries(), before) << "the --out parent must be left as it was";
 }
 
+// A calibration spec of one free parameter (the flat depth of twin-short, from 30 % off) for a
+// trace.csv of synth's s8=rail_accel:node=71 with --noise 10: the offset not fitted, noise_sd =
+// the synth noise, Ceres with `max_iterations`.
+inline std::string TinyDepthSpec(int max_iterations) {
+  std::string spec = R"(format_version = 1
+name = "tiny"
+base_case = "{case}"
+
+[[parameter]]
+key = "wheel.defect.depth"
+initial = 0.0013
+lower = 0.0003
+upper = 0.003
+
+[[trace]]
+file = "trace.csv"
+[[trace.channel]]
+column = "s8"
+output = "rail_accel"
+node = 71
+noise_sd = 10.0
+
+[optimizer]
+method = "ceres_lm"
+max_iterations = {iterations}
+threads = 2
+)";
+  spec.replace(spec.find("{iterations}"), 12, std::to_string(max_iterations));
+  spec.replace(spec.find("{case}"), 6, (kSourceDir / "data/cases/twin-short.toml").string());
+  return spec;
+}
+
 }  // namespace wt::cli_test

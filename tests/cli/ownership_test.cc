@@ -279,26 +279,7 @@ TEST(CliOwnership, CalibrateTakesForceDeleteAndMarksItsFolder) {
       scratch.path());
   ASSERT_EQ(synth.exit_code, 0) << synth.err;
   // One free parameter and two iterations: the folder handling is what is tested.
-  std::string spec = R"(format_version = 1
-name = "tiny"
-base_case = "{case}"
-[[parameter]]
-key = "wheel.defect.depth"
-initial = 0.0013
-lower = 0.0003
-upper = 0.003
-[[trace]]
-file = "trace.csv"
-[[trace.channel]]
-column = "s8"
-output = "rail_accel"
-node = 71
-noise_sd = 10.0
-[optimizer]
-method = "ceres_lm"
-max_iterations = 2
-)";
-  spec.replace(spec.find("{case}"), 6, twin.string());
+  const std::string spec = TinyDepthSpec(2);
   WriteFile(scratch.path() / "spec.toml", spec);
   const fs::path folder = scratch.path() / "work";
   WriteUserFolder(folder);
