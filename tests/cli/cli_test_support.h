@@ -95,12 +95,16 @@ class ScratchDir {
   fs::path path_;
 };
 
-// Runs the wheeltrack binary with `args` in `work_dir`, capturing stdout and stderr.
-inline RunResult RunWheeltrack(const std::vector<std::string>& args, const fs::path& work_dir) {
+// Runs the wheeltrack binary with `args` in `work_dir`, capturing stdout and stderr, under
+// `timeout TIMEOUT` (e.g. "-s KILL 10" for a run that must not block).
+inline RunResult RunWheeltrack(const std::vector<std::string>& args, const fs::path& work_dir,
+                               const std::string& timeout = "300") {
   const fs::path out_file = work_dir / ".stdout.txt", err_file = work_dir / ".stderr.txt";
   std::string command = "cd ";
   command += ShellQuote(work_dir.string());
-  command += " && timeout 300 ";
+  command += " && timeout ";
+  command += timeout;
+  command += ' ';
   command += ShellQuote(kBinary.string());
   for (const std::string& arg : args) {
     command += ' ';

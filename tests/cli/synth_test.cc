@@ -204,30 +204,11 @@ TEST(CliSynth, AFolderAsOutIsRefusedBeforeTheSimulationAndKept) {
   EXPECT_EQ(ReadFile(scratch.path() / "data" / "keep.txt"), "mine\n");
 }
 
-// The binary, killed after 10 s if it blocks (RunWheeltrack waits up to 300 s).
+// The binary, killed after 10 s if it blocks (RunWheeltrack waits up to 300 s by default).
 RunResult RunBounded(const std::vector<std::string>& args, const fs::path& dir, double* seconds) {
-  const fs::path out_file = dir / ".stdout.txt", err_file = dir / ".stderr.txt";
-  std::string command = "cd ";  // appended in place: no GCC 12 -Wrestrict false positive
-  command += ShellQuote(dir.string());
-  command += " && timeout -s KILL 10 ";
-  command += ShellQuote(kBinary.string());
-  for (const std::string& arg : args) {
-    command += ' ';
-    command += ShellQuote(arg);
-  }
-  command += " >";
-  command += ShellQuote(out_file.string());
-  command += " 2>";
-  command += ShellQuote(err_file.string());
   const auto start = std::chrono::steady_clock::now();
-  const int status = std::system(command.c_str());
+  RunResult result = RunWheeltrack(args, dir, "-s KILL 10");
   *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadFile(out_file);
-  result.err = ReadFile(err_file);
-  fs::remove(out_file);
-  fs::remove(err_file);
   return result;
 }
 
