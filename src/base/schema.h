@@ -126,6 +126,18 @@ class Schema {
   template <class Enum>
   void Choice(std::string key, std::vector<std::pair<std::string, Enum>> choices, std::string doc,
               std::function<Enum&(Owner&)> ref);
+  // An unset optional choice inherits (sleeper overrides); a choice list holds one choice per
+  // element (e.g. per ballast layer).
+  template <class Enum>
+  void OptionalChoice(std::string key, std::vector<std::pair<std::string, Enum>> choices,
+                      std::string doc, std::function<std::optional<Enum>&(Owner&)> ref);
+  template <class Enum>
+  void ChoiceList(std::string key, std::vector<std::pair<std::string, Enum>> choices,
+                  std::string doc, std::function<std::vector<Enum>&(Owner&)> ref);
+  template <class Enum>
+  void OptionalChoiceList(std::string key, std::vector<std::pair<std::string, Enum>> choices,
+                          std::string doc,
+                          std::function<std::optional<std::vector<Enum>>&(Owner&)> ref);
   void RealList(std::string key, std::string unit, Range range, std::string doc,
                 std::function<std::vector<double>&(Owner&)> ref);
   void OptionalRealList(std::string key, std::string unit, Range range, std::string doc,
@@ -195,4 +207,5 @@ std::string ClosestKey(const std::string& key, const std::vector<std::string>& c
 
 }  // namespace wt
 
+#include "base/schema_choice_impl.h"
 #include "base/schema_impl.h"

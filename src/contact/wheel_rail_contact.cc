@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "base/errors.h"
+#include "track/track_schema.h"
 
 namespace wt {
 
@@ -100,7 +101,8 @@ void WheelRailContact::BeginStep(double t) {
     if (dof < 0) return -1;
     for (size_t i = 0; i < dofs_.size(); ++i)
       if (dofs_[i] == dof) return static_cast<int>(i);
-    WT_CHECK(dofs_.size() < static_cast<size_t>(kMaxDofs), "contact zone spans too many DOFs");
+    WT_CHECK(dofs_.size() < static_cast<size_t>(kContactDofBudget),
+             "contact zone spans too many DOFs");
     dofs_.push_back(dof);
     return static_cast<int>(dofs_.size() - 1);
   };

@@ -1,10 +1,10 @@
 // Several independent local nonlinearities (the wheel-rail contact, nonlinear supports, ...) as
-// one LocalNonlinearity for an integrator: S is the concatenation of the members' DOF sets in
-// the order given, and the force and its Jacobians are block diagonal (member k's block at its
-// offset in S). The members couple only through the linear system, which the integrator's
-// flexibility on S carries. A DOF may belong to two members: it then appears twice in S and
-// their loads add, but the warm start (LocalForceHistory, by DOF) sees only the first entry.
-// With one member the set forwards every call unchanged.
+// one LocalNonlinearity for an integrator: S is the union of the members' DOF sets, each DOF
+// once, in the order of its first appearance (member by member, in the order given). Each
+// member's force and Jacobians are scattered into S and add where members share a DOF (the
+// rail DOF above a nonlinear pad under the wheel); otherwise the members couple only through the
+// linear system, which the integrator's flexibility on S carries. With one member the set
+// forwards every call unchanged.
 #pragma once
 
 #include <span>
@@ -31,8 +31,12 @@ class LocalNonlinearitySet final : public LocalNonlinearity {
 
  private:
   std::vector<LocalNonlinearity*> members_;
-  std::vector<int> dofs_;     // S, the concatenation (two or more members)
-  std::vector<int> offsets_;  // member k's first position in S; offsets_.back() = |S|
+  std::vector<int> dofs_;       // S, the union (two or more members)
+  std::vector<int> positions_;  // member k's local DOF i is S[positions_[offsets_[k] + i]]
+  std::vector<int> offsets_;    // member k's first entry in positions_
+  // Member-local work (no allocation per step: fixed maximum sizes).
+  LocalVector member_u_, member_v_, member_force_;
+  LocalMatrix member_du_, member_dv_;
 };
 
 }  // namespace wt

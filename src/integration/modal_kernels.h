@@ -17,7 +17,7 @@ void RealProjection(int modes, int rows, const double* shape_re, const double* s
                     int vector_count, const ComplexSpan* vectors, double* const* out);
 
 // Most load rows TrapezoidalUpdate takes (the contact's local DOFs).
-inline constexpr int kMaxUpdateRows = 32;
+inline constexpr int kMaxUpdateRows = 96;
 
 // With g_j = sum_k shape[k][j] force[k] (k < rows <= kMaxUpdateRows) and b_j = input_j g_j:
 //   eta_j = state_j + b_j                          (the state at the end of the step)

@@ -24,7 +24,8 @@ struct SecondOrderSystem {
 
 class LocalNonlinearity {
  public:
-  static constexpr int kMaxDofs = 32;
+  // The contact's (track/track_schema.h, kContactDofBudget) and the nonlinear supports'.
+  static constexpr int kMaxDofs = 96;
   using LocalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1>;
   using LocalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDofs, kMaxDofs>;
 

@@ -6,7 +6,7 @@
 namespace wt {
 
 std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderSystem& system,
-                                               LocalNonlinearity* nonlinearity) {
+                                               std::span<LocalNonlinearity* const> nonlinearities) {
   const double dt = c.simulation.time_step;
   GeneralizedAlphaOptions options;
   switch (c.integration.scheme) {
@@ -22,19 +22,20 @@ std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderS
   }
   options.newton.tolerance = c.contact.newton_tolerance;
   options.newton.max_iterations = c.contact.max_iterations;
-  return std::make_unique<GeneralizedAlpha>(system, nonlinearity, options);
+  return std::make_unique<GeneralizedAlpha>(system, nonlinearities, options);
 }
 
 std::unique_ptr<TimeIntegrator> Simulation::MakeIntegrator() {
+  // The contact, then the nonlinear supports (null when there are none: skipped).
+  LocalNonlinearity* const locals[2] = {contact_.get(), supports_.get()};
   if (case_.integration.solver == SolverKind::kDirect)
-    return wt::MakeIntegrator(case_, system_, contact_.get());
+    return wt::MakeIntegrator(case_, system_, locals);
   PrepareSolver();
   ModalTrapezoidalOptions options;
   options.time_step = case_.simulation.time_step;
   options.newton.tolerance = case_.contact.newton_tolerance;
   options.newton.max_iterations = case_.contact.max_iterations;
-  return std::make_unique<ModalTrapezoidal>(system_, track_->dof_count(), modes_, contact_.get(),
-                                            options);
+  return std::make_unique<ModalTrapezoidal>(system_, track_->dof_count(), modes_, locals, options);
 }
 
 }  // namespace wt

@@ -37,6 +37,7 @@ constexpr QuantityRow kQuantities[] = {
      "_displacement"},
     {"ballast_displacement", Q::kBallastDisplacement, "m", "track.csv", Location::kBallast,
      "_displacement"},
+    {"sleeper_accel", Q::kSleeperAccel, "m/s^2", "track.csv", Location::kSleeper, "_accel"},
     {"wheel_position", Q::kWheelPosition, "m", "vehicle.csv", Location::kNone, ""},
     {"mass_displacement", Q::kMassDisplacement, "m", "vehicle.csv", Location::kMass,
      "_displacement"},
@@ -147,8 +148,8 @@ void CheckInModel(std::string_view id, const OutputDimensions& d, ChannelInfo* c
   if (c->is_rail() && c->node == 0 && !(c->position >= 0 && c->position <= d.rail_length))
     Fail(id, "x = " + LabelNumber(c->position) + " m is outside the rail (0 to " +
                  LabelNumber(d.rail_length) + " m)");
-  const bool at_sleeper =
-      c->quantity == Q::kSleeperDisplacement || c->quantity == Q::kBallastDisplacement;
+  const bool at_sleeper = c->quantity == Q::kSleeperDisplacement ||
+                          c->quantity == Q::kBallastDisplacement || c->quantity == Q::kSleeperAccel;
   if (at_sleeper && (c->sleeper < 1 || c->sleeper > d.sleepers))
     Fail(id, "sleeper " + std::to_string(c->sleeper) + " does not exist " +
                  (d.discrete_supports ? "(the track has " + std::to_string(d.sleepers) + ")"

@@ -3,6 +3,7 @@
 //   rail_displacement:node=71   rail_velocity:x=3.8   rail_accel:node=71
 //   rail_accel:node=71:lowpass_hz=5000             (zero-phase low-pass at the full rate)
 //   sleeper_displacement:sleeper=8   ballast_displacement:sleeper=8:layer=1
+//   sleeper_accel:sleeper=8
 //   wheel_position   mass_displacement:wheelset   mass_accel:wheelset
 //   contact_force   penetration   penetration_rate   penetration_accel
 //   contact_length   contact_position
@@ -30,6 +31,7 @@ enum class ChannelQuantity {
   kRailAccel,            // d2w/dt2, the same interpolation of the accelerations
   kSleeperDisplacement,  // the sleeper DOF
   kBallastDisplacement,  // a ballast layer's DOF under a sleeper
+  kSleeperAccel,         // the sleeper DOF's acceleration (a sleeper accelerometer)
   kWheelPosition,        // x of the wheel centre (contact state)
   kMassDisplacement,     // a vehicle mass DOF
   kMassAccel,            // its acceleration

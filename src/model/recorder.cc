@@ -100,6 +100,9 @@ RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
     } else if (c.quantity == Q::kSleeperDisplacement) {
       dofs_.push_back({track.sleeper_dof(c.sleeper - 1), false, out});
       displacement_dofs_.push_back(dofs_.back().dof);
+    } else if (c.quantity == Q::kSleeperAccel) {
+      dofs_.push_back({track.sleeper_dof(c.sleeper - 1), true, out});
+      motion_dofs_.push_back(dofs_.back().dof);
     } else if (c.quantity == Q::kBallastDisplacement) {
       dofs_.push_back({track.ballast_dof(c.sleeper - 1, c.layer - 1), false, out});
       displacement_dofs_.push_back(dofs_.back().dof);

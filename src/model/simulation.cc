@@ -40,6 +40,7 @@ Simulation::Simulation(const Case& c) : case_(c) {
   irregularity_ = std::make_unique<RailIrregularity>(case_.irregularity);
   contact_ = std::make_unique<WheelRailContact>(ContactParamsOf(case_), *track_,
                                                 vehicle_->contact_dof(), *profile_, *irregularity_);
+  if (NonlinearSupports::Any(case_.track)) supports_ = std::make_unique<NonlinearSupports>(*track_);
   const int n = track_->dof_count() + vehicle_->size();
   Triplets m, c_, k;
   track_->Assemble(&m, &c_, &k);

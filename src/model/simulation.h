@@ -14,6 +14,7 @@
 #include "model/case.h"
 #include "model/output_layout.h"
 #include "model/run_result.h"
+#include "track/nonlinear_supports.h"
 #include "track/track_model.h"
 #include "vehicle/vehicle_chain.h"
 #include "wheel/rail_irregularity.h"
@@ -34,6 +35,9 @@ class Simulation {
   const VehicleChain& vehicle() const { return *vehicle_; }
   const WheelProfile& profile() const { return *profile_; }
   const WheelRailContact& contact() const { return *contact_; }
+  // The nonlinear support elements (track/nonlinear_supports.h); null when every support is
+  // linear (the paper's track: nothing is added to the run).
+  const NonlinearSupports* supports() const { return supports_.get(); }
   const SecondOrderSystem& system() const { return system_; }
 
   StaticState SolveStatic();
@@ -74,12 +78,19 @@ class Simulation {
   std::unique_ptr<WheelProfile> profile_;
   std::unique_ptr<RailIrregularity> irregularity_;
   std::unique_ptr<WheelRailContact> contact_;
+  std::unique_ptr<NonlinearSupports> supports_;
   SecondOrderSystem system_;
   std::shared_ptr<const ComplexModes> modes_;
 };
 
-// The direct integrator selected by the case (integration.scheme).
+// The direct integrator selected by the case (integration.scheme), solving the local
+// nonlinearities (null entries skipped) together in each step.
 std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c, const SecondOrderSystem& system,
-                                               LocalNonlinearity* nonlinearity);
+                                               std::span<LocalNonlinearity* const> nonlinearities);
+inline std::unique_ptr<TimeIntegrator> MakeIntegrator(const Case& c,
+                                                      const SecondOrderSystem& system,
+                                                      LocalNonlinearity* nonlinearity) {
+  return MakeIntegrator(c, system, std::span<LocalNonlinearity* const>(&nonlinearity, 1));
+}
 
 }  // namespace wt

@@ -1,14 +1,17 @@
 // Simulation::SolveStatic: the track alone under its self-weight and the wheel load; the
 // vehicle chain follows from equilibrium (each spring carries the weight above it). The
-// contact is solved by its own Newton iteration, not LocalNewton: its unknowns are the rail
-// DOFs and the wheel's position, whose equation is the balance of the contact force with the
-// vehicle's weight (no wheel row in the flexibility), and its steps are line-searched to keep
-// the wheel on the rail.
+// contact and the nonlinear supports (a sleeper over a void settles until it touches or hangs
+// from the rail) are solved by their own Newton iteration, not LocalNewton: its unknowns are
+// their DOFs and the wheel's position, whose equation is the balance of the contact force with
+// the vehicle's weight (no wheel row in the flexibility), and its steps are line-searched to
+// keep the wheel on the rail.
 #include <Eigen/LU>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "base/errors.h"
+#include "integration/local_nonlinearity_set.h"
 #include "model/simulation.h"
 
 namespace wt {
@@ -57,18 +60,20 @@ TrackResponse SolveTrack(const SparseMatrix& stiffness, const Eigen::VectorXd& l
   return r;
 }
 
-// The contact's equilibrium: u on S with the rail at u_lin + F f(u) and the contact force on
-// the wheel balancing `weight`. Starts from `u`; returns the force on S at the solution.
-LocalVector SolveContact(WheelRailContact* contact, const TrackResponse& track, double weight,
-                         double hertz_penetration, LocalVector* u_pointer) {
+// The equilibrium of the local nonlinearities `local` (the contact first, then the nonlinear
+// supports): u on S with the track at u_lin + F f(u) and the contact force on the wheel
+// balancing `weight`. Starts from `u`; returns the force on S at the solution. The supports'
+// laws are piecewise smooth: where Newton's iterates cycle across a kink, the steps are
+// halved (after kCycleAfter iterations, once more each iteration) so that they settle on it.
+LocalVector SolveLocal(LocalNonlinearity* local, int wheel, const TrackResponse& track,
+                       double weight, double hertz_penetration, LocalVector* u_pointer) {
   LocalVector& u = *u_pointer;
   const int m = static_cast<int>(u.size());
-  const int wheel = contact->wheel_local_index();
   const LocalVector v = LocalVector::Zero(m);
   LocalVector force(m), residual(m), correction(m);
   LocalMatrix dforce_du(m, m), jacobian(m, m);
   auto evaluate_residual = [&](const LocalVector& x, LocalVector* r, LocalMatrix* j) {
-    contact->Evaluate(x, v, &force, j ? &dforce_du : nullptr, nullptr);
+    local->Evaluate(x, v, &force, j ? &dforce_du : nullptr, nullptr);
     *r = x - track.u_lin - track.flexibility * force;
     (*r)(wheel) = (force(wheel) + weight) / weight;  // force on the wheel balances its weight
     if (j) {
@@ -76,16 +81,19 @@ LocalVector SolveContact(WheelRailContact* contact, const TrackResponse& track, 
       j->row(wheel) = dforce_du.row(wheel) / weight;
     }
   };
+  constexpr int kCycleAfter = 40;
   bool converged = false;
   for (int iteration = 0; iteration < 200 && !converged; ++iteration) {
     evaluate_residual(u, &residual, &jacobian);
     correction = jacobian.partialPivLu().solve(residual);
     if (!correction.allFinite()) break;
+    if (iteration >= kCycleAfter)
+      correction *= std::pow(0.5, std::min(iteration - kCycleAfter + 1, 60));
     // Keep the wheel in contact: halve a step that would lift it off entirely.
     double step = 1.0;
     LocalVector trial = u - correction;
     for (int halving = 0; halving < 30; ++halving) {
-      contact->Evaluate(trial, v, &force, nullptr, nullptr);
+      local->Evaluate(trial, v, &force, nullptr, nullptr);
       if (force(wheel) < 0.0) break;
       step *= 0.5;
       trial = u - step * correction;
@@ -99,15 +107,15 @@ LocalVector SolveContact(WheelRailContact* contact, const TrackResponse& track, 
   return force;
 }
 
-// The start of SolveContact: the rail deflected by the wheel load at the wheel centre, the
-// wheel pressed in by 1.5 times the Hertz penetration at the deepest ray.
-LocalVector StaticInitialGuess(WheelRailContact* contact, const TrackModel& track_model,
-                               const TrackResponse& track, double weight,
-                               double hertz_penetration) {
-  const auto dofs = contact->dofs();
+// The start of SolveLocal on `dofs` (the contact's first): the track deflected by the wheel
+// load at the wheel centre, the wheel pressed in by 1.5 times the Hertz penetration at the
+// deepest ray.
+LocalVector StaticInitialGuess(WheelRailContact* contact, std::span<const int> dofs,
+                               const TrackModel& track_model, const TrackResponse& track,
+                               double weight, double hertz_penetration) {
   const int m = static_cast<int>(dofs.size());
   const int wheel = contact->wheel_local_index();
-  LocalVector u = track.u_lin, v = LocalVector::Zero(m), force(m);
+  LocalVector u = track.u_lin;
   const double x = contact->wheel_position(0.0);
   // Wheel load at the element of the wheel centre, lumped by the shape functions.
   int element;
@@ -123,8 +131,10 @@ LocalVector StaticInitialGuess(WheelRailContact* contact, const TrackModel& trac
         if (dofs[j] == element_dofs[e]) u(i) += track.flexibility(i, j) * weight * shape.value[e];
     }
   }
-  u(wheel) = -1.0;  // far above the rail: all gaps negative
-  contact->Evaluate(u, v, &force, nullptr, nullptr);
+  const int mc = static_cast<int>(contact->dofs().size());  // the contact's entries lead S
+  LocalVector uc = u.head(mc), vc = LocalVector::Zero(mc), force(mc);
+  uc(wheel) = -1.0;  // far above the rail: all gaps negative
+  contact->Evaluate(uc, vc, &force, nullptr, nullptr);
   // Largest penetration at u(wheel) = -1 gives the offset to the deepest ray.
   contact->AcceptStep();
   const double gap_at_minus_one = contact->accepted().penetration;
@@ -140,17 +150,21 @@ StaticState Simulation::SolveStatic() {
   const double weight = vehicle_->total_weight(gravity);
   const Eigen::VectorXd track_load = system_.constant_load.head(nt);
   contact_->set_static(true);
-  contact_->BeginStep(0.0);
-  const auto dofs = contact_->dofs();
+  // The contact, then the nonlinear supports (the contact's DOFs lead S).
+  LocalNonlinearity* const members[2] = {contact_.get(), supports_.get()};
+  LocalNonlinearitySet local(members);
+  local.BeginStep(0.0);
+  const auto dofs = local.dofs();
   const int m = static_cast<int>(dofs.size());
   const int wheel = contact_->wheel_local_index();
   const TrackResponse track = SolveTrack(system_.stiffness, track_load, dofs, wheel);
 
   const double hertz_penetration =
       std::pow(weight / contact_->hertz_constant(), 1.0 / case_.contact.exponent);
-  LocalVector u = StaticInitialGuess(contact_.get(), *track_, track, weight, hertz_penetration);
-  const LocalVector force = SolveContact(contact_.get(), track, weight, hertz_penetration, &u);
-  contact_->AcceptStep();
+  LocalVector u =
+      StaticInitialGuess(contact_.get(), dofs, *track_, track, weight, hertz_penetration);
+  const LocalVector force = SolveLocal(&local, wheel, track, weight, hertz_penetration, &u);
+  local.AcceptStep();
   contact_->set_static(false);
 
   StaticState s;

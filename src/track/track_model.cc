@@ -20,6 +20,14 @@ SupportParams SupportAt(const TrackParams& track, int sleeper_index) {
     if (o.ballast_damping) s.ballast_damping = *o.ballast_damping;
     if (o.shear_stiffness) s.shear_stiffness = *o.shear_stiffness;
     if (o.shear_damping) s.shear_damping = *o.shear_damping;
+    if (o.pad_gap) s.pad_gap = *o.pad_gap;
+    if (o.pad_law) s.pad_law = *o.pad_law;
+    if (o.pad_knee) s.pad_knee = *o.pad_knee;
+    if (o.pad_stiffness_beyond_knee) s.pad_stiffness_beyond_knee = *o.pad_stiffness_beyond_knee;
+    if (o.pad_table_compression) s.pad_table_compression = *o.pad_table_compression;
+    if (o.pad_table_force) s.pad_table_force = *o.pad_table_force;
+    if (o.ballast_gap) s.ballast_gap = *o.ballast_gap;
+    if (o.ballast_law) s.ballast_law = *o.ballast_law;
   }
   return s;
 }

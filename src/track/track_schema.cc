@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <tuple>
 
 #include "base/errors.h"
 #include "base/format.h"
 #include "integration/second_order_system.h"
+#include "track/track_model.h"
 
 namespace wt {
 namespace {
@@ -14,6 +16,36 @@ namespace {
 // Support stiffnesses: at most 1e12 N/m, five times a 1 m cube of steel (E A / L = 2.1e11):
 // a larger value is a typo, and it leaves the contact iteration without a solution.
 const Range kStiffnessRange = Range::Closed(0.0, 1e12);
+
+const std::vector<std::pair<std::string, SupportLawKind>> kPadLaws = {
+    {"linear", SupportLawKind::kLinear},
+    {"tensionless", SupportLawKind::kTensionless},
+    {"bilinear", SupportLawKind::kBilinear},
+    {"table", SupportLawKind::kTable}};
+const std::vector<std::pair<std::string, SupportLawKind>> kBallastLaws = {
+    {"linear", SupportLawKind::kLinear}, {"tensionless", SupportLawKind::kTensionless}};
+
+// The doc strings of the nonlinear keys, shared by track.support and the overrides.
+const char* const kPadGapDoc =
+    "Clearance before the pad carries load (a loose rail seat): no force until the compression "
+    "exceeds it; > 0 makes the pad one-sided.";
+const char* const kPadLawDoc =
+    "Force-compression law of the pad: linear (pulls and pushes), tensionless (cannot pull), "
+    "bilinear (pad_stiffness up to pad_knee, then pad_stiffness_beyond_knee) or table "
+    "(pad_table_compression, pad_table_force).";
+const char* const kPadKneeDoc = "Compression at the knee of a bilinear pad.";
+const char* const kPadBeyondDoc =
+    "Pad stiffness beyond the knee of a bilinear pad (> pad_stiffness: stiffening).";
+const char* const kPadTableCompressionDoc =
+    "Compressions of the table pad's curve, increasing; (0, 0) is its first point.";
+const char* const kPadTableForceDoc =
+    "Forces at pad_table_compression, increasing; beyond the last point the last slope holds.";
+const char* const kBallastGapDoc =
+    "Clearances of the L+1 ballast springs (k_s01 ... subgrade); a gap > 0 under the sleeper "
+    "(first value) is a hanging sleeper over a void. Empty: no gaps.";
+const char* const kBallastLawDoc =
+    "Laws of the L+1 ballast springs: linear or tensionless (the layer may lift off). Empty: "
+    "all linear.";
 
 Schema<RailParams> MakeRailSchema() {
   Schema<RailParams> s;
@@ -83,6 +115,26 @@ std::shared_ptr<const Schema<SupportOverride>> OverrideSchema() {
   s->OptionalRealList(
       "shear_damping", "N s/m", Range::NonNegative(), "Shear damping to the next sleeper's layers.",
       [](O & o) -> auto& { return o.shear_damping; });
+  s->OptionalReal(
+      "pad_gap", "m", Range::NonNegative(), kPadGapDoc, [](O & o) -> auto& { return o.pad_gap; });
+  s->OptionalChoice<SupportLawKind>(
+      "pad_law", kPadLaws, kPadLawDoc, [](O & o) -> auto& { return o.pad_law; });
+  s->OptionalReal(
+      "pad_knee", "m", Range::Positive(), kPadKneeDoc, [](O & o) -> auto& { return o.pad_knee; });
+  s->OptionalReal(
+      "pad_stiffness_beyond_knee", "N/m", kStiffnessRange, kPadBeyondDoc,
+      [](O & o) -> auto& { return o.pad_stiffness_beyond_knee; });
+  s->OptionalRealList(
+      "pad_table_compression", "m", Range::Positive(), kPadTableCompressionDoc,
+      [](O & o) -> auto& { return o.pad_table_compression; });
+  s->OptionalRealList(
+      "pad_table_force", "N", Range::Positive(), kPadTableForceDoc,
+      [](O & o) -> auto& { return o.pad_table_force; });
+  s->OptionalRealList(
+      "ballast_gap", "m", Range::NonNegative(), kBallastGapDoc,
+      [](O & o) -> auto& { return o.ballast_gap; });
+  s->OptionalChoiceList<SupportLawKind>(
+      "ballast_law", kBallastLaws, kBallastLawDoc, [](O & o) -> auto& { return o.ballast_law; });
   return s;
 }
 
@@ -129,11 +181,87 @@ void CheckOverride(const SupportOverride& o, const TrackParams& track, const std
                      "the last layer must rest on the ground with a stiffness > 0");
 }
 
+// A table's lists: as long as each other, increasing (a force-compression curve is monotone).
+void CheckPadTable(const std::vector<double>& compression, const std::vector<double>& force,
+                   const std::string& key, const std::string& source) {
+  if (compression.size() != force.size())
+    throw InputError(source, key + "pad_table_force",
+                     "expected " + std::to_string(compression.size()) +
+                         " values (one per pad_table_compression), got " +
+                         std::to_string(force.size()));
+  for (const auto& [values, name, unit] : {std::tuple{&compression, "pad_table_compression", " m"},
+                                           std::tuple{&force, "pad_table_force", " N"}})
+    for (size_t i = 1; i < values->size(); ++i)
+      if (!((*values)[i] > (*values)[i - 1]))
+        throw InputError(source, key + name,
+                         "not increasing at entry " + std::to_string(i) + " (" +
+                             FormatSignificant((*values)[i], 6) + unit + " after " +
+                             FormatSignificant((*values)[i - 1], 6) + unit +
+                             "): the force-compression curve must be monotone");
+}
+
+// The per-layer lists of the nonlinear ballast springs: empty or L+1 values (a law on a layer
+// that does not exist is refused here).
+template <class T>
+void CheckBallastLawList(const std::vector<T>& values, size_t layers, const std::string& key,
+                         const std::string& source) {
+  if (!values.empty())
+    RequireListSize(
+        values, layers + 1, source, key,
+        "one per ballast spring: " + std::to_string(layers) + " layers and the subgrade, or none");
+}
+
+// The merged values of one sleeper (`key`: the section that set them): the law's own values.
+void CheckLawValues(const SupportParams& p, const std::string& key, const std::string& source) {
+  if (p.pad_law == SupportLawKind::kBilinear && !(p.pad_knee > 0.0))
+    throw InputError(source, key + "pad_knee", "a bilinear pad needs a knee > 0");
+  if (p.pad_law == SupportLawKind::kBilinear && !(p.pad_stiffness_beyond_knee > 0.0))
+    throw InputError(source, key + "pad_stiffness_beyond_knee",
+                     "a bilinear pad needs a stiffness beyond the knee > 0");
+  if (p.pad_law == SupportLawKind::kTable && p.pad_table_compression.empty())
+    throw InputError(source, key + "pad_table_compression",
+                     "a table pad needs at least one point of its curve");
+  CheckPadTable(p.pad_table_compression, p.pad_table_force, key, source);
+}
+
+// A sleeper held by no element that can pull: its pad and the spring under it both one-sided.
+bool SleeperMayFloat(const SupportParams& p) {
+  const bool pad_one_sided = p.pad_gap > 0 || p.pad_law == SupportLawKind::kTensionless;
+  const bool below_one_sided =
+      (!p.ballast_gap.empty() && p.ballast_gap[0] > 0) ||
+      (!p.ballast_law.empty() && p.ballast_law[0] == SupportLawKind::kTensionless);
+  return pad_one_sided && below_one_sided;
+}
+
 void CheckSupports(const TrackParams& track, const std::string& source) {
   CheckSupportLists(track.support, track.discrete_supports, source);
-  for (size_t i = 0; i < track.overrides.size(); ++i)
-    CheckOverride(track.overrides[i], track, "track.sleeper_override[" + std::to_string(i) + "]",
-                  source);
+  const size_t layers = track.support.ballast_mass.size();
+  CheckBallastLawList(track.support.ballast_gap, layers, "track.support.ballast_gap", source);
+  CheckBallastLawList(track.support.ballast_law, layers, "track.support.ballast_law", source);
+  for (size_t i = 0; i < track.overrides.size(); ++i) {
+    const std::string key = "track.sleeper_override[" + std::to_string(i) + "]";
+    const SupportOverride& o = track.overrides[i];
+    CheckOverride(o, track, key, source);
+    if (o.ballast_gap) CheckBallastLawList(*o.ballast_gap, layers, key + ".ballast_gap", source);
+    if (o.ballast_law) CheckBallastLawList(*o.ballast_law, layers, key + ".ballast_law", source);
+  }
+  if (!track.discrete_supports) return;
+  // The merged values of each sleeper, named after the last override that touches it.
+  for (int s = 0; s < track.sleepers; ++s) {
+    std::string key = "track.support.";
+    for (size_t i = 0; i < track.overrides.size(); ++i) {
+      const auto& list = track.overrides[i].sleepers;
+      if (std::find(list.begin(), list.end(), s + 1) != list.end())
+        key = "track.sleeper_override[" + std::to_string(i) + "].";
+    }
+    const SupportParams p = SupportAt(track, s);
+    CheckLawValues(p, key, source);
+    if (SleeperMayFloat(p))
+      throw InputError(source, key + "pad_law",
+                       "sleeper " + std::to_string(s + 1) +
+                           " hangs on a one-sided pad over a one-sided ballast spring: nothing "
+                           "holds it once both open; keep one of them linear without a gap");
+  }
 }
 
 void DeclareSupport(Schema<TrackParams>& s) {
@@ -170,6 +298,30 @@ void DeclareSupport(Schema<TrackParams>& s) {
       "support.shear_damping", "N s/m", Range::NonNegative(),
       "Shear damping C_s11..C_sLL, same pairs: L values.",
       [](T & t) -> auto& { return t.support.shear_damping; });
+  // Nonlinear elements (docs/theory.md, "Nonlinear supports"; track/support_law.h).
+  s.Real(
+      "support.pad_gap", "m", Range::NonNegative(), kPadGapDoc,
+      [](T & t) -> auto& { return t.support.pad_gap; });
+  s.Choice<SupportLawKind>(
+      "support.pad_law", kPadLaws, kPadLawDoc, [](T & t) -> auto& { return t.support.pad_law; });
+  s.Real(
+      "support.pad_knee", "m", Range::NonNegative(), kPadKneeDoc,
+      [](T & t) -> auto& { return t.support.pad_knee; });
+  s.Real(
+      "support.pad_stiffness_beyond_knee", "N/m", kStiffnessRange, kPadBeyondDoc,
+      [](T & t) -> auto& { return t.support.pad_stiffness_beyond_knee; });
+  s.RealList(
+      "support.pad_table_compression", "m", Range::Positive(), kPadTableCompressionDoc,
+      [](T & t) -> auto& { return t.support.pad_table_compression; });
+  s.RealList(
+      "support.pad_table_force", "N", Range::Positive(), kPadTableForceDoc,
+      [](T & t) -> auto& { return t.support.pad_table_force; });
+  s.RealList(
+      "support.ballast_gap", "m", Range::NonNegative(), kBallastGapDoc,
+      [](T & t) -> auto& { return t.support.ballast_gap; });
+  s.ChoiceList<SupportLawKind>(
+      "support.ballast_law", kBallastLaws, kBallastLawDoc,
+      [](T & t) -> auto& { return t.support.ballast_law; });
 }
 
 Schema<TrackParams> MakeTrackSchema() {
@@ -212,7 +364,8 @@ Schema<TrackParams> MakeTrackSchema() {
 
 }  // namespace
 
-int MaxContactElements() { return (LocalNonlinearity::kMaxDofs - 1) / 2 - 1; }
+int MaxContactElements() { return (kContactDofBudget - 1) / 2 - 1; }
+static_assert(kContactDofBudget < LocalNonlinearity::kMaxDofs);
 
 const Schema<RailParams>& RailSchema() {
   static const Schema<RailParams> schema = MakeRailSchema();

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "base/schema.h"
+#include "integration/second_order_system.h"
 #include "track/track_params.h"
 
 namespace wt {
@@ -12,8 +13,11 @@ namespace wt {
 const Schema<RailParams>& RailSchema();
 const Schema<TrackParams>& TrackSchema();
 
+// The local unknowns the contact may use (LocalNonlinearity::kMaxDofs holds them and the
+// nonlinear supports', track/nonlinear_supports.h).
+inline constexpr int kContactDofBudget = 32;
 // Beam elements the contact zone may touch: each node has 2 unknowns, and they and the wheel's
-// must fit in the local contact solve.
+// must fit in the contact's budget.
 int MaxContactElements();
 
 // The rule across [rail] and [track]: a rail without discrete supports needs a foundation
