@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "base/schema_impl.h"
+
 namespace wt {
 
 namespace schema_detail {

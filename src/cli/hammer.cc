@@ -20,6 +20,7 @@
 #include "model/case_io.h"
 #include "model/hammer_test.h"
 #include "model/run_output.h"
+#include "track/nonlinear_supports.h"
 
 namespace wt {
 namespace fs = std::filesystem;
@@ -181,6 +182,8 @@ Json SummaryOf(const Case& c, const HammerOptions& o, const HammerTestSettings& 
 int RunHammer(const HammerOptions& options) {
   const Case c = LoadCaseSections(options.case_file, {"rail", "track", "integration", "simulation"},
                                   options.overrides);
+  if (const std::string w = NonlinearSupports::LinearizationWarning(c.track); !w.empty())
+    std::cerr << w << "\n";
   const HammerTestSettings settings = SettingsOf(options);
   CheckHammerTest(c, settings, options.case_file);
   CheckRange(c, options, settings);

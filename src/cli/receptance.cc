@@ -21,6 +21,7 @@
 #include "io/run_folder.h"
 #include "model/case_io.h"
 #include "model/run_output.h"
+#include "track/nonlinear_supports.h"
 
 namespace wt {
 namespace fs = std::filesystem;
@@ -213,6 +214,8 @@ void PrintBrief(const std::string& name, const TrackPoint& excite, size_t respon
 int RunReceptance(const ReceptanceOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const Case c = LoadCaseSections(o.case_file, {"rail", "track"}, o.overrides);
+  if (const std::string w = NonlinearSupports::LinearizationWarning(c.track); !w.empty())
+    std::cerr << w << "\n";
   const std::vector<double> frequencies = FrequencyGrid(o);
   const FrfQuantity quantity = ParseFrfQuantity(o.quantity, "--quantity", o.quantity);
   const TrackPoint excite = ParseTrackPoint(o.excite, "--excite");

@@ -20,6 +20,13 @@ bool NonlinearSupports::Any(const TrackParams& track) {
   return false;
 }
 
+std::string NonlinearSupports::LinearizationWarning(const TrackParams& track) {
+  if (!Any(track)) return "";
+  return "warning: the track's nonlinear supports (gaps, tensionless or bilinear laws) are taken "
+         "at their linear stiffness and damping here (every gap closed, tension allowed): the "
+         "frequency response of a linear track; `wheeltrack simulate` has the nonlinear one";
+}
+
 NonlinearSupports::NonlinearSupports(const TrackModel& track) {
   const int layers = track.ballast_layers();
   auto local_of = [this](int dof) {

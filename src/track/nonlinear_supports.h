@@ -50,6 +50,10 @@ class NonlinearSupports final : public LocalNonlinearity {
   static int MaxDofs();
   // True when some element of `track` has a nonlinear law.
   static bool Any(const TrackParams& track);
+  // For the commands that take the track as linear (receptance, hammer, [[frf]] data): a
+  // one-line warning that its nonlinear elements enter at their linear stiffness and damping
+  // (every gap closed, tension allowed); "" when there are none.
+  static std::string LinearizationWarning(const TrackParams& track);
 
   bool empty() const { return elements_.empty(); }
   const std::vector<SupportElement>& elements() const { return elements_; }
