@@ -20,7 +20,7 @@
 #include "model/case_io.h"
 #include "model/hammer_test.h"
 #include "model/run_output.h"
-#include "track/nonlinear_supports.h"
+#include "model/track_at_rest.h"
 
 namespace wt {
 namespace fs = std::filesystem;
@@ -182,8 +182,11 @@ Json SummaryOf(const Case& c, const HammerOptions& o, const HammerTestSettings& 
 int RunHammer(const HammerOptions& options) {
   const Case c = LoadCaseSections(options.case_file, {"rail", "track", "integration", "simulation"},
                                   options.overrides);
-  if (const std::string w = NonlinearSupports::LinearizationWarning(c.track); !w.empty())
-    std::cerr << w << "\n";
+  // Nonlinear supports: the linear track of small motions about the rest state.
+  const TrackAtRest rest = SolveTrackAtRest(c.rail, c.track, c.simulation.gravity);
+  if (const std::string note = TrackAtRestNote(rest); !note.empty()) std::cerr << note << "\n";
+  Case linear = c;
+  linear.track = rest.linearized;
   const HammerTestSettings settings = SettingsOf(options);
   CheckHammerTest(c, settings, options.case_file);
   CheckRange(c, options, settings);
@@ -191,7 +194,7 @@ int RunHammer(const HammerOptions& options) {
   const fs::path out =
       options.out.empty() ? fs::path("runs") / (c.name + "-hammer") : fs::path(options.out);
   StagedDirectory staged(out, {options.overwrite, options.force_delete, "hammer"});
-  const HammerTestResult result = RunHammerTest(c, settings, options.case_file);
+  const HammerTestResult result = RunHammerTest(linear, settings, options.case_file);
   WriteRecords(staged.path(), settings, result);
   WriteFrf(staged.path(), options, settings, result, to_hz);
   WriteText(staged.path() / "summary.json", ToJson(SummaryOf(c, options, settings, result, to_hz)));

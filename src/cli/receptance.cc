@@ -21,7 +21,7 @@
 #include "io/run_folder.h"
 #include "model/case_io.h"
 #include "model/run_output.h"
-#include "track/nonlinear_supports.h"
+#include "model/track_at_rest.h"
 
 namespace wt {
 namespace fs = std::filesystem;
@@ -214,8 +214,9 @@ void PrintBrief(const std::string& name, const TrackPoint& excite, size_t respon
 int RunReceptance(const ReceptanceOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const Case c = LoadCaseSections(o.case_file, {"rail", "track"}, o.overrides);
-  if (const std::string w = NonlinearSupports::LinearizationWarning(c.track); !w.empty())
-    std::cerr << w << "\n";
+  // Nonlinear supports: the linear track of small motions about the rest state.
+  const TrackAtRest rest = SolveTrackAtRest(c.rail, c.track, c.simulation.gravity);
+  if (const std::string note = TrackAtRestNote(rest); !note.empty()) std::cerr << note << "\n";
   const std::vector<double> frequencies = FrequencyGrid(o);
   const FrfQuantity quantity = ParseFrfQuantity(o.quantity, "--quantity", o.quantity);
   const TrackPoint excite = ParseTrackPoint(o.excite, "--excite");
@@ -228,7 +229,7 @@ int RunReceptance(const ReceptanceOptions& o) {
     throw InputError("--excite", excite.id(),
                      "--decay-rate needs a force on the rail (rail:node=N or rail:x=X)");
 
-  const TrackFrequencyResponse response(c.rail, c.track);
+  const TrackFrequencyResponse response(c.rail, rest.linearized);
   const PointWeights force = WeightsOf(response.track(), excite, "--excite");
   std::vector<PointWeights> read;
   for (const TrackPoint& r : responses) read.push_back(WeightsOf(response.track(), r, "--respond"));
@@ -267,6 +268,9 @@ int RunReceptance(const ReceptanceOptions& o) {
   json["peaks"] = PeaksJson(summary);
   json["static_flexibility_m_per_n"] = summary.static_flexibility_m_per_n;
   json["dofs"] = response.dofs();
+  if (rest.nonlinear_elements > 0)
+    json["nonlinear_supports_at_rest"] = {{"elements", rest.nonlinear_elements},
+                                          {"open", rest.open_elements}};
   if (decay) {
     WriteDecayCsv(staged.path() / "decay_rate.csv", decay->bands);
     json["decay_rate"] = {{"positions_m", decay->positions},

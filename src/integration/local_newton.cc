@@ -61,7 +61,7 @@ void LocalNewton::ComputeVelocity() {
 
 void LocalNewton::FactorJacobian(std::span<const int> dofs) {
   // J = I - H (df/du + df/dv V). Coefficient-based products: these matrices are at most
-  // 32 x 32, GEMM would cost more.
+  // 32 x 32 for the contact (96 x 96 with nonlinear supports), GEMM would cost more.
   const LocalLinearization& l = linearization_;
   const auto m = static_cast<Eigen::Index>(dofs.size());
   if (l.use_rate_map) {

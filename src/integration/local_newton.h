@@ -1,6 +1,6 @@
 // The local Newton solve of one time step, shared by the integrators (GeneralizedAlpha,
 // ModalTrapezoidal). Every implicit scheme here is affine in the local force once the step is
-// predicted: on the local DOFs S of the step (the concatenated DOF sets of the local
+// predicted: on the local DOFs S of the step (the union of the DOF sets of the local
 // nonlinearities, LocalNonlinearitySet),
 //
 //   u_S = u_pred + H f(u_S, v_S),   v_S = V u_S + v_bar,

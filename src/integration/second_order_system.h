@@ -3,7 +3,7 @@
 //   M a + C v + K u = f_const + f_local(t, u_S, v_S)
 //
 // M, C, K are constant and sparse; f_local acts on a small, time-dependent set S of DOFs (the
-// contact, nonlinear supports: LocalNonlinearitySet concatenates several) and is the only
+// contact, nonlinear supports: LocalNonlinearitySet joins several) and is the only
 // nonlinearity. The integrator knows nothing else about the physics.
 #pragma once
 

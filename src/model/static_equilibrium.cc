@@ -12,6 +12,7 @@
 
 #include "base/errors.h"
 #include "integration/local_nonlinearity_set.h"
+#include "model/piecewise_newton.h"
 #include "model/simulation.h"
 
 namespace wt {
@@ -61,12 +62,14 @@ TrackResponse SolveTrack(const SparseMatrix& stiffness, const Eigen::VectorXd& l
 }
 
 // The equilibrium of the local nonlinearities `local` (the contact first, then the nonlinear
-// supports): u on S with the track at u_lin + F f(u) and the contact force on the wheel
-// balancing `weight`. Starts from `u`; returns the force on S at the solution. The supports'
-// laws are piecewise smooth: where Newton's iterates cycle across a kink, the steps are
-// halved (after kCycleAfter iterations, once more each iteration) so that they settle on it.
-LocalVector SolveLocal(LocalNonlinearity* local, int wheel, const TrackResponse& track,
-                       double weight, double hertz_penetration, LocalVector* u_pointer) {
+// supports when `with_supports`): u on S with the track at u_lin + F f(u) and the contact force
+// on the wheel balancing `weight`. Starts from `u`; returns the force on S at the solution.
+// The contact alone: Newton's method with the steps halved while the wheel would lift off (the
+// linear track's path, unchanged). With supports, whose laws have kinks:
+// SolvePiecewiseNewton (backtracking on the residual, model/piecewise_newton.h).
+LocalVector SolveLocal(LocalNonlinearity* local, int wheel, bool with_supports,
+                       const TrackResponse& track, double weight, double hertz_penetration,
+                       LocalVector* u_pointer) {
   LocalVector& u = *u_pointer;
   const int m = static_cast<int>(u.size());
   const LocalVector v = LocalVector::Zero(m);
@@ -80,15 +83,19 @@ LocalVector SolveLocal(LocalNonlinearity* local, int wheel, const TrackResponse&
       *j = LocalMatrix::Identity(m, m) - track.flexibility * dforce_du;
       j->row(wheel) = dforce_du.row(wheel) / weight;
     }
+    return force(wheel) < 0.0;  // the wheel is on the rail
   };
-  constexpr int kCycleAfter = 40;
+  const double tolerance = 1e-15 + 1e-12 * hertz_penetration;  // m
   bool converged = false;
-  for (int iteration = 0; iteration < 200 && !converged; ++iteration) {
+  if (with_supports) {
+    LocalVector scale = LocalVector::Constant(m, hertz_penetration);
+    scale(wheel) = 1.0;  // the wheel's row is the relative force balance
+    converged = SolvePiecewiseNewton(evaluate_residual, scale, tolerance / hertz_penetration, &u);
+  }
+  for (int iteration = 0; iteration < 200 && !converged && !with_supports; ++iteration) {
     evaluate_residual(u, &residual, &jacobian);
     correction = jacobian.partialPivLu().solve(residual);
     if (!correction.allFinite()) break;
-    if (iteration >= kCycleAfter)
-      correction *= std::pow(0.5, std::min(iteration - kCycleAfter + 1, 60));
     // Keep the wheel in contact: halve a step that would lift it off entirely.
     double step = 1.0;
     LocalVector trial = u - correction;
@@ -99,7 +106,7 @@ LocalVector SolveLocal(LocalNonlinearity* local, int wheel, const TrackResponse&
       trial = u - step * correction;
     }
     u = trial;
-    converged = (step * correction).cwiseAbs().maxCoeff() <= 1e-15 + 1e-12 * hertz_penetration;
+    converged = (step * correction).cwiseAbs().maxCoeff() <= tolerance;
   }
   evaluate_residual(u, &residual, nullptr);
   if (!converged || std::abs(residual(wheel)) > 1e-9)
@@ -163,7 +170,8 @@ StaticState Simulation::SolveStatic() {
       std::pow(weight / contact_->hertz_constant(), 1.0 / case_.contact.exponent);
   LocalVector u =
       StaticInitialGuess(contact_.get(), dofs, *track_, track, weight, hertz_penetration);
-  const LocalVector force = SolveLocal(&local, wheel, track, weight, hertz_penetration, &u);
+  const LocalVector force =
+      SolveLocal(&local, wheel, supports_ != nullptr, track, weight, hertz_penetration, &u);
   local.AcceptStep();
   contact_->set_static(false);
 

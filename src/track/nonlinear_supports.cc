@@ -20,13 +20,6 @@ bool NonlinearSupports::Any(const TrackParams& track) {
   return false;
 }
 
-std::string NonlinearSupports::LinearizationWarning(const TrackParams& track) {
-  if (!Any(track)) return "";
-  return "warning: the track's nonlinear supports (gaps, tensionless or bilinear laws) are taken "
-         "at their linear stiffness and damping here (every gap closed, tension allowed): the "
-         "frequency response of a linear track; `wheeltrack simulate` has the nonlinear one";
-}
-
 NonlinearSupports::NonlinearSupports(const TrackModel& track) {
   const int layers = track.ballast_layers();
   auto local_of = [this](int dof) {
@@ -52,19 +45,20 @@ NonlinearSupports::NonlinearSupports(const TrackModel& track) {
         e.dof_above = layer == 0 ? track.sleeper_dof(s) : track.ballast_dof(s, layer - 1);
         e.dof_below = layer < layers ? track.ballast_dof(s, layer) : -1;
       }
+      if (e.dof_above < 0 && e.dof_below < 0) continue;  // a pad on a supported rail end
       e.law = std::move(law);
       local_above_.push_back(local_of(e.dof_above));
       local_below_.push_back(local_of(e.dof_below));
       elements_.push_back(std::move(e));
+      if (static_cast<int>(dofs_.size()) > MaxDofs()) break;  // refused below
     }
+    if (static_cast<int>(dofs_.size()) > MaxDofs()) break;
   }
   if (static_cast<int>(dofs_.size()) > MaxDofs())
     throw InputError("case", "track.support",
-                     std::to_string(elements_.size()) + " nonlinear support elements need " +
-                         std::to_string(dofs_.size()) + " local unknowns; at most " +
-                         std::to_string(MaxDofs()) +
-                         " fit beside the contact: give the laws to the sleepers that need them "
-                         "with track.sleeper_override");
+                     "the nonlinear support elements need more than " + std::to_string(MaxDofs()) +
+                         " local unknowns, which is what fits beside the contact's: give the "
+                         "laws to the sleepers that need them with track.sleeper_override");
   current_.resize(elements_.size());
   accepted_.resize(elements_.size());
 }
@@ -79,8 +73,9 @@ void NonlinearSupports::Evaluate(const LocalVector& u, const LocalVector& v, Loc
   for (size_t i = 0; i < elements_.size(); ++i) {
     const SupportLaw& law = elements_[i].law;
     const int a = local_above_[i], b = local_below_[i];
-    const double d = u(a) - (b >= 0 ? u(b) : 0.0);
-    const double rate = v(a) - (b >= 0 ? v(b) : 0.0);
+    // Either end may be the ground (-1): the subgrade, or a pad on a pinned or clamped rail end.
+    const double d = (a >= 0 ? u(a) : 0.0) - (b >= 0 ? u(b) : 0.0);
+    const double rate = (a >= 0 ? v(a) : 0.0) - (b >= 0 ? v(b) : 0.0);
     double dn_dd = 0.0, dn_drate = 0.0;
     const double n = law.Force(d, rate, &dn_dd, &dn_drate);
     current_[i] = {d, rate, n, !law.one_sided() || n > 0.0};
@@ -88,16 +83,16 @@ void NonlinearSupports::Evaluate(const LocalVector& u, const LocalVector& v, Loc
     const double f = law.stiffness * d + law.damping * rate - n;
     const double kd = law.stiffness - dn_dd, cd = law.damping - dn_drate;
     if (force) {
-      (*force)(a) += f;
+      if (a >= 0) (*force)(a) += f;
       if (b >= 0) (*force)(b) -= f;
     }
     for (auto [matrix, value] : {std::pair{dforce_du, kd}, std::pair{dforce_dv, cd}}) {
       if (!matrix) continue;
-      (*matrix)(a, a) += value;
-      if (b < 0) continue;
+      if (a >= 0) (*matrix)(a, a) += value;
+      if (b >= 0) (*matrix)(b, b) += value;
+      if (a < 0 || b < 0) continue;
       (*matrix)(a, b) -= value;
       (*matrix)(b, a) -= value;
-      (*matrix)(b, b) += value;
     }
   }
 }

@@ -27,7 +27,7 @@ struct SupportElement {
   int sleeper = 0;   // 0-based
   int layer = -1;    // -1 pad, 0..L-1 the ballast spring above layer j+1, L the subgrade
   std::string name;  // "pad", "ballast1", ..., "subgrade" (SupportElementName)
-  int dof_above = -1, dof_below = -1;  // global DOFs; dof_below -1 = the ground
+  int dof_above = -1, dof_below = -1;  // global DOFs; -1 = the ground (or a supported rail end)
   SupportLaw law;
 };
 
@@ -50,10 +50,6 @@ class NonlinearSupports final : public LocalNonlinearity {
   static int MaxDofs();
   // True when some element of `track` has a nonlinear law.
   static bool Any(const TrackParams& track);
-  // For the commands that take the track as linear (receptance, hammer, [[frf]] data): a
-  // one-line warning that its nonlinear elements enter at their linear stiffness and damping
-  // (every gap closed, tension allowed); "" when there are none.
-  static std::string LinearizationWarning(const TrackParams& track);
 
   bool empty() const { return elements_.empty(); }
   const std::vector<SupportElement>& elements() const { return elements_; }

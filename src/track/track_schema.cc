@@ -8,6 +8,8 @@
 #include "base/errors.h"
 #include "base/format.h"
 #include "integration/second_order_system.h"
+#include "track/nonlinear_supports.h"
+#include "track/support_law.h"
 #include "track/track_model.h"
 
 namespace wt {
@@ -246,7 +248,9 @@ void CheckSupports(const TrackParams& track, const std::string& source) {
     if (o.ballast_law) CheckBallastLawList(*o.ballast_law, layers, key + ".ballast_law", source);
   }
   if (!track.discrete_supports) return;
-  // The merged values of each sleeper, named after the last override that touches it.
+  // The merged values of each sleeper, named after the last override that touches it; the local
+  // unknowns of its nonlinear elements (rail, sleeper, layers: each once per column).
+  int local_unknowns = 0;
   for (int s = 0; s < track.sleepers; ++s) {
     std::string key = "track.support.";
     for (size_t i = 0; i < track.overrides.size(); ++i) {
@@ -256,8 +260,23 @@ void CheckSupports(const TrackParams& track, const std::string& source) {
     }
     const SupportParams p = SupportAt(track, s);
     CheckLawValues(p, key, source);
+    std::vector<bool> column(layers + 2, false);  // rail, sleeper, layer 1..L
+    for (int layer = -1; layer <= static_cast<int>(layers); ++layer) {
+      if (!SupportLawOf(p, layer).nonlinear()) continue;
+      column[layer + 1] = true;  // the upper DOF: rail (pad), sleeper, or layer `layer`
+      if (layer < static_cast<int>(layers)) column[layer + 2] = true;
+    }
+    local_unknowns += static_cast<int>(std::count(column.begin(), column.end(), true));
+    if (local_unknowns > NonlinearSupports::MaxDofs())
+      throw InputError(source, key.substr(0, key.size() - 1),
+                       "the nonlinear support elements up to sleeper " + std::to_string(s + 1) +
+                           " already need " + std::to_string(local_unknowns) +
+                           " local unknowns; at most " +
+                           std::to_string(NonlinearSupports::MaxDofs()) +
+                           " fit beside the contact's: give the laws to the sleepers that need "
+                           "them with track.sleeper_override");
     if (SleeperMayFloat(p))
-      throw InputError(source, key + "pad_law",
+      throw InputError(source, key + (p.pad_gap > 0 ? "pad_gap" : "pad_law"),
                        "sleeper " + std::to_string(s + 1) +
                            " hangs on a one-sided pad over a one-sided ballast spring: nothing "
                            "holds it once both open; keep one of them linear without a gap");
