@@ -353,7 +353,15 @@ void ModalTrapezoidal::SolveLocal(std::span<const int> dofs, long step_index, do
   stats_.max_newton_iterations = std::max(stats_.max_newton_iterations, result.iterations);
   const double size = u_local.cwiseAbs().maxCoeff();
   if (!std::isfinite(size) || size > 1.0 || !force.allFinite() || !v_local.allFinite()) {
-    ThrowDiverged(step_index, t_next, size);
+    // Local forces that remove much of the stiffness (many open nonlinear supports) act on the
+    // truncated modes: their dropped dynamics can grow (docs/nonlinear-supports.md, limits).
+    // Several members: the contact and the supports.
+    ThrowDiverged(step_index, t_next, size,
+                  local_set_.member_count() > 1
+                      ? "with several local nonlinearities the modal solver's truncated "
+                        "modes can be unstable: raise integration.modal_cutoff_hz or use "
+                        "integration.solver = \"direct\""
+                      : nullptr);
   }
   physical_force_.setZero();
   for (int i = 0; i < m; ++i) {

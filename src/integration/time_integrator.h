@@ -51,11 +51,13 @@ class TimeIntegrator {
     << " iterations; reduce simulation.time_step or raise contact.max_iterations";
   throw SimulationError(s.str());
 }
-[[noreturn]] inline void ThrowDiverged(long step, double time, double max_displacement) {
+// `advice` replaces the default "reduce simulation.time_step or check the parameters".
+[[noreturn]] inline void ThrowDiverged(long step, double time, double max_displacement,
+                                       const char* advice = nullptr) {
   std::ostringstream s;
   s << "the simulation diverged at step " << step << " (t = " << time
-    << " s): max |displacement| = " << max_displacement
-    << " m; reduce simulation.time_step or check the parameters";
+    << " s): max |displacement| = " << max_displacement << " m; "
+    << (advice ? advice : "reduce simulation.time_step or check the parameters");
   throw SimulationError(s.str());
 }
 

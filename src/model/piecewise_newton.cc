@@ -19,9 +19,11 @@ bool SolvePiecewiseNewton(const StaticResidual& residual,
   constexpr int kHalvings = 40;
   if (!residual(x, &r, &jacobian)) return false;
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    // Converged on the residual, not on the correction: at a kink the Jacobian of one side may
+    // keep proposing a correction that the other side's residual does not need.
+    if (r.cwiseQuotient(scale).cwiseAbs().maxCoeff() <= tolerance) return true;
     correction = jacobian.partialPivLu().solve(r);
     if (!correction.allFinite()) return false;
-    const bool small = correction.cwiseQuotient(scale).cwiseAbs().maxCoeff() <= tolerance;
     const double current = merit(r);
     double step = 1.0;
     for (int halving = 0; halving <= kHalvings; ++halving, step *= 0.5) {
@@ -32,7 +34,6 @@ bool SolvePiecewiseNewton(const StaticResidual& residual,
     }
     x = trial;
     if (!residual(x, &r, &jacobian)) return false;
-    if (small) return r.cwiseQuotient(scale).cwiseAbs().maxCoeff() <= tolerance;
   }
   return false;
 }

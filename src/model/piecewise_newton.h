@@ -3,9 +3,9 @@
 // linear at rest, and plain Newton may cycle between the states on either side of a kink, so
 // each step is backtracked (halved) until the scaled residual's norm, sum (r_i / scale_i)^2,
 // decreases by the Armijo fraction; a trial point the caller refuses (the wheel off the rail)
-// is halved too. It converges when the full Newton correction is within `tolerance` of each
-// scale, and it fails unless the residual at the end is within `tolerance` of each scale too
-// (a damped iteration that stalls off the root is not an equilibrium).
+// is halved too. It converges when the residual is within `tolerance` of each scale (r is a
+// displacement error for the track's rows: J = I - F df/du is near the identity), so that a
+// damped iteration that stalls off the root is never taken for an equilibrium.
 #pragma once
 
 #include <functional>
