@@ -207,5 +207,5 @@ std::string ClosestKey(const std::string& key, const std::vector<std::string>& c
 
 }  // namespace wt
 
-#include "base/schema_choice_impl.h"
 #include "base/schema_impl.h"
+#include "base/schema_choice_impl.h"
