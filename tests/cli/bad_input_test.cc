@@ -198,6 +198,29 @@ const std::vector<BadInput>& BadInputs() {
       {"rail_without_support",
        Simulate("no_support.toml"),
        {"no_support.toml", "rail.foundation_stiffness", "foundation stiffness > 0"}},
+      // Nonlinear supports (issue 15): data/bad/nonlinear.
+      {"negative_support_gap",
+       Simulate("nonlinear/negative_gap.toml"),
+       {"negative_gap.toml:5:", "track.support.pad_gap", "must be >= 0, got -0.001"}},
+      {"pad_table_not_monotone",
+       Simulate("nonlinear/pad_table_not_monotone.toml"),
+       {"pad_table_not_monotone.toml:7:", "track.support.pad_table_force", "not increasing",
+        "monotone"}},
+      {"pad_table_length_mismatch",
+       Simulate("nonlinear/pad_table_length_mismatch.toml"),
+       {"pad_table_length_mismatch.toml:7:", "track.support.pad_table_force", "expected 3 values",
+        "got 2"}},
+      {"bilinear_pad_without_knee",
+       Simulate("nonlinear/bilinear_pad_without_knee.toml"),
+       {"bilinear_pad_without_knee.toml", "track.support.pad_knee", "needs a knee > 0"}},
+      {"ballast_gap_on_missing_layer",
+       Simulate("nonlinear/ballast_gap_on_missing_layer.toml"),
+       {"ballast_gap_on_missing_layer.toml:5:", "track.support.ballast_gap", "expected 4 values",
+        "3 layers and the subgrade", "got 5"}},
+      {"ballast_law_on_missing_layer",
+       Simulate("nonlinear/ballast_law_on_missing_layer.toml"),
+       {"ballast_law_on_missing_layer.toml:6:", "track.sleeper_override[0].ballast_law",
+        "expected 4 values", "got 5"}},
       // --set.
       {"set_without_equals",
        Paper({"--set", "vehicle.speed_kmh"}),
@@ -307,11 +330,14 @@ TEST(CliBadInputFiles, EveryFileInDataBadIsExercised) {
   for (const BadInput& bad : BadInputs())
     for (const std::string& arg : bad.args)
       if (arg.rfind("{bad}/", 0) == 0) used.insert(arg.substr(6));
-  // The case files: *.toml directly in data/bad (sub-folders hold other kinds of bad input).
-  for (const auto& entry : fs::directory_iterator(kBadInputDir)) {
-    if (!entry.is_regular_file() || entry.path().extension() != ".toml") continue;
-    const std::string name = entry.path().filename().string();
-    EXPECT_TRUE(used.count(name)) << "data/bad/" << name << " is not used by any case";
+  // The case files: *.toml directly in data/bad and in data/bad/nonlinear (the other
+  // sub-folders hold other kinds of bad input).
+  for (const std::string folder : {"", "nonlinear/"}) {
+    for (const auto& entry : fs::directory_iterator(kBadInputDir / folder)) {
+      if (!entry.is_regular_file() || entry.path().extension() != ".toml") continue;
+      const std::string name = folder + entry.path().filename().string();
+      EXPECT_TRUE(used.count(name)) << "data/bad/" << name << " is not used by any case";
+    }
   }
   EXPECT_GE(BadInputs().size(), 30u);
 }
