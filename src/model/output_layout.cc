@@ -16,7 +16,7 @@ namespace {
 using Q = ChannelQuantity;
 
 // Where a quantity is measured, i.e. what its id's location names.
-enum class Location { kNone, kRailPoint, kSleeper, kBallast, kMass };
+enum class Location { kNone, kRailPoint, kSleeper, kBallast, kMass, kSupportElement };
 
 struct QuantityRow {
   const char* name;  // the id's first part
@@ -48,7 +48,17 @@ constexpr QuantityRow kQuantities[] = {
     {"penetration_accel", Q::kPenetrationAccel, "m/s^2", "contact.csv", Location::kNone, ""},
     {"contact_length", Q::kContactLength, "m", "contact.csv", Location::kNone, ""},
     {"contact_position", Q::kContactPosition, "m", "contact.csv", Location::kNone, ""},
+    {"support_force", Q::kSupportForce, "N", "track.csv", Location::kSupportElement,
+     "_support_force"},
+    {"support_compression", Q::kSupportCompression, "m", "track.csv", Location::kSupportElement,
+     "_support_compression"},
+    {"support_opening", Q::kSupportOpening, "m", "track.csv", Location::kSupportElement,
+     "_support_opening"},
+    {"support_contact", Q::kSupportContact, "1", "track.csv", Location::kSupportElement,
+     "_support_contact"},
 };
+
+bool IsSupportElementQuantity(Q q) { return q >= Q::kSupportForce && q <= Q::kSupportContact; }
 
 const QuantityRow& RowOf(ChannelQuantity quantity) {
   for (const QuantityRow& row : kQuantities)
@@ -134,6 +144,47 @@ void ParseSupport(std::span<const std::string_view> parts, std::string_view id, 
   c->label += RowOf(c->quantity).label_suffix;
 }
 
+// sleeper=S:element=E; the element name is checked against the model (CheckSupportElement).
+void ParseSupportElement(std::span<const std::string_view> parts, std::string_view id,
+                         ChannelInfo* c) {
+  constexpr std::string_view kElement = "element=";
+  if (parts.size() != 2 || !ReadPart(parts[0], "sleeper", id, &c->sleeper) ||
+      parts[1].substr(0, kElement.size()) != kElement || parts[1].size() == kElement.size())
+    Fail(id, "a support channel needs sleeper=N:element=E (E: pad, ballast1.., subgrade)");
+  c->element = parts[1].substr(kElement.size());
+  c->id = std::string(RowOf(c->quantity).name) + ":sleeper=" + std::to_string(c->sleeper) +
+          ":element=" + c->element;
+  c->label =
+      "sleeper" + std::to_string(c->sleeper) + "_" + c->element + RowOf(c->quantity).label_suffix;
+}
+
+// The element is one of the track's (pad, ballast1..ballastL, subgrade) and nonlinear.
+void CheckSupportElement(std::string_view id, const OutputDimensions& d, ChannelInfo* c) {
+  bool exists = c->element == "pad" || c->element == "subgrade";
+  for (int layer = 1; layer <= d.ballast_layers; ++layer)
+    exists = exists || c->element == "ballast" + std::to_string(layer);
+  if (!exists)
+    Fail(id, "no support element '" + c->element + "' (one of pad, " +
+                 (d.ballast_layers > 0
+                      ? "ballast1.." + ("ballast" + std::to_string(d.ballast_layers)) + ", "
+                      : "") +
+                 "subgrade)");
+  for (size_t i = 0; i < d.nonlinear_supports.size(); ++i) {
+    const SupportElementKey& key = d.nonlinear_supports[i];
+    if (key.sleeper == c->sleeper && key.element == c->element) {
+      c->support_index = static_cast<int>(i);
+      return;
+    }
+  }
+  std::string nonlinear;
+  for (const SupportElementKey& key : d.nonlinear_supports)
+    (nonlinear += nonlinear.empty() ? "" : ", ") +=
+        "sleeper=" + std::to_string(key.sleeper) + ":element=" + key.element;
+  Fail(id, "the " + c->element + " of sleeper " + std::to_string(c->sleeper) +
+               " is linear; support channels are for nonlinear elements (" +
+               (nonlinear.empty() ? "the track has none" : nonlinear) + ")");
+}
+
 void ParseMass(std::span<const std::string_view> parts, std::string_view id, ChannelInfo* c) {
   if (parts.size() != 1 || parts[0].empty()) Fail(id, "needs the mass name (vehicle.names)");
   c->mass = parts[0];
@@ -149,7 +200,8 @@ void CheckInModel(std::string_view id, const OutputDimensions& d, ChannelInfo* c
     Fail(id, "x = " + LabelNumber(c->position) + " m is outside the rail (0 to " +
                  LabelNumber(d.rail_length) + " m)");
   const bool at_sleeper = c->quantity == Q::kSleeperDisplacement ||
-                          c->quantity == Q::kBallastDisplacement || c->quantity == Q::kSleeperAccel;
+                          c->quantity == Q::kBallastDisplacement ||
+                          c->quantity == Q::kSleeperAccel || IsSupportElementQuantity(c->quantity);
   if (at_sleeper && (c->sleeper < 1 || c->sleeper > d.sleepers))
     Fail(id, "sleeper " + std::to_string(c->sleeper) + " does not exist " +
                  (d.discrete_supports ? "(the track has " + std::to_string(d.sleepers) + ")"
@@ -157,6 +209,7 @@ void CheckInModel(std::string_view id, const OutputDimensions& d, ChannelInfo* c
   if (c->quantity == Q::kBallastDisplacement && (c->layer < 1 || c->layer > d.ballast_layers))
     Fail(id, "layer " + std::to_string(c->layer) + " does not exist (the track has " +
                  std::to_string(d.ballast_layers) + " ballast layers)");
+  if (IsSupportElementQuantity(c->quantity)) CheckSupportElement(id, d, c);
   if (!c->mass.empty()) {
     const auto it = std::find(d.masses.begin(), d.masses.end(), c->mass);
     if (it == d.masses.end()) Fail(id, "no vehicle mass named '" + c->mass + "'");
@@ -202,6 +255,9 @@ ChannelInfo ParseChannelId(std::string_view id) {
       break;
     case Location::kMass:
       ParseMass(location, id, &c);
+      break;
+    case Location::kSupportElement:
+      ParseSupportElement(location, id, &c);
       break;
   }
   return c;
@@ -285,6 +341,11 @@ OutputRequest CaseOutputRequest(const Case& c, const OutputDimensions& dimension
       ids.push_back("ballast_displacement:sleeper=" + std::to_string(sleeper) +
                     ":layer=" + std::to_string(layer));
   }
+  for (const SupportElementKey& key : dimensions.nonlinear_supports)
+    for (const char* quantity :
+         {"support_force", "support_compression", "support_opening", "support_contact"})
+      ids.push_back(std::string(quantity) + ":sleeper=" + std::to_string(key.sleeper) +
+                    ":element=" + key.element);
   ids.push_back("wheel_position");
   for (const std::string& mass : dimensions.masses) {
     ids.push_back("mass_displacement:" + mass);

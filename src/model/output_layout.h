@@ -4,14 +4,18 @@
 //   rail_accel:node=71:lowpass_hz=5000             (zero-phase low-pass at the full rate)
 //   sleeper_displacement:sleeper=8   ballast_displacement:sleeper=8:layer=1
 //   sleeper_accel:sleeper=8
+//   support_force:sleeper=8:element=ballast1   support_compression:sleeper=8:element=ballast1
+//   support_opening:sleeper=8:element=ballast1   support_contact:sleeper=8:element=ballast1
+//                                                  (nonlinear support elements only)
 //   wheel_position   mass_displacement:wheelset   mass_accel:wheelset
 //   contact_force   penetration   penetration_rate   penetration_accel
 //   contact_length   contact_position
 //
 // (nodes, sleepers and layers 1-based, x in metres along the rail, masses by their
-// vehicle.names). Each channel has a unit, the file it is written to and its CSV column label
-// (the labels of the run folder, e.g. "node71_accel" in rail.csv). A caller asks for channels
-// with an OutputRequest; Simulation::Run computes those and no other.
+// vehicle.names, support elements pad | ballast1..ballastL | subgrade: SupportElementName). Each
+// channel has a unit, the file it is written to and its CSV column label (the labels of the run
+// folder, e.g. "node71_accel" in rail.csv). A caller asks for channels with an OutputRequest;
+// Simulation::Run computes those and no other.
 #pragma once
 
 #include <limits>
@@ -41,6 +45,11 @@ enum class ChannelQuantity {
   kPenetrationAccel,     // backward difference of the rate over one time step (derived)
   kContactLength,        // length of the contact patch
   kContactPosition,      // x of the contact centre
+  // A nonlinear support element (track/nonlinear_supports.h), from its accepted state:
+  kSupportForce,        // N(d, d'), compressive positive
+  kSupportCompression,  // d = u_above - u_below (m, positive down: the element shortens)
+  kSupportOpening,      // max(0, gap - d) of a one-sided element (0 in contact); 0 if two-sided
+  kSupportContact,      // 1 in contact, 0 open
 };
 
 struct ChannelInfo {
@@ -56,6 +65,8 @@ struct ChannelInfo {
   int layer = 0;                                               // 1-based ballast layer
   std::string mass;                                            // vehicle mass name
   int mass_index = -1;                                         // its index in vehicle.names
+  std::string element;     // support element: "pad", "ballast1", ..., "subgrade"
+  int support_index = -1;  // its index in OutputDimensions::nonlinear_supports
   // Zero-phase Butterworth low-pass (order 4, post/filters.h) of the full-rate series before
   // decimation, Hz; 0 = the raw series.
   double lowpass_hz = 0.0;
@@ -63,6 +74,12 @@ struct ChannelInfo {
   int group = 0, column = 0;
 
   bool is_rail() const { return quantity <= ChannelQuantity::kRailAccel; }
+};
+
+// One support element: its sleeper (1-based) and SupportElementName ("pad", "ballast1", ...).
+struct SupportElementKey {
+  int sleeper = 0;
+  std::string element;
 };
 
 // What a channel id may name in one model (Simulation::output_dimensions()).
@@ -73,6 +90,9 @@ struct OutputDimensions {
   bool discrete_supports = true;
   int ballast_layers = 0;
   std::vector<std::string> masses;  // vehicle.names, top to bottom
+  // The nonlinear support elements, in NonlinearSupports::elements() order (empty when every
+  // support is linear): the only elements the support_* channels may name.
+  std::vector<SupportElementKey> nonlinear_supports;
 };
 
 // Parses one id: fills the quantity, unit, file, location, canonical id and label. Throws a
@@ -129,7 +149,9 @@ struct OutputRequest {
 // acceleration; the low-passed accelerations (output.rail_accel_lowpass_hz, when > 0 and the
 // run has more than 16 output rows); per output sleeper its displacement and its ballast
 // layers'; the wheel position and each mass's displacement and acceleration; the six contact
-// channels. Stride output.every, q(x) snapshots every output.load_distribution_every steps.
+// channels; per nonlinear support element its force, opening and contact (the DOF budget keeps
+// them few; none on a linear track). Stride output.every, q(x) snapshots every
+// output.load_distribution_every steps.
 OutputRequest CaseOutputRequest(const Case& c, const OutputDimensions& dimensions);
 
 }  // namespace wt

@@ -1,5 +1,6 @@
 #include "model/recorder.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/errors.h"
@@ -44,13 +45,38 @@ double ContactValue(Q quantity, const ContactState& cs, double rate_change) {
   }
 }
 
+// max(0, gap - d): how far a one-sided element is from touching (0 in contact); 0 if two-sided.
+double Opening(const SupportLaw& law, const SupportElementState& state) {
+  return law.one_sided() ? std::max(0.0, law.gap - state.compression) : 0.0;
+}
+
+double SupportValue(Q quantity, const SupportLaw& law, const SupportElementState& state) {
+  switch (quantity) {
+    case Q::kSupportForce:
+      return state.force;
+    case Q::kSupportCompression:
+      return state.compression;
+    case Q::kSupportOpening:
+      return Opening(law, state);
+    case Q::kSupportContact:
+      return state.in_contact ? 1.0 : 0.0;
+    default:
+      WT_CHECK(false, "not a support channel");
+  }
+}
+
+// Transitions per element reserved up front (more are rare: a chattering contact).
+constexpr size_t kReservedTransitions = 16;
+
 }  // namespace
 
 RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
-                         const VehicleChain& vehicle, const WheelRailContact& contact, long steps,
-                         double time_step, int every, int load_distribution_every)
+                         const VehicleChain& vehicle, const WheelRailContact& contact,
+                         const NonlinearSupports* supports, long steps, double time_step, int every,
+                         int load_distribution_every)
     : vehicle_(vehicle),
       contact_(contact),
+      supports_(supports),
       time_step_(time_step),
       every_(every),
       load_every_(load_distribution_every),
@@ -106,6 +132,11 @@ RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
     } else if (c.quantity == Q::kBallastDisplacement) {
       dofs_.push_back({track.ballast_dof(c.sleeper - 1, c.layer - 1), false, out});
       displacement_dofs_.push_back(dofs_.back().dof);
+    } else if (c.quantity >= Q::kSupportForce && c.quantity <= Q::kSupportContact) {
+      WT_CHECK(supports && c.support_index >= 0 &&
+                   c.support_index < static_cast<int>(supports->elements().size()),
+               "a support channel without its element");
+      support_probes_.push_back({c.quantity, c.support_index, out});
     } else if (c.quantity == Q::kMassDisplacement || c.quantity == Q::kMassAccel) {
       dofs_.push_back({vehicle.dof(c.mass_index), c.quantity == Q::kMassAccel, out});
     } else {
@@ -116,6 +147,46 @@ RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
   for (int i = 0; i < vehicle.size(); ++i) motion_dofs_.push_back(vehicle.dof(i));
   result_.summary.accelerations.resize(vehicle.size());
   for (int i = 0; i < vehicle.size(); ++i) result_.summary.accelerations[i].name = vehicle.name(i);
+  if (!supports) return;
+  for (const SupportElement& e : supports->elements()) {
+    SupportElementSummary s;
+    s.sleeper = e.sleeper + 1;
+    s.element = e.name;
+    s.gap = e.law.gap;
+    s.one_sided = e.law.one_sided();
+    s.closes_s.reserve(kReservedTransitions);
+    s.opens_s.reserve(kReservedTransitions);
+    result_.summary.supports.push_back(std::move(s));
+  }
+  was_in_contact_.assign(supports->elements().size(), 1);
+}
+
+void RunRecorder::TrackSupports(long step, double t) {
+  const std::vector<SupportElement>& elements = supports_->elements();
+  const std::vector<SupportElementState>& states = supports_->accepted();
+  for (size_t i = 0; i < elements.size(); ++i) {
+    const SupportElementState& state = states[i];
+    SupportElementSummary& s = result_.summary.supports[i];
+    const double opening = Opening(elements[i].law, state);
+    if (step == 0) {
+      s.in_contact_at_start = state.in_contact;
+      was_in_contact_[i] = state.in_contact;
+      s.max_force = state.force;
+      s.max_force_time = t;
+      s.min_opening = s.max_opening = opening;
+      continue;
+    }
+    if (state.in_contact != static_cast<bool>(was_in_contact_[i])) {
+      (state.in_contact ? s.closes_s : s.opens_s).push_back(t);
+      was_in_contact_[i] = state.in_contact;
+    }
+    if (state.force > s.max_force) {
+      s.max_force = state.force;
+      s.max_force_time = t;
+    }
+    s.min_opening = std::min(s.min_opening, opening);
+    s.max_opening = std::max(s.max_opening, opening);
+  }
 }
 
 void RunRecorder::TrackPeaks(double t, const Eigen::VectorXd& a, const ContactState& cs) {
@@ -140,6 +211,7 @@ void RunRecorder::Record(long step, const TimeIntegrator& integrator) {
   result_.step_time[step] = t;
   result_.step_force[step] = cs.force;
   TrackPeaks(t, a, cs);
+  if (supports_) TrackSupports(step, t);
   const double rate_change = step == 0 ? 0.0 : (cs.penetration_rate - previous_rate_) / time_step_;
   previous_rate_ = cs.penetration_rate;
   if (snapshots_ && step % load_every_ == 0) {
@@ -165,6 +237,9 @@ void RunRecorder::RecordOutputRow(long row, const TimeIntegrator& integrator,
   for (const DofProbe& p : dofs_) p.out[row] = (*state[p.acceleration ? 2 : 0])(p.dof);
   for (const ContactProbe& p : contact_probes_)
     p.out[row] = ContactValue(p.quantity, cs, rate_change);
+  for (const SupportProbe& p : support_probes_)
+    p.out[row] = SupportValue(p.quantity, supports_->elements()[p.element].law,
+                              supports_->accepted()[p.element]);
 }
 
 void RunRecorder::Finish(SimulationResult* result) {
@@ -187,6 +262,7 @@ void RunRecorder::Finish(SimulationResult* result) {
   result->summary.accelerations = std::move(result_.summary.accelerations);
   result->summary.peak_force = result_.summary.peak_force;
   result->summary.peak_time = result_.summary.peak_time;
+  result->summary.supports = std::move(result_.summary.supports);
 }
 
 }  // namespace wt

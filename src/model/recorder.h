@@ -1,6 +1,7 @@
 // The recorder of a run: computes the requested channels (output_layout.h) from the state of
 // each step into buffers allocated up front, and keeps what every run needs whatever is
-// requested (the full-rate contact force for the events, the peaks of the summary).
+// requested (the full-rate contact force for the events, the peaks of the summary, the nonlinear
+// supports' contact transitions and peaks).
 #pragma once
 
 #include <Eigen/Dense>
@@ -11,6 +12,7 @@
 #include "integration/time_integrator.h"
 #include "model/output_layout.h"
 #include "model/run_result.h"
+#include "track/nonlinear_supports.h"
 #include "track/track_model.h"
 #include "vehicle/vehicle_chain.h"
 
@@ -20,10 +22,12 @@ class RunRecorder {
  public:
   // Records `layout` every `every` steps of a run of `steps` steps of `time_step` (s), and
   // q(x) snapshots every `load_distribution_every` steps (0 = none) when `contact` is the
-  // distributed one. The channels' locations must be in the model (ResolveChannel).
+  // distributed one. The channels' locations must be in the model (ResolveChannel, with the
+  // dimensions' nonlinear_supports in the order of `supports`' elements). `supports` (null when
+  // every support is linear) is read after each step like the contact.
   RunRecorder(const OutputLayout& layout, const TrackModel& track, const VehicleChain& vehicle,
-              const WheelRailContact& contact, long steps, double time_step, int every,
-              int load_distribution_every);
+              const WheelRailContact& contact, const NonlinearSupports* supports, long steps,
+              double time_step, int every, int load_distribution_every);
 
   // The DOFs read after each step (TimeIntegrator::Observe): the supports' displacements; the
   // motion of the rail points' DOFs and of the vehicle.
@@ -55,13 +59,22 @@ class RunRecorder {
     ChannelQuantity quantity;
     double* out = nullptr;
   };
+  // A channel of a nonlinear support element (its index in NonlinearSupports::elements()).
+  struct SupportProbe {
+    ChannelQuantity quantity;
+    int element = 0;
+    double* out = nullptr;
+  };
 
   void RecordOutputRow(long row, const TimeIntegrator& integrator, const ContactState& cs,
                        double rate_change);
   void TrackPeaks(double t, const Eigen::VectorXd& a, const ContactState& cs);
+  // The supports' transitions and peaks at step `step` (time t).
+  void TrackSupports(long step, double t);
 
   const VehicleChain& vehicle_;
   const WheelRailContact& contact_;
+  const NonlinearSupports* const supports_;
   const double time_step_;
   const int every_, load_every_;
   const bool snapshots_;
@@ -69,9 +82,11 @@ class RunRecorder {
   std::vector<RailProbe> rail_;
   std::vector<DofProbe> dofs_;
   std::vector<ContactProbe> contact_probes_;
+  std::vector<SupportProbe> support_probes_;
   std::vector<std::vector<double>> full_rate_;  // [low-passed channel][step]
   std::vector<int> displacement_dofs_, motion_dofs_;
-  double previous_rate_ = 0.0;  // penetration rate of the previous step, m/s
+  std::vector<char> was_in_contact_;  // per support element, at the previous step
+  double previous_rate_ = 0.0;        // penetration rate of the previous step, m/s
 };
 
 }  // namespace wt

@@ -1,5 +1,7 @@
 #include "model/run_output.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -10,6 +12,59 @@
 
 namespace wt {
 namespace fs = std::filesystem;
+
+namespace {
+
+// Per nonlinear support element: the contact transitions and the peaks (docs/user-guide.md).
+nlohmann::json SupportEventsJson(const std::vector<SupportElementSummary>& supports) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const SupportElementSummary& e : supports)
+    out.push_back({{"sleeper", e.sleeper},
+                   {"element", e.element},
+                   {"gap_m", e.gap},
+                   {"one_sided", e.one_sided},
+                   {"in_contact_at_start", e.in_contact_at_start},
+                   {"closes_s", e.closes_s},
+                   {"opens_s", e.opens_s},
+                   {"max_force_N", e.max_force},
+                   {"max_force_time_s", e.max_force_time},
+                   {"min_opening_m", e.min_opening},
+                   {"max_opening_m", e.max_opening}});
+  return out;
+}
+
+// Up to kShown times of a list, "0.05, 0.09 s", then how many more.
+std::string TimesText(const std::vector<double>& times) {
+  constexpr size_t kShown = 3;
+  std::ostringstream out;
+  out.precision(4);
+  for (size_t i = 0; i < std::min(times.size(), kShown); ++i) out << (i ? ", " : "") << times[i];
+  out << " s";
+  if (times.size() > kShown) out << " and " << times.size() - kShown << " more";
+  return out.str();
+}
+
+// "sleeper 8 ballast1 (gap 1 mm): in contact at t = 0; opens 0.05 s; closes 0.09 s; ...".
+std::string SupportLine(const SupportElementSummary& e) {
+  std::ostringstream out;
+  out.precision(4);
+  out << "  sleeper " << e.sleeper << " " << e.element;
+  if (e.gap > 0) out << " (gap " << e.gap * 1e3 << " mm)";
+  out << ": " << (e.in_contact_at_start ? "in contact" : "open") << " at t = 0";
+  if (e.one_sided && e.closes_s.empty() && e.opens_s.empty()) out << ", throughout";
+  // The first transition first.
+  const std::pair<const char*, const std::vector<double>*> closes{"closes", &e.closes_s},
+      opens{"opens", &e.opens_s};
+  for (const auto& [verb, times] :
+       e.in_contact_at_start ? std::array{opens, closes} : std::array{closes, opens})
+    if (!times->empty()) out << "; " << verb << " " << TimesText(*times);
+  out << "; peak force " << e.max_force / 1e3 << " kN at " << e.max_force_time << " s";
+  if (e.one_sided)
+    out << "; opening " << e.min_opening * 1e3 << " to " << e.max_opening * 1e3 << " mm";
+  return out.str();
+}
+
+}  // namespace
 
 nlohmann::json SummaryJson(const Case& c, const RunSummary& s) {
   const double g = 9.81;  // accel_g is defined with standard 9.81 m/s^2
@@ -41,6 +96,7 @@ nlohmann::json SummaryJson(const Case& c, const RunSummary& s) {
   for (const ContactLossInterval& l : s.contact_loss)
     losses.push_back({{"start_s", l.start_s}, {"end_s", l.end_s}});
   json["contact_loss"] = losses;
+  if (!s.supports.empty()) json["support_events"] = SupportEventsJson(s.supports);
   json["wall_time_s"] = s.wall_time;
   json["solver"] = {{"integrator", s.integrator},
                     {"steps", s.steps},
@@ -110,6 +166,8 @@ std::string BriefReport(const Case& c, const RunSummary& s) {
   if (s.contact_loss.empty()) out << " none";
   for (const ContactLossInterval& l : s.contact_loss)
     out << " [" << l.start_s << " - " << l.end_s << " s]";
+  if (!s.supports.empty()) out << "\n  nonlinear supports:";
+  for (const SupportElementSummary& e : s.supports) out << "\n" << SupportLine(e);
   out << "\n  max |acceleration|:";
   for (const MassPeak& m : s.accelerations)
     out << " " << m.name << " " << m.max_abs_accel / 9.81 << " g;";

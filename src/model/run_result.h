@@ -33,6 +33,21 @@ struct MassPeak {
   double time = 0.0;           // s
 };
 
+// One nonlinear support element over the run, from its accepted state at every step (not the
+// output stride): when it closes (comes into contact) and opens, its peak force, its opening.
+struct SupportElementSummary {
+  int sleeper = 0;      // 1-based
+  std::string element;  // "pad", "ballast1", ..., "subgrade"
+  double gap = 0.0;     // m, the law's gap
+  bool one_sided = false;
+  bool in_contact_at_start = true;  // at t = 0, the static equilibrium
+  // Times (s) of the first step in contact after an open one, and of the first open step.
+  std::vector<double> closes_s, opens_s;
+  double max_force = 0.0, max_force_time = 0.0;  // N (compressive), s
+  // max(0, gap - compression) over the run, m (0 and 0 for a two-sided element).
+  double min_opening = 0.0, max_opening = 0.0;
+};
+
 struct RunSummary {
   int dofs = 0;
   StaticState static_state;
@@ -40,7 +55,8 @@ struct RunSummary {
   std::vector<MassPeak> accelerations;
   std::vector<ImpactEvent> impacts;
   std::vector<ContactLossInterval> contact_loss;
-  double wall_time = 0.0;  // s
+  std::vector<SupportElementSummary> supports;  // the nonlinear support elements; empty if none
+  double wall_time = 0.0;                       // s
   long steps = 0;
   long newton_iterations = 0;
   int max_newton_iterations = 0;

@@ -88,6 +88,9 @@ OutputDimensions Simulation::output_dimensions() const {
   d.discrete_supports = track_->discrete_supports();
   d.ballast_layers = track_->ballast_layers();
   for (int i = 0; i < vehicle_->size(); ++i) d.masses.push_back(vehicle_->name(i));
+  if (supports_)
+    for (const SupportElement& e : supports_->elements())
+      d.nonlinear_supports.push_back({e.sleeper + 1, e.name});
   return d;
 }
 
@@ -128,8 +131,8 @@ SimulationResult Simulation::Record(const OutputRequest& request, bool check_cas
   const double dt = case_.simulation.time_step;
   const long steps = std::lround(case_.simulation.duration / dt);
   const bool distributed = case_.contact.model == ContactModel::kDistributed;
-  RunRecorder recorder(result.layout, *track_, *vehicle_, *contact_, steps, dt, request.every,
-                       distributed ? request.load_distribution_every : 0);
+  RunRecorder recorder(result.layout, *track_, *vehicle_, *contact_, supports_.get(), steps, dt,
+                       request.every, distributed ? request.load_distribution_every : 0);
   std::unique_ptr<TimeIntegrator> integrator = MakeIntegrator();
   integrator->Observe(recorder.displacement_dofs(), recorder.motion_dofs());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(dofs());
