@@ -15,6 +15,7 @@ const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b
                  "#17becf", "#7f7f7f", "#bcbd22"];
 const LOSS_FILL = "rgba(214, 39, 40, 0.16)";
 const MARK_STROKE = "rgba(90, 90, 90, 0.75)";
+const CONTACT_FILL = "rgba(31, 119, 180, 0.14)";  // a support element in contact
 
 // ---- DOM and text helpers ------------------------------------------------------------------
 
@@ -187,7 +188,7 @@ function annotate(spec) {
     for (const [a, b] of spec.bands || []) {
       let x0 = u.valToPos(a, "x", true), x1 = u.valToPos(b, "x", true);
       if (x1 - x0 < 2 * devicePixelRatio) { const mid = (x0 + x1) / 2; x0 = mid - devicePixelRatio; x1 = mid + devicePixelRatio; }
-      ctx.fillStyle = LOSS_FILL;
+      ctx.fillStyle = spec.bandFill || LOSS_FILL;
       ctx.fillRect(x0, top, x1 - x0, height);
     }
     ctx.setLineDash([5 * devicePixelRatio, 4 * devicePixelRatio]);
@@ -217,7 +218,7 @@ function annotate(spec) {
 }
 
 // spec: title, sub, x, xLabel, yLabel, y2Label, series [{label, values, color, width, dash,
-// show, scale, points}], bands, marks, zeroLine, xRange (initial zoom), xLog, yLog, bars,
+// show, scale, points}], bands, bandFill (their colour, default LOSS_FILL), marks, zeroLine, xRange (initial zoom), xLog, yLog, bars,
 // categories, height, sync, legendNote.
 function chart(container, spec) {
   const caption = el("figcaption", {}, spec.title, spec.sub ? el("span", { class: "sub", text: spec.sub }) : null);

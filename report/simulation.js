@@ -111,12 +111,13 @@ function trackSection(c) {
   const { s, h, pv, files, masses, impacts, bands, perBay, timeLabel, lossNote } = c;
   const track = files.track;
   if (track) {
-    const card = section("Sleepers and ballast", "Displacements are positive downwards.");
     const sleepers = [];
     for (const c of track.channels) {
       const m = /^sleeper(\d+)_displacement$/.exec(c.name);
       if (m) sleepers.push(Number(m[1]));
     }
+    if (!sleepers.length) return;  // track.csv holds the nonlinear supports' channels alone
+    const card = section("Sleepers and ballast", "Displacements are positive downwards.");
     const g = grid(card, 2);
     chart(g, {
       title: "Sleeper displacement", sub: sleepers.map((n) => "sleeper " + n).join(", "),
@@ -136,7 +137,7 @@ function trackSection(c) {
       chosen = sleepers.reduce((best, n) => Math.abs((n - 1) * spacing - position) < Math.abs((best - 1) * spacing - position) ? n : best, sleepers[0]);
     }
     if (chosen !== undefined) {
-      const layers = track.channels.filter((c) => c.name.startsWith("sleeper" + chosen + "_"));
+      const layers = track.channels.filter((c) => c.name.startsWith("sleeper" + chosen + "_") && c.name.endsWith("_displacement"));
       chart(g, {
         title: "Sleeper " + chosen + " and its ballast layers", sub: impacts.length ? "the output sleeper nearest the first impact" : "",
         x: track.x.values, xLabel: timeLabel, yLabel: "displacement [mm]", sync: "time", bands: bands, marks: impacts,
@@ -267,11 +268,75 @@ function wheelProfileSection(c) {
   }
 }
 
+// The intervals [from, to] in contact of a support element from its transitions (summary.json).
+function contactIntervals(e, end) {
+  const events = e.closes_s.map((t) => [t, true]).concat(e.opens_s.map((t) => [t, false])).sort((a, b) => a[0] - b[0]);
+  const out = [];
+  let from = e.in_contact_at_start ? 0 : null;
+  for (const [t, closes] of events) {
+    if (!closes && from !== null) { out.push([from, t]); from = null; }
+    if (closes && from === null) from = t;
+  }
+  if (from !== null) out.push([from, end]);
+  return out;
+}
+
+// Nonlinear supports (docs/theory.md, "Nonlinear supports"): per element its force and the
+// body above against the void, with the element's contact intervals shaded.
+function supportSection(c) {
+  const { s, files, timeLabel } = c;
+  const events = s.support_events || [];
+  const track = files.track;
+  if (!events.length) return;
+  const card = section("Nonlinear supports", "Per nonlinear element (summary.json, support_events; track.csv): shaded blue while in " +
+    "contact, dashed lines where it closes or opens, from every time step. Displacements and compression positive downwards.");
+  const times = (list) => list.length ? list.slice(0, 4).map((t) => fmt(t, 5)).join(", ") + (list.length > 4 ? " (+" + (list.length - 4) + ")" : "") : "–";
+  card.appendChild(table(["sleeper", "element", "gap [mm]", "at t = 0", "closes [s]", "opens [s]", "peak force [kN]", "at [s]", "opening [mm]"],
+    events.map((e) => ({ cells: [String(e.sleeper), e.element, fmt(e.gap_m * 1e3), e.in_contact_at_start ? "contact" : "open", times(e.closes_s), times(e.opens_s),
+      fmt(e.max_force_N / 1e3), fmt(e.max_force_time_s, 5), e.one_sided ? fmt(e.min_opening_m * 1e3) + " to " + fmt(e.max_opening_m * 1e3) : "–"] })),
+    { numeric: [true, false, true, false, true, true, true, true, false] }));
+  if (!track) return;
+  const x = track.x.values;
+  const end = x[x.length - 1];
+  const below = { pad: null, subgrade: "ground" };
+  for (const e of events) {
+    const name = "sleeper" + e.sleeper + "_" + e.element;
+    const force = channelOf(track, name + "_support_force"), compression = channelOf(track, name + "_support_compression");
+    if (!force && !compression) continue;
+    const bands = contactIntervals(e, end), marks = e.closes_s.concat(e.opens_s).slice(0, 200);
+    const what = "sleeper " + e.sleeper + ", " + e.element + (e.gap_m > 0 ? " (gap " + fmt(e.gap_m * 1e3) + " mm)" : "");
+    const g = grid(card, 2);
+    if (force) chart(g, { title: "Support force, " + what, sub: "peak " + fmt(e.max_force_N / 1e3) + " kN at " + seconds(e.max_force_time_s),
+      x: x, xLabel: timeLabel, yLabel: "force [kN]", sync: "time", bands: bands, bandFill: CONTACT_FILL, marks: marks, zeroLine: "y",
+      series: [{ label: "force N (compressive +)", values: scaled(force.values, 1e-3), color: "#d62728" }], height: 250 });
+    // The body above against the one below plus the gap (they meet in contact); else d against the gap.
+    const layer = /^ballast(\d+)$/.exec(e.element);
+    const aboveName = e.element === "pad" ? null : (layer && layer[1] !== "1" ? "sleeper" + e.sleeper + "_ballast" + (layer[1] - 1) : "sleeper" + e.sleeper);
+    const belowName = layer ? "sleeper" + e.sleeper + "_ballast" + layer[1] : below[e.element];
+    const above = aboveName ? channelOf(track, aboveName + "_displacement") : null;
+    const lower = belowName === "ground" ? { values: x.map(() => 0) } : belowName ? channelOf(track, belowName + "_displacement") : null;
+    const prettyBody = (n) => n === "ground" ? "ground" : n.replace("sleeper" + e.sleeper + "_", "").replace("ballast", "ballast layer ").replace(/^sleeper\d+$/, "sleeper " + e.sleeper);
+    if (above && lower) {
+      const title = prettyBody(aboveName);
+      chart(g, { title: title.charAt(0).toUpperCase() + title.slice(1) + " against the void", sub: "contact where the curves meet",
+        x: x, xLabel: timeLabel, yLabel: "displacement [mm]", sync: "time", bands: bands, bandFill: CONTACT_FILL, marks: marks,
+        series: [{ label: prettyBody(aboveName), values: scaled(above.values, 1e3), color: "#1f77b4" },
+          { label: prettyBody(belowName) + " + gap (the void's floor)", values: lower.values.map((v) => v === null ? null : (v + e.gap_m) * 1e3), color: "#7f7f7f", dash: [6, 3] }], height: 250 });
+    } else if (compression) {
+      chart(g, { title: "Compression against the gap, " + what, sub: "contact where d reaches the gap",
+        x: x, xLabel: timeLabel, yLabel: "compression d [mm]", sync: "time", bands: bands, bandFill: CONTACT_FILL, marks: marks,
+        series: [{ label: "d = u above − u below", values: scaled(compression.values, 1e3), color: "#1f77b4" },
+          { label: "gap", values: x.map(() => e.gap_m * 1e3), color: "#7f7f7f", dash: [6, 3] }], height: 250 });
+    }
+  }
+}
+
 function buildSimulation() {
   const c = simulationContext();
   simulationHeader(c);
   railSection(c);
   trackSection(c);
+  supportSection(c);
   contactSection(c);
   loadDistributionSection(c);
   vehicleSection(c);

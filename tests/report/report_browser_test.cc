@@ -84,7 +84,7 @@ size_t Count(const std::string& text, const std::string& what) {
 // Opens `page`, checks that it drew at least `min_charts` charts without an error, takes a
 // screenshot; returns the page's DOM.
 std::string CheckPage(const std::string& chromium, const fs::path& page, size_t min_charts,
-                      const std::string& kind, int doc_height) {
+                      const std::string& kind, int doc_height, const std::string& shot_name = "") {
   const BrowserResult dom = RunChromium(chromium, page, "--dump-dom");
   EXPECT_EQ(dom.exit_code, 0) << dom.err;
   const size_t html_start = dom.out.find("<html");
@@ -121,7 +121,8 @@ std::string CheckPage(const std::string& chromium, const fs::path& page, size_t 
   }
   if (const char* dir = std::getenv("WHEELTRACK_REPORT_SCREENSHOTS"); dir && *dir) {
     fs::create_directories(dir);
-    const fs::path doc = fs::path(dir) / ("report-" + kind + ".png");
+    const fs::path doc =
+        fs::path(dir) / ("report-" + (shot_name.empty() ? kind : shot_name) + ".png");
     RunChromium(chromium, page, "--screenshot=" + doc.string(), doc_height);
     std::cout << "screenshot: " << doc.string() << " (" << fs::file_size(doc) << " bytes)\n";
   }
@@ -139,6 +140,33 @@ TEST(ReportBrowser, SimulationReportDrawsEveryChartWithoutError) {
        {"Key results", "Rail displacement", "Rail acceleration, node 71", "Penetration \xCE\xB4(t)",
         "Load distribution across the contact zone", "Acceleration of the contact mass",
         "Maximum |acceleration| of each mass", "Wheel radius deviation", "Impact 1 at"})
+    EXPECT_NE(dom.find(text), std::string::npos) << text;
+}
+
+// Sleeper 8 over a 1 mm void (a nonlinear support): the section of the supports draws its
+// table, the force and the sleeper against the void.
+TEST(ReportBrowser, SimulationReportDrawsTheNonlinearSupports) {
+  REQUIRE_CHROMIUM();
+  ScratchDir scratch("report-browser-supports");
+  const fs::path case_file = scratch.path() / "hanging.toml";
+  WriteFile(case_file, ReadFile(kPaperCase) +
+                           "\n[[track.sleeper_override]]\nsleepers = [8]\n"
+                           "ballast_gap = [1e-3, 0.0, 0.0, 0.0]\n");
+  const fs::path folder = scratch.path() / "run";
+  std::vector<std::string> args = {"simulate", case_file.string(), "--set",
+                                   "integration.solver=modal"};
+  args.insert(args.end(), kShortPaper.begin(), kShortPaper.end());
+  for (const std::string& extra : {std::string("--report"), std::string("--out"), folder.string()})
+    args.push_back(extra);
+  const RunResult run = RunWheeltrack(args, scratch.path());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("sleeper 8 ballast1 (gap 1 mm): open at t = 0; closes "),
+            std::string::npos)
+      << run.out;
+  const std::string dom =
+      CheckPage(chromium, folder / "report.html", 22, "simulation", 2300, "simulation-supports");
+  for (const char* text : {"Nonlinear supports", "Support force, sleeper 8, ballast1 (gap 1 mm)",
+                           "Sleeper 8 against the void", "ballast layer 1 + gap"})
     EXPECT_NE(dom.find(text), std::string::npos) << text;
 }
 
