@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 constexpr double kGap = 1e-3;  // m, the void under sleeper 8
 
 // The paper case with the void, as a case file in the temporary folder.
-Case HangingSleeperCase() {
+Case HangingSleeperCase(const std::string& every = "1") {
   const std::string source = std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/paper-60kmh.toml";
   std::ifstream in(source);
   std::ostringstream text;
@@ -30,7 +30,8 @@ Case HangingSleeperCase() {
   text << "\n[[track.sleeper_override]]\nsleepers = [8]\nballast_gap = [1e-3, 0.0, 0.0, 0.0]\n";
   const fs::path path = fs::temp_directory_path() / "wt-support-output-hanging.toml";
   std::ofstream(path) << text.str();
-  Case c = LoadCase(path.string(), {"integration.solver=modal", "simulation.duration=0.2"});
+  Case c = LoadCase(path.string(), {"integration.solver=modal", "simulation.duration=0.2",
+                                    "output.every=" + every});
   fs::remove(path);
   return c;
 }
@@ -143,6 +144,24 @@ TEST_F(SupportOutputRun, EventsAreTheTransitionsOfTheRecordedSeries) {
   EXPECT_NE(brief.find("  sleeper 8 ballast1 (gap 1 mm): open at t = 0; closes "),
             std::string::npos)
       << brief;
+}
+
+// The events come from every step: a run written every 7th step finds the same ones, at times
+// its own rows miss.
+TEST_F(SupportOutputRun, EventsDoNotDependOnTheOutputStride) {
+  Simulation strided(HangingSleeperCase("7"));
+  const SimulationResult r = strided.Run();
+  ASSERT_EQ(r.summary.supports.size(), 1u);
+  const SupportElementSummary &every_step = result_->summary.supports[0],
+                              &every_7th = r.summary.supports[0];
+  EXPECT_EQ(every_7th.closes_s, every_step.closes_s);
+  EXPECT_EQ(every_7th.opens_s, every_step.opens_s);
+  EXPECT_EQ(every_7th.max_force, every_step.max_force);
+  EXPECT_EQ(every_7th.max_opening, every_step.max_opening);
+  size_t missed = 0;
+  for (double t : every_step.closes_s)
+    missed += !std::binary_search(r.time.begin(), r.time.end(), t);
+  EXPECT_GT(missed, 0u);  // the strided series alone could not place them
 }
 
 }  // namespace

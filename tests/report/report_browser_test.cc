@@ -82,9 +82,11 @@ size_t Count(const std::string& text, const std::string& what) {
 }
 
 // Opens `page`, checks that it drew at least `min_charts` charts without an error, takes a
-// screenshot; returns the page's DOM.
+// screenshot (unless `screenshot` is false: a page whose screenshot another test checks, which
+// saves the seconds of a browser start); returns the page's DOM.
 std::string CheckPage(const std::string& chromium, const fs::path& page, size_t min_charts,
-                      const std::string& kind, int doc_height, const std::string& shot_name = "") {
+                      const std::string& kind, int doc_height, const std::string& shot_name = "",
+                      bool screenshot = true) {
   const BrowserResult dom = RunChromium(chromium, page, "--dump-dom");
   EXPECT_EQ(dom.exit_code, 0) << dom.err;
   const size_t html_start = dom.out.find("<html");
@@ -110,14 +112,16 @@ std::string CheckPage(const std::string& chromium, const fs::path& page, size_t 
     EXPECT_EQ(match[2].str(), "");
   }
   // A screenshot with something in it.
-  ScratchDir shots("report-screenshot");
-  const fs::path png = shots.path() / "page.png";
-  const BrowserResult shot = RunChromium(chromium, page, "--screenshot=" + png.string());
-  EXPECT_EQ(shot.exit_code, 0) << shot.err;
-  EXPECT_TRUE(fs::exists(png)) << shot.err;
-  if (fs::exists(png)) {
-    EXPECT_TRUE(IsPng(png));
-    EXPECT_GT(fs::file_size(png), 50'000u);  // a blank 1400 x 5000 page is a few kB
+  if (screenshot) {
+    ScratchDir shots("report-screenshot");
+    const fs::path png = shots.path() / "page.png";
+    const BrowserResult shot = RunChromium(chromium, page, "--screenshot=" + png.string());
+    EXPECT_EQ(shot.exit_code, 0) << shot.err;
+    EXPECT_TRUE(fs::exists(png)) << shot.err;
+    if (fs::exists(png)) {
+      EXPECT_TRUE(IsPng(png));
+      EXPECT_GT(fs::file_size(png), 50'000u);  // a blank 1400 x 5000 page is a few kB
+    }
   }
   if (const char* dir = std::getenv("WHEELTRACK_REPORT_SCREENSHOTS"); dir && *dir) {
     fs::create_directories(dir);
@@ -164,7 +168,8 @@ TEST(ReportBrowser, SimulationReportDrawsTheNonlinearSupports) {
             std::string::npos)
       << run.out;
   const std::string dom =
-      CheckPage(chromium, folder / "report.html", 22, "simulation", 2300, "simulation-supports");
+      CheckPage(chromium, folder / "report.html", 22, "simulation", 2300, "simulation-supports",
+                /*screenshot=*/false);
   for (const char* text : {"Nonlinear supports", "Support force, sleeper 8, ballast1 (gap 1 mm)",
                            "Sleeper 8 against the void", "ballast layer 1 + gap"})
     EXPECT_NE(dom.find(text), std::string::npos) << text;
