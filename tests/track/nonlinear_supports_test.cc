@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "track/track_schema.h"
 
 namespace wt {
 namespace {
@@ -269,10 +270,20 @@ TEST(NonlinearSupports, DofBudgetRefusesTooManyElements) {
     FAIL() << "33 pad elements fitted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "track.support");
-    EXPECT_NE(e.reason().find("66 local unknowns"), std::string::npos) << e.what();
-    EXPECT_NE(e.reason().find("at most 64"), std::string::npos) << e.what();
+    EXPECT_NE(e.reason().find("more than 64 local unknowns"), std::string::npos) << e.what();
     EXPECT_NE(e.reason().find("sleeper_override"), std::string::npos) << e.what();
   }
+  // The case's rule refuses it first, naming the file and the sleeper where the count passes.
+  try {
+    TrackSchema().CheckRules(t, "case.toml");
+    FAIL() << "the rule let 33 pad elements through";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "track.support");
+    EXPECT_NE(e.reason().find("up to sleeper 33 already need 66"), std::string::npos) << e.what();
+    EXPECT_NE(e.reason().find("at most 64"), std::string::npos) << e.what();
+  }
+  t.sleepers = 32;
+  EXPECT_NO_THROW(TrackSchema().CheckRules(t, "case.toml"));
 }
 
 }  // namespace
