@@ -9,30 +9,16 @@
 
 #include "base/errors.h"
 #include "model/case_io.h"
+#include "model/output_test_support.h"
 
 namespace wt {
 namespace {
 
-OutputDimensions PaperDimensions() {
-  OutputDimensions d;
-  d.rail_nodes = 301;
-  d.rail_length = 16.3;
-  d.sleepers = 31;
-  d.ballast_layers = 3;
-  d.masses = {"contact_mass", "wheelset", "bogie", "car_body"};
-  return d;
-}
+using test_support::PaperDimensions;
 
 // The one-line error naming the id, with `reason_part` in it.
 void ExpectChannelError(const std::string& id, const std::string& reason_part) {
-  try {
-    ResolveChannel(id, PaperDimensions());
-    ADD_FAILURE() << id << " was accepted";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where(), id);
-    EXPECT_NE(e.reason().find(reason_part), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-  }
+  test_support::ExpectChannelError(id, PaperDimensions(), reason_part);
 }
 
 TEST(OutputLayout, ChannelsHaveTheirUnitFileAndRunFolderLabel) {

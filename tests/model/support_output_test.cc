@@ -14,6 +14,7 @@
 #include "io/run_folder.h"
 #include "model/case_io.h"
 #include "model/output_layout.h"
+#include "model/output_test_support.h"
 #include "model/run_output.h"
 #include "model/simulation.h"
 
@@ -21,28 +22,8 @@ namespace wt {
 namespace {
 namespace fs = std::filesystem;
 
-OutputDimensions PaperDimensions(std::vector<SupportElementKey> nonlinear = {}) {
-  OutputDimensions d;
-  d.rail_nodes = 301;
-  d.rail_length = 16.3;
-  d.sleepers = 31;
-  d.ballast_layers = 3;
-  d.masses = {"contact_mass", "wheelset", "bogie", "car_body"};
-  d.nonlinear_supports = std::move(nonlinear);
-  return d;
-}
-
-void ExpectChannelError(const std::string& id, const OutputDimensions& d,
-                        const std::string& reason_part) {
-  try {
-    ResolveChannel(id, d);
-    ADD_FAILURE() << id << " was accepted";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where(), id);
-    EXPECT_NE(e.reason().find(reason_part), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-  }
-}
+using test_support::ExpectChannelError;
+using test_support::PaperDimensions;
 
 TEST(SupportOutputChannels, ParseToTrackCsvWithTheirUnitsAndLabels) {
   const OutputDimensions d = PaperDimensions({{8, "pad"}, {8, "ballast1"}, {9, "subgrade"}});
