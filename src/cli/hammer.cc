@@ -197,7 +197,11 @@ int RunHammer(const HammerOptions& options) {
   const HammerTestResult result = RunHammerTest(linear, settings, options.case_file);
   WriteRecords(staged.path(), settings, result);
   WriteFrf(staged.path(), options, settings, result, to_hz);
-  WriteText(staged.path() / "summary.json", ToJson(SummaryOf(c, options, settings, result, to_hz)));
+  Json summary = SummaryOf(c, options, settings, result, to_hz);
+  if (rest.nonlinear_elements > 0)
+    summary["nonlinear_supports_at_rest"] = {{"elements", rest.nonlinear_elements},
+                                             {"open", rest.open_elements}};
+  WriteText(staged.path() / "summary.json", ToJson(summary));
   WriteText(staged.path() / "case.resolved.toml", CaseToToml(c));
   ThrowIfInterrupted();  // a signal while the files were written: nothing is kept
   staged.Commit();

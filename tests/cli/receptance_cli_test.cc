@@ -197,3 +197,42 @@ TEST(CliReceptance, InterruptEndsWith130AndNoFolder) {
 
 }  // namespace
 }  // namespace wt::cli_test
+
+namespace wt::cli_test {
+namespace {
+
+// A hanging sleeper (a 1 mm void under sleeper 8, open at rest without self-weight): the
+// receptance is the linear track's without that spring, and the command says so.
+TEST(CliReceptance, AHangingSleeperIsTheTrackWithoutItsSpringAndTheNoteSaysSo) {
+  ScratchDir scratch("receptance_hanging");
+  const std::string paper = ReadFile(kPaperCase);
+  WriteFile(scratch.path() / "hanging.toml", paper +
+                                                 "\n[[track.sleeper_override]]\nsleepers = [8]\n"
+                                                 "ballast_gap = [1e-3, 0.0, 0.0, 0.0]\n");
+  WriteFile(scratch.path() / "removed.toml", paper +
+                                                 "\n[[track.sleeper_override]]\nsleepers = [8]\n"
+                                                 "ballast_stiffness = [0.0, 170e6, 160e6, 150e6]\n"
+                                                 "ballast_damping = [0.0, 70e3, 60e3, 50e3]\n");
+  auto run = [&](const std::string& name) {
+    return RunWheeltrack(
+        {"receptance", (scratch.path() / (name + ".toml")).string(), "--excite", "rail:node=71",
+         "--respond", "sleeper:8", "--points", "40", "--out", (scratch.path() / name).string()},
+        scratch.path(), "-s KILL 60");
+  };
+  const RunResult hanging = run("hanging"), removed = run("removed");
+  ASSERT_EQ(hanging.exit_code, 0) << hanging.err;
+  ASSERT_EQ(removed.exit_code, 0) << removed.err;
+  EXPECT_NE(hanging.err.find("note: the track's nonlinear supports (1 element)"), std::string::npos)
+      << hanging.err;
+  EXPECT_NE(hanging.err.find("1 open (sleeper 8 ballast1)"), std::string::npos) << hanging.err;
+  EXPECT_EQ(removed.err.find("note:"), std::string::npos) << removed.err;
+  // The same matrices, so the same text to the last digit.
+  EXPECT_EQ(ReadFile(scratch.path() / "hanging/receptance.csv"),
+            ReadFile(scratch.path() / "removed/receptance.csv"));
+  const nlohmann::json summary =
+      nlohmann::json::parse(ReadFile(scratch.path() / "hanging/summary.json"));
+  EXPECT_EQ(summary["nonlinear_supports_at_rest"]["open"][0], "sleeper 8 ballast1");
+}
+
+}  // namespace
+}  // namespace wt::cli_test
