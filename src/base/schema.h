@@ -207,5 +207,6 @@ std::string ClosestKey(const std::string& key, const std::vector<std::string>& c
 
 }  // namespace wt
 
-#include "base/schema_choice_impl.h"
 #include "base/schema_impl.h"
+// After schema_impl.h, whose ThrowAt, TypeName and InsertDotted it uses (not sorted with it).
+#include "base/schema_choice_impl.h"
