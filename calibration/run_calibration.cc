@@ -195,8 +195,13 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
   CalibrationRun run;
   const int starts = IsGlobal(settings.method) ? 1 : settings.starts;
   const bool staged = settings.strategy == Strategy::kStaged;
-  const std::vector<std::vector<double>> design =
-      DesignStarts(problem, starts, settings.seed, staged);
+  std::vector<std::vector<double>> design = DesignStarts(problem, starts, settings.seed, staged);
+  // Only gaps free: the first start is the best of the one-gap-at-a-time screening (the cost
+  // has a local minimum with every gap partly open, docs/calibration.md).
+  if (FreesOnlyGaps(problem)) {
+    run.gap_screening.push_back(ScreenGaps(problem, design[0], settings.envelope_hz));
+    if (run.gap_screening[0].best_candidate >= 0) design[0] = run.gap_screening[0].start;
+  }
   std::optional<FitAnalysis> best_analysis;  // of run.best, once computed
   // A start that ended inside the noise band and off the bounds but short of the minimum (the
   // Gauss-Newton check failed: typical of a derivative-free method stopping on its cost

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/analysis.h"
+#include "core/hanging_sleeper.h"
 #include "core/outcome.h"
 #include "core/problem.h"
 
@@ -48,6 +49,9 @@ struct CalibrationRun {
   FitAnalysis analysis;              // at best.u; parameters' initial = the winning start's
   StartSpread spread;                // with more than one start
   double wall_s = 0.0;
+  // A spec that frees only support gaps (core/hanging_sleeper.h): the screening that chose the
+  // first start (empty otherwise).
+  std::vector<GapScreening> gap_screening;
   // Converged (the optimiser's outcome usable and the Gauss-Newton check passed) and the fit
   // describes the data (FitAnalysis::DescribesData): calibrate's exit 0.
   bool Successful() const { return best.success && analysis.converged && analysis.DescribesData(); }

@@ -55,6 +55,8 @@ double* ValueIn(SupportOverride& o, const OverrideKey& k) {
   if (k.field == "pad_stiffness") return scalar(o.pad_stiffness);
   if (k.field == "pad_damping") return scalar(o.pad_damping);
   if (k.field == "sleeper_mass") return scalar(o.sleeper_mass);
+  if (k.field == "pad_gap") return scalar(o.pad_gap);
+  if (k.field == "ballast_gap") return list(o.ballast_gap);
   if (k.field == "ballast_mass") return list(o.ballast_mass);
   if (k.field == "ballast_stiffness") return list(o.ballast_stiffness);
   if (k.field == "ballast_damping") return list(o.ballast_damping);

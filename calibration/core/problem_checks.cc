@@ -25,8 +25,9 @@ void CalibrationProblem::CheckMapping(const ChannelMap& map) const {
     throw InputError(spec_.source, "trace.channel." + map.column,
                      "a rail output needs a node or a position");
   const TrackParams& track = base_case_.track;
-  if (map.output == OutputKind::kSleeperDisplacement &&
-      (map.sleeper < 1 || map.sleeper > track.sleepers))
+  const bool sleeper_output =
+      map.output == OutputKind::kSleeperDisplacement || map.output == OutputKind::kSleeperAccel;
+  if (sleeper_output && (map.sleeper < 1 || map.sleeper > track.sleepers))
     throw InputError(spec_.source, "trace.channel.sleeper",
                      map.column + ": no sleeper " + std::to_string(map.sleeper) +
                          " (the track has sleepers 1 to " + std::to_string(track.sleepers) + ")");

@@ -10,6 +10,7 @@ namespace wt::calib {
 std::string UnitOf(OutputKind kind) {
   switch (kind) {
     case OutputKind::kRailAccel:
+    case OutputKind::kSleeperAccel:
     case OutputKind::kMassAccel:
       return "m/s^2";
     case OutputKind::kContactForce:
@@ -27,6 +28,8 @@ std::string OutputName(OutputKind kind) {
       return "rail_displacement";
     case OutputKind::kSleeperDisplacement:
       return "sleeper_displacement";
+    case OutputKind::kSleeperAccel:
+      return "sleeper_accel";
     case OutputKind::kMassAccel:
       return "mass_accel";
     case OutputKind::kMassDisplacement:
@@ -44,7 +47,8 @@ std::string SensorChannelId(const ChannelMap& m) {
     case OutputKind::kRailDisplacement:
       return RailChannelId(ChannelQuantity::kRailDisplacement, m.node, m.position);
     case OutputKind::kSleeperDisplacement:
-      return "sleeper_displacement:sleeper=" + std::to_string(m.sleeper);
+    case OutputKind::kSleeperAccel:
+      return OutputName(m.output) + ":sleeper=" + std::to_string(m.sleeper);
     case OutputKind::kMassAccel:
     case OutputKind::kMassDisplacement:
       return OutputName(m.output) + ":" + m.mass;
@@ -67,7 +71,10 @@ ChannelMap SensorMapOf(const std::string& column, const ChannelInfo& channel) {
       if (channel.node == 0) m.position = channel.position;
       return m;
     case ChannelQuantity::kSleeperDisplacement:
-      m.output = OutputKind::kSleeperDisplacement;
+    case ChannelQuantity::kSleeperAccel:
+      m.output = channel.quantity == ChannelQuantity::kSleeperAccel
+                     ? OutputKind::kSleeperAccel
+                     : OutputKind::kSleeperDisplacement;
       m.sleeper = channel.sleeper;
       return m;
     case ChannelQuantity::kMassAccel:
@@ -82,9 +89,10 @@ ChannelMap SensorMapOf(const std::string& column, const ChannelInfo& channel) {
     default:
       break;
   }
-  throw InputError("--channel", channel.id,
-                   "not a sensor output (rail_accel, rail_displacement, sleeper_displacement, "
-                   "mass_accel, mass_displacement or contact_force, unfiltered)");
+  throw InputError(
+      "--channel", channel.id,
+      "not a sensor output (rail_accel, rail_displacement, sleeper_displacement, sleeper_accel, "
+      "mass_accel, mass_displacement or contact_force, unfiltered)");
 }
 
 OutputRequest SensorOutputRequest(const std::vector<SensorRequest>& requests) {

@@ -74,6 +74,7 @@ std::shared_ptr<const Schema<ChannelMap>> ChannelSchema() {
       {{"rail_accel", OutputKind::kRailAccel},
        {"rail_displacement", OutputKind::kRailDisplacement},
        {"sleeper_displacement", OutputKind::kSleeperDisplacement},
+       {"sleeper_accel", OutputKind::kSleeperAccel},
        {"mass_accel", OutputKind::kMassAccel},
        {"mass_displacement", OutputKind::kMassDisplacement},
        {"contact_force", OutputKind::kContactForce}},

@@ -32,6 +32,7 @@ enum class OutputKind {
   kRailAccel,
   kRailDisplacement,
   kSleeperDisplacement,
+  kSleeperAccel,
   kMassAccel,
   kMassDisplacement,
   kContactForce

@@ -140,6 +140,34 @@ void AddStarts(const CalibrationProblem& problem, const CalibrationRun& run, Jso
                               {"parameters", std::move(ranges)}};
 }
 
+// A spec that frees only gaps: the screening and the hanging sleeper (core/hanging_sleeper.h).
+void AddHangingSleeper(const CalibrationProblem& problem, const CalibrationRun& run, Json* t) {
+  if (run.gap_screening.empty()) return;
+  const GapScreening& s = run.gap_screening[0];
+  Json candidates = Json::array();
+  for (size_t c = 0; c < s.candidates.size(); ++c) {
+    Json grid = Json::array(), cost = Json::array();
+    for (int k = 0; k < kGapScreeningPoints; ++k) {
+      grid.push_back(s.grid[c * kGapScreeningPoints + k]);
+      cost.push_back(FiniteOr(s.cost[c * kGapScreeningPoints + k], -1.0));
+    }
+    candidates.push_back(Json{{"name", problem.parameters()[s.candidates[c]].name},
+                              {"gap_m", std::move(grid)},
+                              {"cost", std::move(cost)}});
+  }
+  (*t)["gap_screening"] = std::move(candidates);
+  const HangingSleeper h = DescribeHangingSleeper(problem, run.analysis);
+  if (!h.found) return;
+  Json hanging{{"parameter", run.analysis.parameters[h.parameter].name},
+               {"sleepers", h.sleepers},
+               {"gap_m", h.gap},
+               {"others_max_gap_m", h.others_max},
+               {"never_closes", h.never_closes},
+               {"summary", h.line}};
+  if (std::isfinite(h.standard_error)) hanging["standard_error_m"] = h.standard_error;
+  (*t)["hanging_sleeper"] = std::move(hanging);
+}
+
 // The model's value of `target` in the summary at the fit (NaN when it has none).
 double FittedValue(const Target& target, const RunSummary& s) {
   switch (target.kind) {
@@ -202,6 +230,7 @@ Json ResultJson(const CalibrationProblem& problem, const CalibrationRun& run) {
   if (a.jacobian_ok) AddJacobianFigures(a, &t);
   t["warnings"] = a.warnings;
   AddStarts(problem, run, &t);
+  AddHangingSleeper(problem, run, &t);
   if (!run.best.u.empty()) {
     Json frfs = Json::array();
     for (const FittedFrf& f : problem.FittedFrfs(run.best.u))
@@ -306,6 +335,10 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
   for (const ParameterEstimate& e : run.analysis.parameters)
     report << "  " << e.name << " = " << e.value << " +- " << e.standard_error
            << (e.well_determined ? "" : "  (poorly determined)") << "\n";
+  if (!run.gap_screening.empty()) {
+    const HangingSleeper h = DescribeHangingSleeper(problem, run.analysis);
+    if (h.found) report << "  " << h.line << "\n";
+  }
   for (const std::string& w : run.analysis.warnings) report << "  warning: " << w << "\n";
   report << "results: " << staged.target().string()
          << "/ (calibration.json, evaluations.csv, fitted_*.csv, case.fitted.toml, "
