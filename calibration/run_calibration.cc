@@ -246,6 +246,9 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
       }
     }
   }
+  if (!run.gap_screening.empty() && !run.best.u.empty() && !InterruptRequested() &&
+      PolishHangingGap(problem, run.best.u, &run.best.cost))
+    best_analysis.reset();
   if (!run.best.u.empty()) {
     run.analysis = best_analysis ? std::move(*best_analysis) : AnalyzeFit(problem, run.best.u);
     // The initial values reported are the winning start's.

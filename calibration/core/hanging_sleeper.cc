@@ -7,6 +7,7 @@
 
 #include "base/format.h"
 #include "core/override_slot.h"
+#include "model/simulation.h"
 
 namespace wt::calib {
 namespace {
@@ -17,7 +18,24 @@ int OverrideEntry(const std::string& key) {
   return std::stoi(key.substr(open + 1, close - open - 1));
 }
 
-std::string Millimetres(double metres) { return FormatSignificant(metres * 1e3, 3) + " mm"; }
+// The compression of sleeper S's top ballast spring (sleeper minus layer-1 displacement) at every
+// step of a run of `c`.
+std::vector<double> TopCompression(const Case& c, int sleeper) {
+  OutputRequest request;
+  request.every = 1;
+  request.load_distribution_every = 0;
+  const std::string s = std::to_string(sleeper);
+  request.channels = {"sleeper_displacement:sleeper=" + s,
+                      "ballast_displacement:sleeper=" + s + ":layer=1"};
+  Simulation simulation(c);
+  const SimulationResult result = simulation.Run(request);
+  std::vector<double> d = result.Find(request.channels[0]).values;
+  const std::vector<double>& below = result.Find(request.channels[1]).values;
+  for (size_t k = 0; k < d.size(); ++k) d[k] -= below[k];
+  return d;
+}
+
+std::string Millimetres(double metres) { return FormatSignificant(metres * 1e3, 4) + " mm"; }
 
 }  // namespace
 
@@ -37,6 +55,40 @@ bool FreesOnlyGaps(const CalibrationProblem& problem) {
   return gaps >= 2;
 }
 
+namespace {
+
+// 0.5 |r(u_k)|^2 of each point in the screening's band (NaN where the simulation failed), in
+// problem.threads() threads.
+std::vector<double> Costs(const CalibrationProblem& problem,
+                          const std::vector<std::vector<double>>& points, double band_hz) {
+  const int count = static_cast<int>(points.size());
+  std::vector<double> cost(count, NAN);
+  std::atomic<int> next{0};
+  auto work = [&] {
+    std::vector<double> r(problem.num_residuals());
+    for (int i = next++; i < count; i = next++) {
+      std::string failure;
+      if (!problem.Residuals(points[i], r, &failure, "screening", band_hz)) continue;
+      double sum = 0;
+      for (double x : r) sum += 0.5 * x * x;
+      cost[i] = sum;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, problem.threads()); ++t) pool.emplace_back(work);
+  for (std::thread& t : pool) t.join();
+  return cost;
+}
+
+int Lowest(const std::vector<double>& cost) {
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(cost.size()); ++i)
+    if (std::isfinite(cost[i]) && (best < 0 || cost[i] < cost[best])) best = i;
+  return best;
+}
+
+}  // namespace
+
 GapScreening ScreenGaps(const CalibrationProblem& problem, const std::vector<double>& u0,
                         double envelope_hz) {
   GapScreening s;
@@ -51,43 +103,96 @@ GapScreening ScreenGaps(const CalibrationProblem& problem, const std::vector<dou
   std::string error;
   for (const OffsetAlignment& a : problem.AlignOffsets(base, envelope_hz, &error))
     base[a.parameter] = problem.ToScaled(a.parameter, a.offset);
+  std::vector<std::vector<double>> points;
   for (int j : s.candidates) {
     const ParameterInfo& p = problem.parameters()[j];
     const double from = std::max(p.lower, 0.1 * p.upper);
-    for (int k = 0; k < kGapScreeningPoints; ++k)
+    for (int k = 0; k < kGapScreeningPoints; ++k) {
       s.grid.push_back(from * std::pow(p.upper / from, k / (kGapScreeningPoints - 1.0)));
-  }
-  const int count = static_cast<int>(s.grid.size());
-  s.cost.assign(count, NAN);
-  std::atomic<int> next{0};
-  auto work = [&] {
-    std::vector<double> r(problem.num_residuals());
-    for (int i = next++; i < count; i = next++) {
-      std::vector<double> u = base;
-      u[s.candidates[i / kGapScreeningPoints]] = s.grid[i];
-      std::string failure;
-      if (!problem.Residuals(u, r, &failure, "screening")) continue;
-      double cost = 0;
-      for (double x : r) cost += 0.5 * x * x;
-      s.cost[i] = cost;
+      points.push_back(base);
+      points.back()[j] = s.grid.back();
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, problem.threads()); ++t) pool.emplace_back(work);
-  for (std::thread& t : pool) t.join();
-  int best = -1;
-  for (int i = 0; i < count; ++i)
-    if (std::isfinite(s.cost[i]) && (best < 0 || s.cost[i] < s.cost[best])) best = i;
+  }
+  s.cost = Costs(problem, points, kGapScreeningBandHz);
   s.start = base;
+  const int best = Lowest(s.cost);
   if (best < 0) return s;
   s.best_candidate = best / kGapScreeningPoints;
+  const int j = s.candidates[s.best_candidate];
+  const ParameterInfo& p = problem.parameters()[j];
+  // The refinement: kGapRefinePoints evenly between the neighbours of the best point, twice.
+  const int k = best % kGapScreeningPoints;
+  double below = k > 0 ? s.grid[best - 1] : p.lower,
+         above = k + 1 < kGapScreeningPoints ? s.grid[best + 1] : p.upper;
   s.best_gap = s.grid[best];
   s.best_cost = s.cost[best];
-  s.start[s.candidates[s.best_candidate]] = s.best_gap;
-  std::cerr << "calibrate: gap screening (" << count << " simulations): best "
-            << problem.parameters()[s.candidates[s.best_candidate]].name << " = "
-            << Millimetres(s.best_gap) << ", cost " << FormatSignificant(s.best_cost, 6) << "\n";
+  for (int round = 0; round < kGapRefineRounds; ++round) {
+    std::vector<double> gaps;
+    points.clear();
+    for (int i = 1; i <= kGapRefinePoints; ++i) {
+      gaps.push_back(below + (above - below) * i / (kGapRefinePoints + 1.0));
+      points.push_back(base);
+      points.back()[j] = gaps.back();
+    }
+    const std::vector<double> cost = Costs(problem, points, kGapScreeningBandHz);
+    const int i = Lowest(cost);
+    const double step = (above - below) / (kGapRefinePoints + 1.0);
+    if (i >= 0 && cost[i] < s.best_cost) {
+      s.best_gap = gaps[i];
+      s.best_cost = cost[i];
+    }
+    s.refined.insert(s.refined.end(), gaps.begin(), gaps.end());
+    s.refined_cost.insert(s.refined_cost.end(), cost.begin(), cost.end());
+    below = std::max(p.lower, s.best_gap - step);
+    above = std::min(p.upper, s.best_gap + step);
+  }
+  s.start[j] = s.best_gap;
+  std::cerr << "calibrate: gap screening (" << s.grid.size() + s.refined.size()
+            << " simulations, residuals low-passed at " << kGapScreeningBandHz << " Hz): best "
+            << p.name << " = " << Millimetres(s.best_gap) << ", cost "
+            << FormatSignificant(s.best_cost, 6) << "\n";
   return s;
+}
+
+bool PolishHangingGap(const CalibrationProblem& problem, std::vector<double>& u, double* cost) {
+  int j = -1;
+  for (int i = 0; i < problem.num_parameters(); ++i)
+    if (problem.parameters()[i].kind == ParameterInfo::Kind::kModel && (j < 0 || u[i] > u[j]))
+      j = i;
+  const std::string& name = problem.parameters()[j].name;
+  if (name.find("].ballast_gap[") == std::string::npos) return false;
+  const Case c = problem.CaseAt(u);
+  const auto& sleepers = c.track.overrides[OverrideEntry(name)].sleepers;
+  if (sleepers.size() != 1) return false;
+  const std::vector<double> d = TopCompression(c, sleepers[0]);
+  double step = 0;
+  for (size_t k = 1; k < d.size(); ++k)
+    if (d[k - 1] < u[j] && d[k] >= u[j]) step = std::max(step, d[k] - d[k - 1]);
+  if (!(step > 0)) return false;
+  // The other gaps as fitted, and at their lower bounds (the fit can stop where a few um of them
+  // make up for the largest's error: measured, 4.7 um and 3.6 um, cost 4 above the truth's).
+  std::vector<double> closed = u;
+  for (int i = 0; i < problem.num_parameters(); ++i)
+    if (i != j && problem.parameters()[i].kind == ParameterInfo::Kind::kModel)
+      closed[i] = problem.parameters()[i].lower;
+  std::vector<std::vector<double>> points;
+  for (const std::vector<double>* from : {&u, &closed})
+    for (int m = -kGapPolishSteps; m <= kGapPolishSteps; ++m) {
+      points.push_back(*from);
+      points.back()[j] =
+          std::clamp(u[j] + m * step, problem.parameters()[j].lower, problem.parameters()[j].upper);
+    }
+  const std::vector<double> costs = Costs(problem, points, 0.0);
+  const int best = Lowest(costs);
+  if (best < 0 || !(costs[best] < *cost)) return false;
+  std::cerr << "calibrate: polish: " << name << " " << Millimetres(u[j]) << " -> "
+            << Millimetres(points[best][j])
+            << (best > 2 * kGapPolishSteps ? ", the other gaps at their lower bounds" : "")
+            << " (steps of " << Millimetres(step) << "), cost " << FormatSignificant(*cost, 8)
+            << " -> " << FormatSignificant(costs[best], 8) << "\n";
+  u = points[best];
+  *cost = costs[best];
+  return true;
 }
 
 HangingSleeper DescribeHangingSleeper(const CalibrationProblem& problem,
@@ -101,22 +206,40 @@ HangingSleeper DescribeHangingSleeper(const CalibrationProblem& problem,
       h.parameter = j;
       h.gap = e.value;
       h.standard_error = e.standard_error;
-      h.never_closes = e.sensitivity == 0.0;
     } else {
       h.others_max = std::max(h.others_max, e.value);
     }
   }
   if (h.parameter < 0) return h;
   h.found = true;
-  const Case c = problem.CaseAt(problem.InitialPoint());
+  std::vector<double> u = problem.InitialPoint();
+  for (int j = 0; j < problem.num_parameters(); ++j)
+    u[j] = problem.ToScaled(j, analysis.parameters[j].value);
+  const Case c = problem.CaseAt(u);
   h.sleepers = c.track.overrides[OverrideEntry(analysis.parameters[h.parameter].name)].sleepers;
+  const bool pad = analysis.parameters[h.parameter].name.find(".pad_gap") != std::string::npos;
+  if (!pad && h.sleepers.size() == 1) {
+    // Where the compression first reaches the gap, and its change in that step.
+    const std::vector<double> d = TopCompression(c, h.sleepers[0]);
+    h.max_compression = *std::max_element(d.begin(), d.end());
+    h.never_closes = h.max_compression < h.gap;
+    for (size_t k = 1; k < d.size(); ++k)
+      if (d[k - 1] < h.gap && d[k] >= h.gap) h.resolution = std::max(h.resolution, d[k] - d[k - 1]);
+    // Gaps within one step's change close in the same step: a uniform error of that width.
+    h.noise_standard_error = h.standard_error;
+    h.standard_error = std::hypot(h.standard_error, h.resolution / std::sqrt(12.0));
+  }
   std::string names;
   for (int s : h.sleepers) names += (names.empty() ? "" : ",") + std::to_string(s);
   h.line = "hanging sleeper: " + names + ", gap " + Millimetres(h.gap);
   if (h.never_closes)
-    h.line += " (never closes in the run: the data say only gap >= " + Millimetres(h.gap) + ")";
+    h.line +=
+        " (never closes in the run: the data say only gap >= " + Millimetres(h.max_compression) +
+        ")";
   else if (std::isfinite(h.standard_error))
-    h.line += " +- " + Millimetres(h.standard_error) + " (1 SE)";
+    h.line += " +- " + Millimetres(h.standard_error) + " (1 SE: noise " +
+              Millimetres(h.noise_standard_error) + ", time step " + Millimetres(h.resolution) +
+              ")";
   h.line += "; others <= " + Millimetres(h.others_max);
   return h;
 }

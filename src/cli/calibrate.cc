@@ -163,8 +163,11 @@ void AddHangingSleeper(const CalibrationProblem& problem, const CalibrationRun& 
                {"gap_m", h.gap},
                {"others_max_gap_m", h.others_max},
                {"never_closes", h.never_closes},
+               {"resolution_m", h.resolution},
                {"summary", h.line}};
   if (std::isfinite(h.standard_error)) hanging["standard_error_m"] = h.standard_error;
+  if (std::isfinite(h.noise_standard_error))
+    hanging["noise_standard_error_m"] = h.noise_standard_error;
   (*t)["hanging_sleeper"] = std::move(hanging);
 }
 

@@ -71,7 +71,8 @@ void CheckChannelName(const std::string& name, const std::string& text) {
 }
 
 // NAME=CHANNEL, CHANNEL a sensor's id in the output layout (model/output_layout.h):
-// rail_accel:node=71, rail_accel:x=3.8, sleeper_displacement:sleeper=8, mass_accel:contact_mass,
+// rail_accel:node=71, rail_accel:x=3.8, sleeper_displacement:sleeper=8, sleeper_accel:sleeper=8,
+// mass_accel:contact_mass,
 // contact_force. The location is checked against the model.
 ChannelMap ParseChannel(const std::string& text, const OutputDimensions& dimensions) {
   const size_t eq = text.find('=');

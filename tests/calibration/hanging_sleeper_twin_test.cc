@@ -4,8 +4,9 @@
 // the shipped spec, from its neutral start (every gap 0.5 mm), must name the sleeper and the
 // gap. Two secrets, drawn with a fixed seed, so that the spec is not tuned to one.
 //
-// NonlinearSupportRun: ~80 simulations of 0.17 s at dt 20 us per secret (~9 s each measured
-// alone on 2 cores, 2026-12-23), over the ~5 s of a plain test.
+// NonlinearSupportRun: ~180-200 simulations of 0.2 s at dt 20 us per secret (13.4 s and 14.7 s,
+// 28.6 s in all, measured on the shared 2-core machine, 2026-12-23), over the ~5 s of a plain
+// test.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -98,6 +99,8 @@ TEST(NonlinearSupportRunHangingSleeper, TwoSecretsAreFound) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const HangingSleeper h = DescribeHangingSleeper(problem, run.analysis);
+    std::printf("[hanging sleeper] error %+.3g um, %.2f SE\n", (h.gap - secret.gap) * 1e6,
+                (h.gap - secret.gap) / h.standard_error);
     std::printf("[hanging sleeper] truth sleeper %d gap %.4g mm; %s; %ld simulations, %.1f s\n",
                 kFirstSleeper + secret.candidate, secret.gap * 1e3, h.line.c_str(),
                 problem.simulations(), wall);
