@@ -7,6 +7,7 @@
 #include "base/format.h"
 #include "frequency/decay_rate.h"
 #include "io/frf_csv.h"
+#include "model/track_at_rest.h"
 
 namespace wt::calib {
 namespace {
@@ -134,7 +135,9 @@ std::vector<std::string> DecayRateMeasurements::WeightedEntries() const {
 std::vector<std::vector<double>> DecayRateMeasurements::Compute(const Case& c) const {
   std::vector<std::vector<double>> model;
   if (entries_.empty()) return model;
-  const TrackFrequencyResponse response(c.rail, c.track);
+  // Nonlinear supports: the track of small motions about its rest state (model/track_at_rest.h).
+  const TrackFrequencyResponse response(
+      c.rail, SolveTrackAtRest(c.rail, c.track, c.simulation.gravity).linearized);
   for (const Entry& e : entries_)
     model.push_back(AtCentres(
         TrackDecayRate(response, e.excite, OptionsOf(e.spec, e.centre_hz), source_), e.centre_hz));

@@ -6,6 +6,7 @@
 #include "base/errors.h"
 #include "base/format.h"
 #include "io/frf_csv.h"
+#include "model/track_at_rest.h"
 
 namespace wt::calib {
 namespace {
@@ -154,7 +155,9 @@ std::vector<std::string> FrfMeasurements::WeightedEntries() const {
 std::vector<Eigen::MatrixXcd> FrfMeasurements::Compute(const Case& c) const {
   std::vector<Eigen::MatrixXcd> model;
   if (entries_.empty()) return model;
-  const TrackFrequencyResponse response(c.rail, c.track);
+  // Nonlinear supports: the track of small motions about its rest state (model/track_at_rest.h).
+  const TrackFrequencyResponse response(
+      c.rail, SolveTrackAtRest(c.rail, c.track, c.simulation.gravity).linearized);
   for (const Group& g : groups_)
     model.push_back(response.Receptance(g.excite, g.responses, g.frequency_hz, source_));
   return model;

@@ -18,6 +18,7 @@
 #include "model/case_io.h"
 #include "model/output_layout.h"
 #include "post/filters.h"
+#include "track/nonlinear_supports.h"
 
 namespace wt::calib {
 namespace fs = std::filesystem;
@@ -35,6 +36,11 @@ OutputDimensions DimensionsOf(const Case& c) {
   d.discrete_supports = track.discrete_supports;
   d.ballast_layers = static_cast<int>(track.support.ballast_mass.size());
   d.masses = c.vehicle.names;
+  if (NonlinearSupports::Any(track)) {  // the support_* channels' elements
+    const TrackModel model(c.rail, track);
+    for (const SupportElement& e : NonlinearSupports(model).elements())
+      d.nonlinear_supports.push_back({e.sleeper + 1, e.name});
+  }
   return d;
 }
 
