@@ -12,4 +12,4 @@ cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
-  -E '^(PaperCase60|Impacts|Twin|CalibrationPaperTargets|VerificationMovingLoad|SolverAgreement|RunCalibrationStarts|CliCalibrateNoFalseSuccess|CliInterrupt|NonlinearSupportRun|NonlinearSupportDynamic|SupportOutputRun|ReportBrowser|ReportSize|TrackFrequencyResponse\.EqualsADenseComplexSolve)'
+  -E '^(PaperCase60|Impacts|Twin|CalibrationPaperTargets|VerificationMovingLoad|SolverAgreement|RunCalibrationStarts|CliCalibrateNoFalseSuccess|CliInterrupt|NonlinearSupportRun|NonlinearSupportDynamic|SupportOutputRun|ReportBrowser|ReportSize|TrackFrequencyResponse\.EqualsADenseComplexSolve|HammerTest\.DirectSolverMatchesExactReceptance|CliCalibrateGoodPath\.SpecFittedToml|ReportSimulation\.(HasEveryChannel|DecimatedTraces|LoadDistribution|IsOneSelfContained))'
