@@ -246,7 +246,9 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
       }
     }
   }
+  // The polish compares plain 0.5 |r|^2: not with a robust loss's cost.
   if (!run.gap_screening.empty() && !run.best.u.empty() && !InterruptRequested() &&
+      settings.robust_loss == RobustLoss::kNone &&
       PolishHangingGap(problem, run.best.u, &run.best.cost))
     best_analysis.reset();
   if (!run.best.u.empty()) {

@@ -6,8 +6,10 @@
 #include <thread>
 
 #include "base/format.h"
+#include "base/interrupt.h"
 #include "core/override_slot.h"
 #include "model/simulation.h"
+#include "track/support_law.h"
 
 namespace wt::calib {
 namespace {
@@ -18,21 +20,31 @@ int OverrideEntry(const std::string& key) {
   return std::stoi(key.substr(open + 1, close - open - 1));
 }
 
-// The compression of sleeper S's top ballast spring (sleeper minus layer-1 displacement) at every
-// step of a run of `c`.
-std::vector<double> TopCompression(const Case& c, int sleeper) {
+// The support element a gap key frees: "pad", or the ballast spring ballast_gap[k] names
+// (SupportElementName: "ballast1".."ballastL", "subgrade").
+std::string GapElement(const std::string& key, int layers) {
+  const size_t at = key.find("].ballast_gap[");
+  if (at == std::string::npos) return "pad";
+  return SupportElementName(std::stoi(key.substr(at + 14)), layers);
+}
+
+// The compression of that element of sleeper S at every step of a run of `c`; empty when the
+// run cannot tell (the element is linear at this point, the run failed or was interrupted:
+// the callers then skip what they would have derived from it).
+std::vector<double> GapCompression(const Case& c, int sleeper, const std::string& key) {
+  if (InterruptRequested()) return {};
   OutputRequest request;
   request.every = 1;
   request.load_distribution_every = 0;
-  const std::string s = std::to_string(sleeper);
-  request.channels = {"sleeper_displacement:sleeper=" + s,
-                      "ballast_displacement:sleeper=" + s + ":layer=1"};
-  Simulation simulation(c);
-  const SimulationResult result = simulation.Run(request);
-  std::vector<double> d = result.Find(request.channels[0]).values;
-  const std::vector<double>& below = result.Find(request.channels[1]).values;
-  for (size_t k = 0; k < d.size(); ++k) d[k] -= below[k];
-  return d;
+  const int layers = static_cast<int>(c.track.support.ballast_mass.size());
+  request.channels = {"support_compression:sleeper=" + std::to_string(sleeper) +
+                      ":element=" + GapElement(key, layers)};
+  try {
+    Simulation simulation(c);
+    return simulation.Run(request).Find(request.channels[0]).values;
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 
 std::string Millimetres(double metres) { return FormatSignificant(metres * 1e3, 4) + " mm"; }
@@ -160,11 +172,10 @@ bool PolishHangingGap(const CalibrationProblem& problem, std::vector<double>& u,
     if (problem.parameters()[i].kind == ParameterInfo::Kind::kModel && (j < 0 || u[i] > u[j]))
       j = i;
   const std::string& name = problem.parameters()[j].name;
-  if (name.find("].ballast_gap[") == std::string::npos) return false;
   const Case c = problem.CaseAt(u);
   const auto& sleepers = c.track.overrides[OverrideEntry(name)].sleepers;
   if (sleepers.size() != 1) return false;
-  const std::vector<double> d = TopCompression(c, sleepers[0]);
+  const std::vector<double> d = GapCompression(c, sleepers[0], name);
   double step = 0;
   for (size_t k = 1; k < d.size(); ++k)
     if (d[k - 1] < u[j] && d[k] >= u[j]) step = std::max(step, d[k] - d[k - 1]);
@@ -217,16 +228,18 @@ HangingSleeper DescribeHangingSleeper(const CalibrationProblem& problem,
     u[j] = problem.ToScaled(j, analysis.parameters[j].value);
   const Case c = problem.CaseAt(u);
   h.sleepers = c.track.overrides[OverrideEntry(analysis.parameters[h.parameter].name)].sleepers;
-  const bool pad = analysis.parameters[h.parameter].name.find(".pad_gap") != std::string::npos;
-  if (!pad && h.sleepers.size() == 1) {
-    // Where the compression first reaches the gap, and its change in that step.
-    const std::vector<double> d = TopCompression(c, h.sleepers[0]);
+  h.noise_standard_error = h.standard_error;
+  const std::vector<double> d =
+      h.sleepers.size() == 1
+          ? GapCompression(c, h.sleepers[0], analysis.parameters[h.parameter].name)
+          : std::vector<double>{};
+  if (!d.empty()) {
+    // The largest change of the compression in a step where it reaches the gap.
     h.max_compression = *std::max_element(d.begin(), d.end());
     h.never_closes = h.max_compression < h.gap;
     for (size_t k = 1; k < d.size(); ++k)
       if (d[k - 1] < h.gap && d[k] >= h.gap) h.resolution = std::max(h.resolution, d[k] - d[k - 1]);
     // Gaps within one step's change close in the same step: a uniform error of that width.
-    h.noise_standard_error = h.standard_error;
     h.standard_error = std::hypot(h.standard_error, h.resolution / std::sqrt(12.0));
   }
   std::string names;
@@ -236,10 +249,12 @@ HangingSleeper DescribeHangingSleeper(const CalibrationProblem& problem,
     h.line +=
         " (never closes in the run: the data say only gap >= " + Millimetres(h.max_compression) +
         ")";
-  else if (std::isfinite(h.standard_error))
+  else if (std::isfinite(h.standard_error) && h.resolution > 0)
     h.line += " +- " + Millimetres(h.standard_error) + " (1 SE: noise " +
               Millimetres(h.noise_standard_error) + ", time step " + Millimetres(h.resolution) +
               ")";
+  else if (std::isfinite(h.standard_error))
+    h.line += " +- " + Millimetres(h.standard_error) + " (1 SE)";
   h.line += "; others <= " + Millimetres(h.others_max);
   return h;
 }

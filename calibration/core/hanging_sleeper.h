@@ -69,7 +69,7 @@ struct HangingSleeper {
   // A ballast gap of one sleeper: one run at the fit records the top spring's compression.
   double max_compression = NAN;  // m, its largest
   bool never_closes = false;     // below the gap: nothing depends on it, gap >= max_compression
-  double resolution = 0.0;       // m, its change in the step where it first reaches the gap
+  double resolution = 0.0;       // m, its largest change in a step where it reaches the gap
   // standard_error = hypot(the fit's SE, resolution / sqrt(12)); this is the fit's alone.
   double noise_standard_error = NAN;
   std::string line;  // "hanging sleeper: 9, gap 1.21 mm +- 0.01 mm (SE); ..."
