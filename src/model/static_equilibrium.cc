@@ -14,6 +14,7 @@
 #include "integration/local_nonlinearity_set.h"
 #include "model/piecewise_newton.h"
 #include "model/simulation.h"
+#include "model/track_response.h"
 
 namespace wt {
 
@@ -21,45 +22,6 @@ namespace {
 
 using LocalVector = LocalNonlinearity::LocalVector;
 using LocalMatrix = LocalNonlinearity::LocalMatrix;
-
-// The track's linear response on the contact's DOFs S: u_S = u_lin + F f_S, with the wheel's
-// row and column of F zero (the wheel is not a track DOF).
-struct TrackResponse {
-  Eigen::VectorXd u_track;    // the track under f_const alone
-  Eigen::MatrixXd responses;  // K^-1 e_j for each rail DOF j of S (column j; the wheel's zero)
-  LocalMatrix flexibility;    // F
-  LocalVector u_lin;          // u_track on S (0 at the wheel)
-};
-
-TrackResponse SolveTrack(const SparseMatrix& stiffness, const Eigen::VectorXd& load,
-                         std::span<const int> dofs, int wheel) {
-  const int nt = static_cast<int>(load.size());
-  const int m = static_cast<int>(dofs.size());
-  SparseMatrix k_track = stiffness.topLeftCorner(nt, nt);
-  Eigen::SimplicialLDLT<SparseMatrix> factor(k_track);
-  if (factor.info() != Eigen::Success)
-    throw SimulationError("the track stiffness matrix is singular: the track is not supported");
-  TrackResponse r;
-  r.u_track = factor.solve(load);
-  // Responses of the track to unit loads on the local rail DOFs.
-  r.responses = Eigen::MatrixXd::Zero(nt, m);
-  Eigen::VectorXd unit = Eigen::VectorXd::Zero(nt);
-  for (int j = 0; j < m; ++j) {
-    if (j == wheel) continue;
-    unit(dofs[j]) = 1.0;
-    r.responses.col(j) = factor.solve(unit);
-    unit(dofs[j]) = 0.0;
-  }
-  r.flexibility = LocalMatrix::Zero(m, m);
-  r.u_lin.resize(m);
-  for (int i = 0; i < m; ++i) {
-    r.u_lin(i) = i == wheel ? 0.0 : r.u_track(dofs[i]);
-    if (i == wheel) continue;
-    for (int j = 0; j < m; ++j)
-      if (j != wheel) r.flexibility(i, j) = r.responses(dofs[i], j);
-  }
-  return r;
-}
 
 // The equilibrium of the local nonlinearities `local` (the contact first, then the nonlinear
 // supports when `with_supports`): u on S with the track at u_lin + F f(u) and the contact force

@@ -1,12 +1,12 @@
 #include "model/track_at_rest.h"
 
 #include <Eigen/LU>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 
 #include "base/errors.h"
 #include "model/piecewise_newton.h"
+#include "model/track_response.h"
 #include "track/nonlinear_supports.h"
 #include "track/track_model.h"
 
@@ -25,25 +25,13 @@ Eigen::VectorXd SolveRest(const TrackModel& model, NonlinearSupports* supports,
   model.Assemble(&m, &c, &k);
   SparseMatrix stiffness(n, n);
   stiffness.setFromTriplets(k.begin(), k.end());
-  Eigen::SimplicialLDLT<SparseMatrix> factor(stiffness);
-  if (factor.info() != Eigen::Success)
-    throw SimulationError("the track stiffness matrix is singular: the track is not supported");
-  Eigen::VectorXd u = factor.solve(load);
   const std::span<const int> dofs = supports->dofs();
   const auto size = static_cast<Eigen::Index>(dofs.size());
-  Eigen::MatrixXd responses(n, size);
-  Eigen::VectorXd unit = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index j = 0; j < size; ++j) {
-    unit(dofs[j]) = 1.0;
-    responses.col(j) = factor.solve(unit);
-    unit(dofs[j]) = 0.0;
-  }
-  LocalMatrix flexibility(size, size), dforce_du(size, size);
-  LocalVector u_lin(size), x(size), v = LocalVector::Zero(size), force(size);
-  for (Eigen::Index i = 0; i < size; ++i) {
-    u_lin(i) = u(dofs[i]);
-    for (Eigen::Index j = 0; j < size; ++j) flexibility(i, j) = responses(dofs[i], j);
-  }
+  const TrackResponse track = SolveTrack(stiffness, load, dofs);
+  const LocalMatrix& flexibility = track.flexibility;
+  const LocalVector& u_lin = track.u_lin;
+  LocalMatrix dforce_du(size, size);
+  LocalVector x(size), v = LocalVector::Zero(size), force(size);
   x = u_lin;
   auto evaluate_residual = [&](const LocalVector& y, LocalVector* r, LocalMatrix* j) {
     supports->Evaluate(y, v, &force, j ? &dforce_du : nullptr, nullptr);
@@ -61,7 +49,8 @@ Eigen::VectorXd SolveRest(const TrackModel& model, NonlinearSupports* supports,
         "converge");
   supports->Evaluate(x, v, &force, nullptr, nullptr);
   supports->AcceptStep();
-  for (Eigen::Index j = 0; j < size; ++j) u += force(j) * responses.col(j);
+  Eigen::VectorXd u = track.u_track;
+  for (Eigen::Index j = 0; j < size; ++j) u += force(j) * track.responses.col(j);
   return u;
 }
 
