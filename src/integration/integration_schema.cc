@@ -35,6 +35,20 @@ Schema<IntegrationParams> MakeIntegrationSchema() {
       "Modal solver: the undamped modes up to this multiple of the cutoff span the Ritz basis "
       "of the complex modes.",
       [](P & p) -> auto& { return p.modal_basis_factor; });
+  s.Bool(
+      "modal_basis_reuse",
+      "Modal solver: a track whose stiffness or damping differs from one solved before in the "
+      "process (a calibration or sweep over support parameters) starts from that track's Ritz "
+      "basis, improved by one subspace iteration, instead of a new eigensolution of the whole "
+      "track; faster, within the agreement tolerances (docs/performance.md).",
+      [](P & p) -> auto& { return p.modal_basis_reuse; });
+  s.Integer(
+      "max_step_factor", Range::Closed(1, 64),
+      "Modal solver: away from contact events (the wheel defect in the contact zone, contact "
+      "loss, ringing that a longer step would not resolve) the step may grow to this many "
+      "simulation.time_step; the outputs keep every simulation.time_step, interpolated between "
+      "the steps taken. 1 is the fixed step (docs/performance.md).",
+      [](P & p) -> auto& { return p.max_step_factor; });
   s.Real(
       "rho_infinity", "-", Range::Closed(0.0, 1.0),
       "Generalized-alpha spectral radius at infinite frequency (1 = no damping).",
