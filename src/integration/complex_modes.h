@@ -30,6 +30,9 @@ namespace wt {
 struct ComplexModesOptions {
   double cutoff_hz = 20000.0;  // Hz, keep the modes with |lambda| / 2 pi <= cutoff
   double basis_factor = 1.5;   // -, undamped modes up to basis_factor * cutoff span the basis
+  // Shared(): start from the Ritz basis of an earlier track of the same mass matrix and
+  // pattern (one subspace iteration) instead of a full undamped eigensolution.
+  bool reuse_basis = false;
   bool IsValid(std::string* error) const;
 };
 

@@ -75,6 +75,7 @@ void Simulation::PrepareSolver() {
   ComplexModesOptions options;
   options.cutoff_hz = case_.integration.modal_cutoff_hz;
   options.basis_factor = case_.integration.modal_basis_factor;
+  options.reuse_basis = case_.integration.modal_basis_reuse;
   modes_ = ComplexModes::Shared(system_.mass.topLeftCorner(nt, nt),
                                 system_.damping.topLeftCorner(nt, nt),
                                 system_.stiffness.topLeftCorner(nt, nt), options);
