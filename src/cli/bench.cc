@@ -12,7 +12,9 @@
 #include "base/errors.h"
 #include "base/format.h"
 #include "base/json.h"
+#include "cli/bench_eval.h"
 #include "cli/commands.h"
+#include "core/spec.h"  // calibration/
 #include "frequency/frequency_response.h"
 #include "integration/dense_eigen.h"
 #include "model/case_io.h"
@@ -184,10 +186,25 @@ Json BenchJson(const BenchOptions& options, const Case& base, const Case& fast,
   return json;
 }
 
-}  // namespace
+// The evaluation settings: DefaultEvalSettings() with each --eval-set KEY=VALUE replacing the
+// setting of its KEY, or added after them.
+std::vector<std::string> EvalSettings(const std::vector<std::string>& eval_set) {
+  std::vector<std::string> settings = DefaultEvalSettings();
+  auto key_of = [](const std::string& s) { return s.substr(0, s.find('=')); };
+  for (const std::string& s : eval_set) {
+    auto same_key = [&](const std::string& t) { return key_of(t) == key_of(s); };
+    const auto it = std::find_if(settings.begin(), settings.end(), same_key);
+    if (it != settings.end())
+      *it = s;
+    else
+      settings.push_back(s);
+  }
+  return settings;
+}
 
-int RunBench(const BenchOptions& options) {
-  if (options.repeat < 1) throw InputError("--repeat", "", "must be at least 1");
+// The bench of the case: the two solvers, the receptance, the throughput and a calibration's
+// evaluation (cli/bench_eval.h).
+Json CaseBench(const BenchOptions& options) {
   Case base = LoadCase(options.case_file, options.overrides);
   if (base.output.rail_nodes.empty() && base.output.rail_positions.empty())
     throw InputError(options.case_file, "output.rail_nodes",
@@ -258,7 +275,45 @@ int RunBench(const BenchOptions& options) {
       figures.run_speedups.push_back(r.run);
     }
   }
-  std::cout << BenchJson(options, base, fast, result, figures).dump() << "\n";
+  EvalBenchOptions eval;
+  eval.case_file = options.case_file;
+  eval.overrides = options.overrides;
+  eval.eval_settings = EvalSettings(options.eval_settings);
+  eval.log = log;
+  const EvalFigures eval_figures = MeasureEvaluations(eval);
+  Json json = BenchJson(options, base, fast, result, figures);
+  AddEvalJson(eval, eval_figures, figures.direct_s, &json);
+  return json;
+}
+
+}  // namespace
+
+bool BenchOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  if (repeat < 1) return fail("--repeat: must be at least 1");
+  if (case_file.empty() && calibration_spec.empty())
+    return fail("bench: give a case file, a --calibration spec or both");
+  for (const std::string& s : eval_settings)
+    if (s.find('=') == std::string::npos || s.front() == '=')
+      return fail("--eval-set: '" + s + "': expected KEY=VALUE");
+  return true;
+}
+
+int RunBench(const BenchOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("", "", why);
+  // A bad spec fails before the case's minute of benchmark, with calibrate's one-line error.
+  if (!options.calibration_spec.empty()) calib::LoadCalibrationSpec(options.calibration_spec);
+  Json json = options.case_file.empty() ? Json::object() : CaseBench(options);
+  if (!options.calibration_spec.empty()) {
+    if (!options.quiet) std::cerr << "bench: calibration " << options.calibration_spec << "...\n";
+    json["calibration"] =
+        CalibrationJson(MeasureCalibration(options.calibration_spec, options.quiet));
+  }
+  std::cout << json.dump() << "\n";
   return 0;
 }
 

@@ -29,13 +29,19 @@ struct SweepOptions {
 int RunSweep(const SweepOptions& options);
 
 struct BenchOptions {
-  std::string case_file;
+  std::string case_file;  // may be empty when calibration_spec is given
   std::vector<std::string> overrides;
   int repeat = 5;  // timed runs of the fast solver (median)
   bool quiet = false;
   bool throughput = true;  // time two evaluations in two threads (threads_speedup)
+  // --eval-set KEY=VALUE: replaces the evaluation setting of that KEY, or adds one
+  // (cli/bench_eval.h, DefaultEvalSettings()).
+  std::vector<std::string> eval_settings;
+  std::string calibration_spec;          // --calibration: also run this spec as calibrate would
+  bool IsValid(std::string* why) const;  // repeat >= 1, a case or a spec, KEY=VALUE settings
 };
-// Prints one JSON object: the modal solver against the direct one (docs/performance.md).
+// Prints one JSON object: the modal solver against the direct one (docs/performance.md), a
+// calibration's evaluation and, with a spec, a whole calibration.
 int RunBench(const BenchOptions& options);
 
 // The values of FROM:TO:STEP (inclusive of TO within round-off). Throws InputError.

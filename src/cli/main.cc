@@ -120,8 +120,12 @@ Command AddBenchCommand(CLI::App& app) {
   auto bench = std::make_shared<wt::BenchOptions>();
   CLI::App* ben = app.add_subcommand(
       "bench", "Time the modal solver against the direct one and print one JSON object");
-  ben->add_option("case", bench->case_file, "Case file (TOML)")->required();
+  ben->add_option("case", bench->case_file, "Case file (TOML); optional with --calibration");
   ben->add_option("--set", bench->overrides, "Override a setting: key=value (repeatable)");
+  ben->add_option("--eval-set", bench->eval_settings,
+                  "Replace or add an evaluation setting: key=value (repeatable)");
+  ben->add_option("--calibration", bench->calibration_spec,
+                  "Also run this calibration spec as calibrate would (no output folder)");
   ben->add_option("--repeat", bench->repeat, "Timed runs of the modal solver (median)")
       ->check(CLI::Range(1, 1000));
   ben->add_flag("--quiet", bench->quiet, "No progress lines on stderr");
