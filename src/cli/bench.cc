@@ -307,6 +307,11 @@ int RunBench(const BenchOptions& options) {
   if (!options.IsValid(&why)) throw InputError("", "", why);
   // A bad spec fails before the case's minute of benchmark, with calibrate's one-line error.
   if (!options.calibration_spec.empty()) calib::LoadCalibrationSpec(options.calibration_spec);
+  if (!options.case_file.empty()) {  // and so does a bad --eval-set
+    std::vector<std::string> eval_overrides = options.overrides;
+    for (const std::string& s : EvalSettings(options.eval_settings)) eval_overrides.push_back(s);
+    LoadCase(options.case_file, eval_overrides);
+  }
   Json json = options.case_file.empty() ? Json::object() : CaseBench(options);
   if (!options.calibration_spec.empty()) {
     if (!options.quiet) std::cerr << "bench: calibration " << options.calibration_spec << "...\n";
