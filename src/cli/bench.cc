@@ -280,7 +280,11 @@ Json CaseBench(const BenchOptions& options) {
   eval.overrides = options.overrides;
   eval.eval_settings = EvalSettings(options.eval_settings);
   eval.log = log;
-  const EvalFigures eval_figures = MeasureEvaluations(eval);
+  EvalFigures eval_figures;
+  if (options.eval)
+    eval_figures = MeasureEvaluations(eval);
+  else
+    eval_figures.note = "--no-eval: no evaluation measured";
   Json json = BenchJson(options, base, fast, result, figures);
   AddEvalJson(eval, eval_figures, figures.direct_s, &json);
   return json;

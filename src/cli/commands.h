@@ -34,6 +34,7 @@ struct BenchOptions {
   int repeat = 5;  // timed runs of the fast solver (median)
   bool quiet = false;
   bool throughput = true;  // time two evaluations in two threads (threads_speedup)
+  bool eval = true;        // time a calibration's evaluation (eval_*; cli/bench_eval.h)
   // --eval-set KEY=VALUE: replaces the evaluation setting of that KEY, or adds one
   // (cli/bench_eval.h, DefaultEvalSettings()).
   std::vector<std::string> eval_settings;

@@ -132,6 +132,9 @@ Command AddBenchCommand(CLI::App& app) {
   ben->add_flag_callback(
       "--no-throughput", [bench] { bench->throughput = false; },
       "Skip the two-thread throughput runs (threads_speedup is null)");
+  ben->add_flag_callback(
+      "--no-eval", [bench] { bench->eval = false; },
+      "Skip the calibration evaluations (eval_s and the other eval_* keys are null)");
   return {ben, [bench] { return wt::RunBench(*bench); }};
 }
 
