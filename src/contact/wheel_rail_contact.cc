@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "base/errors.h"
@@ -63,6 +64,43 @@ WheelRailContact::WheelRailContact(const WheelRailContactParams& params, const T
                    [this](int a, int b) { return rays_[a].gap_bound > rays_[b].gap_bound; });
   cull_ = irregularity_.is_none();
   zone_reach_ = half_width * std::max(1.0, max_radius / radius_);
+  const WheelDefect& defect = wheel.defect;
+  switch (defect.type) {
+    case DefectType::kNone:
+      defect_half_angle_ = 0.0;
+      break;
+    case DefectType::kChordFlat:
+      defect_half_angle_ = std::asin(std::min(1.0, defect.length / (2 * radius_)));
+      break;
+    case DefectType::kHaversineFlat:
+      defect_half_angle_ = defect.length / (2 * radius_);
+      break;
+    case DefectType::kTable:
+      // A table whose ends do not return to the round wheel wraps around: everywhere.
+      defect_half_angle_ =
+          defect.table_deviation.front() != 0.0 || defect.table_deviation.back() != 0.0
+              ? std::numbers::pi
+              : std::max(std::abs(defect.table_angle.front()), std::abs(defect.table_angle.back()));
+      break;
+  }
+}
+
+double WheelRailContact::SmoothUntil(double t) const {
+  if (!irregularity_.is_none() || static_ || !(speed_ > 0)) return t;
+  if (params_.wheel.defect.type == DefectType::kNone)
+    return std::numeric_limits<double>::infinity();
+  // Ray k meets material angle theta_bottom(t) + psi_k; the defect covers |theta| <
+  // defect_half_angle_ (mod 2 pi), so it is within reach while |theta_bottom| < reach.
+  const double rate = speed_ / radius_;
+  double zone = 0.0;
+  for (const Ray& ray : rays_) zone = std::max(zone, std::abs(ray.psi));
+  const double reach = defect_half_angle_ + zone + rate * kSmoothMargin;
+  const double two_pi = 2 * std::numbers::pi;
+  if (reach >= std::numbers::pi) return t;
+  const double phase = std::remainder(initial_bottom_angle_ + rate * t, two_pi);  // [-pi, pi]
+  if (std::abs(phase) < reach) return t;
+  const double to_go = phase < -reach ? -reach - phase : two_pi - reach - phase;
+  return t + to_go / rate;
 }
 
 std::vector<int> WheelRailContact::PotentialDofs() const {

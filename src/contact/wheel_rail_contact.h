@@ -63,6 +63,12 @@ class WheelRailContact final : public LocalNonlinearity {
   void Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
                 LocalMatrix* dforce_du, LocalMatrix* dforce_dv) override;
   void AcceptStep() override;
+  // The excitation is smooth while the defect stays out of reach of the contact zone's rays
+  // (defect half angle + the zone's largest |psi| + a margin of kSmoothMargin of rotation): the
+  // time the defect next comes within that reach, or t while it is there. A rail
+  // irregularity gives no bound (t); a wheel without a defect never ends it (infinity).
+  double SmoothUntil(double t) const override;
+  static constexpr double kSmoothMargin = 1e-3;  // s of wheel rotation before the reach
 
   // Static mode: penetration rates are zero (for the static equilibrium).
   void set_static(bool is_static) { static_ = is_static; }
@@ -119,6 +125,7 @@ class WheelRailContact final : public LocalNonlinearity {
   double hertz_constant_, bed_constant_;
   double speed_, start_position_, initial_bottom_angle_, radius_;
   double contact_damping_;
+  double defect_half_angle_ = 0.0;  // rad, the defect's extent either side of its centre
   int wheel_dof_;
   bool static_ = false;
   // Ray geometry of the current step, computed on first use.

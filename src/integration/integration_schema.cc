@@ -44,10 +44,13 @@ Schema<IntegrationParams> MakeIntegrationSchema() {
       [](P & p) -> auto& { return p.modal_basis_reuse; });
   s.Integer(
       "max_step_factor", Range::Closed(1, 64),
-      "Modal solver: away from contact events (the wheel defect in the contact zone, contact "
-      "loss, ringing that a longer step would not resolve) the step may grow to this many "
-      "simulation.time_step; the outputs keep every simulation.time_step, interpolated between "
-      "the steps taken. 1 is the fixed step (docs/performance.md).",
+      "Modal solver: away from contact events (the wheel defect within reach of the contact "
+      "zone, contact loss or a fast-changing contact force, ringing of modes that a longer step "
+      "would not resolve) the step may grow, doubling, to this many simulation.time_step (the "
+      "powers of two up to it); the outputs keep every simulation.time_step, linearly "
+      "interpolated between the steps taken. A rail irregularity or nonlinear supports keep "
+      "the fine step throughout. 1 is the fixed step; the direct solver ignores it "
+      "(docs/performance.md).",
       [](P & p) -> auto& { return p.max_step_factor; });
   s.Real(
       "rho_infinity", "-", Range::Closed(0.0, 1.0),

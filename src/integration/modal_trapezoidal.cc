@@ -4,19 +4,24 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "base/errors.h"
 #include "integration/modal_kernels.h"
 
 namespace wt {
-
 bool ModalTrapezoidalOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* message) {
     if (error) *error = message;
     return false;
   };
   if (!(time_step > 0) || !std::isfinite(time_step)) return fail("time_step must be > 0");
+  if (max_step_factor < 1 || max_step_factor > 64) return fail("max_step_factor must be 1..64");
+  if (!(force_tolerance > 0)) return fail("force_tolerance must be > 0");
+  if (!(ringing_threshold > 0)) return fail("ringing_threshold must be > 0");
+  if (!(ringing_tolerance > 0)) return fail("ringing_tolerance must be > 0");
+  if (!(dwell >= 0)) return fail("dwell must be >= 0");
   return newton.IsValid(error);
 }
 
@@ -43,25 +48,20 @@ ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_do
         WT_CHECK(it.value() == 0.0 || (it.row() < modal_dofs_) == (it.col() < modal_dofs_),
                  "the modal and physical blocks are coupled by the linear system");
 
-  const double h = options_.time_step;
   mode_count_ = modes_->size();
   for (auto* v : {&decay_re_, &decay_im_, &input_re_, &input_im_, &lambda_re_, &lambda_im_,
                   &weight_, &state_re_, &state_im_, &state_rate_re_, &state_rate_im_, &eta_re_,
-                  &eta_im_, &eta_rate_re_, &eta_rate_im_, &accel_re_, &accel_im_})
+                  &eta_im_, &eta_rate_re_, &eta_rate_im_, &accel_re_, &accel_im_, &energy_scale_})
     v->assign(mode_count_, 0.0);
   for (int j = 0; j < mode_count_; ++j) {
     const std::complex<double> lambda = modes_->eigenvalues()(j);
-    const std::complex<double> denominator = 1.0 - 0.5 * h * lambda;
-    const std::complex<double> decay = (1.0 + 0.5 * h * lambda) / denominator;
-    const std::complex<double> input = modes_->weights()(j) * 0.5 * h / denominator;
-    decay_re_[j] = decay.real();
-    decay_im_[j] = decay.imag();
-    input_re_[j] = input.real();
-    input_im_[j] = input.imag();
     lambda_re_[j] = lambda.real();
     lambda_im_[j] = lambda.imag();
     weight_[j] = modes_->weights()(j);
+    energy_scale_[j] = 1.0 / (std::pow(std::abs(lambda), 3) * std::abs(modes_->weights()(j)));
   }
+  for (LocalNonlinearity* member : nonlinearities)
+    if (member) members_.push_back(member);
   static_offset_ = modes_->SolveStatic(system_.constant_load.head(modal_dofs_));
 
   // Physical block.
@@ -73,15 +73,12 @@ ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_do
   }
   physical_mass_ = Eigen::MatrixXd(system_.mass).bottomRightCorner(np, np);
   physical_damping_ = Eigen::MatrixXd(system_.damping).bottomRightCorner(np, np);
-  const Eigen::MatrixXd physical_stiffness =
-      Eigen::MatrixXd(system_.stiffness).bottomRightCorner(np, np);
-  const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
-  if (np > 0) {
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu(c0 * physical_mass_ + c1 * physical_damping_ +
-                                            physical_stiffness);
-    physical_flexibility_ = lu.inverse();
-    WT_CHECK(physical_flexibility_.allFinite(), "the physical block is not factorable");
+  physical_stiffness_ = Eigen::MatrixXd(system_.stiffness).bottomRightCorner(np, np);
+  for (int span = 1; span <= options_.max_step_factor; span *= 2) {
+    levels_.emplace_back();
+    BuildLevel(span, &levels_.back());
   }
+  SwitchLevel(0);
   physical_load_ = system_.constant_load.tail(np);
   for (auto* v : {&physical_u_, &physical_v_, &physical_a_, &physical_pred_, &physical_abar_,
                   &physical_vbar_, &physical_rhs_, &physical_force_})
@@ -89,11 +86,40 @@ ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_do
   for (Eigen::VectorXd* v : {&u_, &v_, &a_}) v->setZero(n);
 }
 
+void ModalTrapezoidal::BuildLevel(int span, StepLevel* level) const {
+  const double h = span == 1 ? options_.time_step : span * options_.time_step;
+  level->span = span;
+  level->h = h;
+  for (auto* v : {&level->decay_re, &level->decay_im, &level->input_re, &level->input_im})
+    v->assign(mode_count_, 0.0);
+  for (int j = 0; j < mode_count_; ++j) {
+    const std::complex<double> lambda = modes_->eigenvalues()(j);
+    const std::complex<double> denominator = 1.0 - 0.5 * h * lambda;
+    const std::complex<double> decay = (1.0 + 0.5 * h * lambda) / denominator;
+    const std::complex<double> input = modes_->weights()(j) * 0.5 * h / denominator;
+    level->decay_re[j] = decay.real();
+    level->decay_im[j] = decay.imag();
+    level->input_re[j] = input.real();
+    level->input_im[j] = input.imag();
+  }
+  const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
+  if (physical_mass_.rows() > 0) {
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(c0 * physical_mass_ + c1 * physical_damping_ +
+                                            physical_stiffness_);
+    level->physical_flexibility = lu.inverse();
+    WT_CHECK(level->physical_flexibility.allFinite(), "the physical block is not factorable");
+  }
+}
+
 std::string ModalTrapezoidal::name() const {
   std::ostringstream s;
   s << "modal trapezoidal (" << mode_count_ << " complex modes up to "
     << modes_->highest_frequency_hz() << " Hz, Ritz basis " << modes_->basis_size()
-    << ", residual flexibility)";
+    << ", residual flexibility";
+  if (options_.max_step_factor > 1)
+    s << ", variable step up to " << levels_.back().span << " x, " << stats_.steps_taken
+      << " steps taken of " << stats_.steps;
+  s << ")";
   return s.str();
 }
 
@@ -160,8 +186,17 @@ void ModalTrapezoidal::SetLocalDofs(std::span<const int> dofs) {
   local_force_ = force;
   Gather(&local_);
 
-  const double h = options_.time_step;
   local_residual_ = modes_->ResidualFlexibility(local_.dofs, local_.dofs);
+  ++local_stamp_;
+  ComputeLocalFlexibility();
+  for (auto* v : {&free_u_, &free_v_, &work_local_}) v->setZero(count);
+  displacement_residual_ = modes_->ResidualFlexibility(displacement_rows_.dofs, local_.dofs);
+  motion_residual_ = modes_->ResidualFlexibility(motion_rows_.dofs, local_.dofs);
+}
+
+void ModalTrapezoidal::ComputeLocalFlexibility() {
+  const double h = step_size();
+  const auto count = static_cast<Eigen::Index>(local_.dofs.size());
   local_flexibility_ = local_residual_;
   local_rate_flexibility_ = local_residual_ / h;
   // H_u = R + Re Phi_L diag(input) Phi_L^T, H_v = R / h + Re Phi_L diag(lambda input) Phi_L^T,
@@ -189,9 +224,13 @@ void ModalTrapezoidal::SetLocalDofs(std::span<const int> dofs) {
                                                     .solve(local_rate_flexibility_.transpose())
                                                     .transpose())
                               : Eigen::MatrixXd();
-  for (auto* v : {&free_u_, &free_v_, &work_local_}) v->setZero(count);
-  displacement_residual_ = modes_->ResidualFlexibility(displacement_rows_.dofs, local_.dofs);
-  motion_residual_ = modes_->ResidualFlexibility(motion_rows_.dofs, local_.dofs);
+  StepLevel& level = levels_[level_];
+  if (levels_.size() > 1) {
+    level.local_flexibility = local_flexibility_;
+    level.local_rate_flexibility = local_rate_flexibility_;
+    level.local_rate_map = local_rate_map_;
+  }
+  level.local_stamp = local_stamp_;
 }
 
 void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
@@ -205,6 +244,11 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   v_ = v0;
   a_ = a0;
   stats_ = IntegratorStats{};
+  SwitchLevel(0);
+  next_level_ = 0;
+  last_span_ = previous_span_ = 1;
+  fine_until_ = t0 + options_.dwell;
+  force_norm_ = previous_force_norm_ = 0.0;
   local_dofs_.clear();
   local_.dofs.clear();
   modal_local_.clear();
@@ -216,6 +260,7 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
     const auto dofs = nonlinearity_->dofs();
     SetLocalDofs(dofs);
     newton_.Record(dofs, force);
+    force_norm_ = previous_force_norm_ = force.lpNorm<1>();
   }
   // The local load that holds the track in the given state, K u0 - f_const: Newmark's
   // equilibrium at t0 with a0 = v0 = 0. Anywhere but on the contact's DOFs it must vanish.
@@ -235,6 +280,8 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
     for (size_t k = 0; k < local_.dofs.size(); ++k)
       g += local_force_(k) * modes_->shapes()(local_.dofs[k], j);
     const std::complex<double> eta = -modes_->weights()(j) * g / modes_->eigenvalues()(j);
+    eta_re_[j] = eta.real();
+    eta_im_[j] = eta.imag();
     const std::complex<double> state = std::complex<double>(decay_re_[j], decay_im_[j]) * eta +
                                        std::complex<double>(input_re_[j], input_im_[j]) * g;
     state_re_[j] = state.real();
@@ -257,8 +304,10 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
 }
 
 void ModalTrapezoidal::Step() {
-  const long step_index = stats_.steps + 1;
-  const double t_next = time_ + options_.time_step;
+  if (levels_.size() > 1) SwitchLevel(ChooseLevel());
+  const int span = levels_[level_].span;
+  const long step_index = stats_.steps + span;
+  const double t_next = time_ + (span == 1 ? options_.time_step : step_size());
 
   std::span<const int> dofs;
   if (nonlinearity_) {
@@ -274,11 +323,111 @@ void ModalTrapezoidal::Step() {
   UpdateObserved();
   UpdatePhysical();
   time_ = t_next;
-  ++stats_.steps;
+  stats_.steps += span;
+  ++stats_.steps_taken;
+  last_span_ = span;
+  if (levels_.size() > 1) AssessStep(dofs.empty() ? nullptr : &newton_.force());
+}
+
+int ModalTrapezoidal::ChooseLevel() const {
+  // Never past the caller's limit or a nonlinearity's hint (a): the largest span that fits.
+  double smooth_until = std::numeric_limits<double>::infinity();
+  for (const LocalNonlinearity* member : members_)
+    smooth_until = std::min(smooth_until, member->SmoothUntil(time_));
+  const double slack = 1e-9 * options_.time_step;
+  int level = next_level_;
+  while (level > 0 &&
+         (levels_[level].span > span_limit_ || time_ + levels_[level].h > smooth_until + slack))
+    --level;
+  return level;
+}
+
+void ModalTrapezoidal::SwitchLevel(int level) {
+  WT_CHECK(level >= 0 && level < static_cast<int>(levels_.size()), "step level");
+  const StepLevel& from = levels_[level_];
+  const StepLevel& to = levels_[level];
+  if (level != level_) {
+    // The predictor decay eta_n + input g_n for the new h: input g_n = state - decay eta_n of
+    // the old h, scaled by input_new / input_old.
+    for (int j = 0; j < mode_count_; ++j) {
+      const std::complex<double> eta(eta_re_[j], eta_im_[j]);
+      const std::complex<double> old_input(from.input_re[j], from.input_im[j]);
+      const std::complex<double> loaded =
+          std::complex<double>(state_re_[j], state_im_[j]) -
+          std::complex<double>(from.decay_re[j], from.decay_im[j]) * eta;
+      const std::complex<double> state =
+          std::complex<double>(to.decay_re[j], to.decay_im[j]) * eta +
+          loaded * (std::complex<double>(to.input_re[j], to.input_im[j]) / old_input);
+      const std::complex<double> rate = std::complex<double>(lambda_re_[j], lambda_im_[j]) * state;
+      state_re_[j] = state.real();
+      state_im_[j] = state.imag();
+      state_rate_re_[j] = rate.real();
+      state_rate_im_[j] = rate.imag();
+    }
+  }
+  std::copy(to.decay_re.begin(), to.decay_re.end(), decay_re_.begin());
+  std::copy(to.decay_im.begin(), to.decay_im.end(), decay_im_.begin());
+  std::copy(to.input_re.begin(), to.input_re.end(), input_re_.begin());
+  std::copy(to.input_im.begin(), to.input_im.end(), input_im_.begin());
+  physical_flexibility_ = to.physical_flexibility;
+  const bool changed = level != level_;
+  level_ = level;
+  if (!changed) return;
+  if (to.local_stamp == local_stamp_) {
+    local_flexibility_ = to.local_flexibility;
+    local_rate_flexibility_ = to.local_rate_flexibility;
+    local_rate_map_ = to.local_rate_map;
+  } else {
+    ComputeLocalFlexibility();
+  }
+}
+
+double ModalTrapezoidal::RingingShare(double h) const {
+  // E_j = |lambda_j eta_j + weight_j g_j|^2 / (|lambda_j| |weight_j|) = |accel_j|^2
+  // energy_scale_j: the dynamic part of mode j's energy.
+  double total = 0.0, unresolved = 0.0;
+  for (int j = 0; j < mode_count_; ++j) {
+    const double e = (accel_re_[j] * accel_re_[j] + accel_im_[j] * accel_im_[j]) * energy_scale_[j];
+    total += e;
+    if (std::hypot(lambda_re_[j], lambda_im_[j]) * h > options_.ringing_threshold) unresolved += e;
+  }
+  return total > 0.0 ? unresolved / total : 0.0;
+}
+
+void ModalTrapezoidal::AssessStep(const LocalVector* force) {
+  // (b): N = |f|_1 on the local DOFs of the physical block (the vehicle's side of the contact,
+  // whose DOFs stay as the zone moves), or on all of them without any, against its linear
+  // extrapolation over the last two steps. That error grows as K^2 on a smooth force, so the
+  // span may be K sqrt(tolerance / error); below one fine step it is an event.
+  double norm = 0.0, physical_norm = 0.0;
+  if (force)
+    for (Eigen::Index i = 0; i < force->size(); ++i) {
+      norm += std::abs((*force)(i));
+      if (physical_position_[i] >= 0) physical_norm += std::abs((*force)(i));
+    }
+  if (physical_norm > 0.0) norm = physical_norm;
+  const double extrapolated =
+      force_norm_ + (force_norm_ - previous_force_norm_) * last_span_ / previous_span_;
+  previous_force_norm_ = force_norm_;
+  force_norm_ = norm;
+  previous_span_ = last_span_;
+  const double error = norm > 0.0 ? std::abs(norm - extrapolated) / norm : 1.0;
+  const double allowed_span =
+      error > 0.0 ? last_span_ * std::sqrt(options_.force_tolerance / error) : 1e300;
+  if (allowed_span < 1.0) fine_until_ = time_ + options_.dwell;
+  if (time_ < fine_until_) {
+    next_level_ = 0;
+    return;
+  }
+  // Grow by one level at most, within (b) and while the step resolves the ringing (c).
+  int level = std::min(level_ + 1, static_cast<int>(levels_.size()) - 1);
+  while (level > 0 && levels_[level].span > allowed_span) --level;
+  while (level > 0 && RingingShare(levels_[level].h) > options_.ringing_tolerance) --level;
+  next_level_ = level;
 }
 
 void ModalTrapezoidal::PredictFree() {
-  const double h = options_.time_step;
+  const double h = step_size();
   const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
   const int count = static_cast<int>(local_.dofs.size());
   {
@@ -303,7 +452,7 @@ void ModalTrapezoidal::PredictFree() {
 }
 
 void ModalTrapezoidal::Linearize(std::span<const int> dofs) {
-  const double c1 = 2.0 / options_.time_step;
+  const double c1 = 2.0 / step_size();
   const int m = static_cast<int>(dofs.size());
   const int count = static_cast<int>(local_.dofs.size());
   // u = u_pred + H f, v = V u + v_bar (H, V block diagonal: modal L, physical block).
@@ -388,7 +537,7 @@ void ModalTrapezoidal::UpdateModes() {
 
 void ModalTrapezoidal::UpdateObserved() {
   // Kept modes plus the residual flexibility.
-  const double h = options_.time_step;
+  const double h = step_size();
   const int count = static_cast<int>(local_.dofs.size());
   if (const int rows = static_cast<int>(displacement_rows_.dofs.size()); rows > 0) {
     const modal_kernels::ComplexSpan vectors[] = {{eta_re_.data(), eta_im_.data()}};
@@ -428,7 +577,7 @@ void ModalTrapezoidal::UpdateObserved() {
 void ModalTrapezoidal::UpdatePhysical() {
   // Newmark updates.
   if (physical_.empty()) return;
-  const double h = options_.time_step;
+  const double h = step_size();
   const double c0 = 4.0 / (h * h), c1 = 2.0 / h;
   physical_a_ = physical_abar_ + c0 * physical_pred_;
   physical_v_ = physical_vbar_ + c1 * physical_pred_;

@@ -21,6 +21,18 @@
 //
 // Only the DOFs given to Observe(), the contact's DOFs and the physical block are kept current
 // in displacement()/velocity()/acceleration(); that is where the speed comes from.
+//
+// Variable step (max_step_factor > 1, once the caller allows it: LimitNextSpan): a step spans
+// K = 2^l steps of time_step (K <= max_step_factor), and every h-dependent constant (decay,
+// input, K_eff^-1, H_u, H_v, V) is cached per K. The trapezoidal rule takes a change of h at
+// any step: the predictor decay eta_n + input g_n is rebuilt from eta_n and input g_n with the
+// new h. The step is fine (K = 1) while (a) a nonlinearity's SmoothUntil hint is within the
+// step (never stepped over), (b) the local force vanishes or its L1 norm departs from its
+// linear extrapolation by more than force_tolerance, or (c) the kept modes with
+// |lambda| h > ringing_threshold hold more than ringing_tolerance of the modal energy
+// E_j = |accel_j|^2 / (|lambda_j|^3 |weight_j|) (the dynamic part, |eta - eta_static|^2 |lambda|
+// / |weight|, invariant to the shapes' scaling), and for `dwell` after (a) or (b); then K
+// doubles per step while (b) and (c) stay quiet for the doubled step.
 #pragma once
 
 #include <Eigen/LU>
@@ -43,6 +55,12 @@ struct ModalTrapezoidalOptions {
   // the local DOFs stay the same): the local flexibility is cheap, the Evaluate with Jacobians
   // is not.
   LocalNewtonOptions newton{.reuse_jacobian = true};
+  // Variable step (see above). 1: the fixed step (bit-identical to no variable step at all).
+  int max_step_factor = 1;          // 1..64; the spans used are the powers of two up to it
+  double force_tolerance = 5e-5;    // (b): |N - N_linear extrapolation| / N, N = |f_L|_1
+  double ringing_threshold = 0.5;   // (c): |lambda| h above which a mode is not resolved
+  double ringing_tolerance = 1e-3;  // (c): their share of the modal energy
+  double dwell = 2e-3;              // s, fine steps after (a) or (b)
   bool IsValid(std::string* error) const;
 };
 
@@ -69,6 +87,8 @@ class ModalTrapezoidal final : public TimeIntegrator {
   void Initialize(double t0, const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
                   const Eigen::VectorXd& a0) override;
   void Step() override;
+  void LimitNextSpan(long fine_steps) override { span_limit_ = fine_steps; }
+  int last_step_span() const override { return last_span_; }
   double time() const override { return time_; }
   double time_step() const override { return options_.time_step; }
   const Eigen::VectorXd& displacement() const override { return u_; }
@@ -99,6 +119,27 @@ class ModalTrapezoidal final : public TimeIntegrator {
   void UpdateModes();
   void UpdateObserved();
   void UpdatePhysical();
+
+  // Variable step: the h-dependent constants of one span K (level l: K = 2^l).
+  struct StepLevel {
+    int span = 1;
+    double h = 0.0;
+    std::vector<double> decay_re, decay_im, input_re, input_im;
+    Eigen::MatrixXd physical_flexibility;
+    long local_stamp = -1;  // the local DOFs the local matrices were computed for
+    Eigen::MatrixXd local_flexibility, local_rate_flexibility, local_rate_map;
+  };
+  double step_size() const { return levels_[level_].h; }
+  void BuildLevel(int span, StepLevel* level) const;
+  // H_u, H_v and V on L for the current level's h and input (from local_residual_ and local_).
+  void ComputeLocalFlexibility();
+  // The level of the next step (hint, span limit, the last step's verdict), and the switch to
+  // it: the per-mode constants, the predictor rebuilt for the new h, the cached matrices.
+  int ChooseLevel() const;
+  void SwitchLevel(int level);
+  // After a step: the level the next step may use by (b) and (c), and the dwell.
+  void AssessStep(const LocalVector* force);
+  double RingingShare(double h) const;
 
   const SecondOrderSystem& system_;
   const int modal_dofs_;
@@ -137,13 +178,24 @@ class ModalTrapezoidal final : public TimeIntegrator {
   // Physical block: Newmark with a dense inverse of the effective matrix.
   std::vector<int> physical_;
   std::vector<int> physical_index_;  // DOF -> index in the physical block or -1
-  Eigen::MatrixXd physical_mass_, physical_damping_;
+  Eigen::MatrixXd physical_mass_, physical_damping_, physical_stiffness_;
   Eigen::MatrixXd physical_flexibility_;  // K_eff^-1
   Eigen::VectorXd physical_load_, physical_u_, physical_v_, physical_a_, physical_pred_;
   Eigen::VectorXd physical_abar_, physical_vbar_, physical_rhs_, physical_force_;
 
   // Position of each entry of dofs() in L (modal) or in the physical block; -1 if not there.
   std::array<int, LocalNonlinearity::kMaxDofs> modal_position_, physical_position_;
+
+  // Variable step.
+  std::vector<StepLevel> levels_;            // levels_[l].span = 2^l; levels_[0]: time_step
+  std::vector<LocalNonlinearity*> members_;  // the nonlinearities, for SmoothUntil
+  std::vector<double> energy_scale_;         // 1 / (|lambda|^3 |weight|) per mode
+  int level_ = 0, next_level_ = 0, last_span_ = 1;
+  long span_limit_ = 1;                                  // LimitNextSpan
+  long local_stamp_ = 0;                                 // counts the changes of the local DOFs
+  double fine_until_ = 0.0;                              // s: the dwell
+  double force_norm_ = 0.0, previous_force_norm_ = 0.0;  // N at the last two steps
+  int previous_span_ = 1;
 
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;

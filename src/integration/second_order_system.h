@@ -45,6 +45,11 @@ class LocalNonlinearity {
                         LocalMatrix* dforce_du, LocalMatrix* dforce_dv) = 0;
   // The last Evaluate is the accepted state of the step.
   virtual void AcceptStep() = 0;
+  // A hint for a variable-step integrator: up to which time (>= t) the excitation this
+  // nonlinearity adds stays smooth enough for a long step, given the accepted state at t. The
+  // integrator takes fine steps from then on and never steps over it. The default, t, means
+  // "no hint": always fine steps.
+  virtual double SmoothUntil(double t) const { return t; }
 
   // The accepted state at time t with the whole system at (u, v), as an integrator's initial
   // state: BeginStep(t), Evaluate at the values of dofs(), AcceptStep. Returns the force on

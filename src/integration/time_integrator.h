@@ -12,7 +12,8 @@
 namespace wt {
 
 struct IntegratorStats {
-  long steps = 0;
+  long steps = 0;        // of time_step(): the time advanced is steps * time_step()
+  long steps_taken = 0;  // the steps solved (fewer than `steps` with a variable step; 0: = steps)
   long newton_iterations = 0;
   int max_newton_iterations = 0;  // in one step
 };
@@ -34,6 +35,14 @@ class TimeIntegrator {
   // Advances one step; throws SimulationError if the local Newton iteration fails or the state
   // stops being finite.
   virtual void Step() = 0;
+  // A variable-step integrator (the modal solver with integration.max_step_factor > 1) may
+  // advance several steps of time_step() in one Step(), staying on the grid of time_step(). It
+  // does so only after the caller allows it: LimitNextSpan(n) lets the next Step() advance at
+  // most n steps of time_step() (n < 1 counts as 1; default: every Step() advances one), and
+  // last_step_span() is how many the last Step() advanced. A caller that never calls
+  // LimitNextSpan sees a fixed step.
+  virtual void LimitNextSpan(long fine_steps) { (void)fine_steps; }
+  virtual int last_step_span() const { return 1; }
   virtual double time() const = 0;
   virtual double time_step() const = 0;
   virtual const Eigen::VectorXd& displacement() const = 0;

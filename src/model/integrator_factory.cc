@@ -35,6 +35,7 @@ std::unique_ptr<TimeIntegrator> Simulation::MakeIntegrator() {
   options.time_step = case_.simulation.time_step;
   options.newton.tolerance = case_.contact.newton_tolerance;
   options.newton.max_iterations = case_.contact.max_iterations;
+  options.max_step_factor = case_.integration.max_step_factor;
   return std::make_unique<ModalTrapezoidal>(system_, track_->dof_count(), modes_, locals, options);
 }
 

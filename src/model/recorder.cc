@@ -73,14 +73,15 @@ constexpr size_t kReservedTransitions = 16;
 RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
                          const VehicleChain& vehicle, const WheelRailContact& contact,
                          const NonlinearSupports* supports, long steps, double time_step, int every,
-                         int load_distribution_every)
+                         int load_distribution_every, bool variable_step)
     : vehicle_(vehicle),
       contact_(contact),
       supports_(supports),
       time_step_(time_step),
       every_(every),
       load_every_(load_distribution_every),
-      snapshots_(load_distribution_every > 0) {
+      snapshots_(load_distribution_every > 0),
+      variable_step_(variable_step) {
   WT_CHECK(every >= 1 && steps >= 0, "recorder stride");
   const long outputs = steps / every + 1;
   ThrowIfInterrupted();
@@ -143,6 +144,15 @@ RunRecorder::RunRecorder(const OutputLayout& layout, const TrackModel& track,
       contact_probes_.push_back({c.quantity, out});
     }
   }
+  for (const RailProbe& p : rail_)
+    if (p.full_rate < 0) outputs_.push_back(p.out);
+  for (const DofProbe& p : dofs_) outputs_.push_back(p.out);
+  for (const ContactProbe& p : contact_probes_) outputs_.push_back(p.out);
+  for (const SupportProbe& p : support_probes_) outputs_.push_back(p.out);
+  values_.assign(outputs_.size(), 0.0);
+  previous_values_.assign(outputs_.size(), 0.0);
+  interpolated_.assign(outputs_.size(), 0.0);
+  if (snapshots_ && variable_step_) previous_q_.assign(contact.ray_offsets().size(), 0.0);
   // The vehicle's motion always: the summary's peak accelerations.
   for (int i = 0; i < vehicle.size(); ++i) motion_dofs_.push_back(vehicle.dof(i));
   result_.summary.accelerations.resize(vehicle.size());
@@ -204,7 +214,9 @@ void RunRecorder::TrackPeaks(double t, const Eigen::VectorXd& a, const ContactSt
   }
 }
 
-void RunRecorder::Record(long step, const TimeIntegrator& integrator) {
+void RunRecorder::Record(long step, const TimeIntegrator& integrator, int span) {
+  WT_CHECK(span == 1 || (variable_step_ && span > 1 && step - span >= 0),
+           "a span without variable_step");
   const Eigen::VectorXd& a = integrator.acceleration();
   const ContactState& cs = contact_.accepted();
   const double t = integrator.time();
@@ -212,34 +224,76 @@ void RunRecorder::Record(long step, const TimeIntegrator& integrator) {
   result_.step_force[step] = cs.force;
   TrackPeaks(t, a, cs);
   if (supports_) TrackSupports(step, t);
-  const double rate_change = step == 0 ? 0.0 : (cs.penetration_rate - previous_rate_) / time_step_;
+  const double elapsed = span == 1 ? time_step_ : span * time_step_;
+  const double rate_change = step == 0 ? 0.0 : (cs.penetration_rate - previous_rate_) / elapsed;
   previous_rate_ = cs.penetration_rate;
+  // Low-passed channels: every step, filtered in Finish.
+  for (const RailProbe& p : rail_)
+    if (p.full_rate >= 0) full_rate_[p.full_rate][step] = Interpolate(p, a);
+  const bool row_due = step % every_ == 0;
+  if (row_due || variable_step_) ComputeValues(integrator, cs, rate_change);
+  if (span > 1) FillSpan(step, span, cs);
   if (snapshots_ && step % load_every_ == 0) {
     result_.load_times.push_back(t);
     result_.load_wheel_positions.push_back(cs.wheel_position);
     result_.load_values.push_back(contact_.load_distribution());
   }
-  // Low-passed channels: every step, filtered in Finish.
-  for (const RailProbe& p : rail_)
-    if (p.full_rate >= 0) full_rate_[p.full_rate][step] = Interpolate(p, a);
-  if (step % every_ != 0) return;
-  const long row = step / every_;
-  result_.time[row] = t;
-  RecordOutputRow(row, integrator, cs, rate_change);
+  if (row_due) WriteRow(step / every_, t, values_);
+  if (!variable_step_) return;
+  std::copy(values_.begin(), values_.end(), previous_values_.begin());
+  if (snapshots_) {
+    const std::vector<double>& q = contact_.load_distribution();
+    std::copy(q.begin(), q.end(), previous_q_.begin());
+  }
+  previous_wheel_position_ = cs.wheel_position;
 }
 
-void RunRecorder::RecordOutputRow(long row, const TimeIntegrator& integrator,
-                                  const ContactState& cs, double rate_change) {
+void RunRecorder::FillSpan(long step, int span, const ContactState& cs) {
+  const long start = step - span;
+  const double t0 = result_.step_time[start], t1 = result_.step_time[step];
+  auto lerp = [](double a, double b, double w) { return a + w * (b - a); };
+  for (long s = start + 1; s < step; ++s) {
+    const double w = static_cast<double>(s - start) / span;
+    result_.step_time[s] = lerp(t0, t1, w);
+    result_.step_force[s] = lerp(result_.step_force[start], result_.step_force[step], w);
+    for (std::vector<double>& series : full_rate_) series[s] = lerp(series[start], series[step], w);
+  }
+  std::vector<double>& row = interpolated_;
+  for (long s = (start / every_ + 1) * every_; s < step; s += every_) {
+    const double w = static_cast<double>(s - start) / span;
+    for (size_t i = 0; i < values_.size(); ++i) row[i] = lerp(previous_values_[i], values_[i], w);
+    WriteRow(s / every_, lerp(t0, t1, w), row);
+  }
+  if (!snapshots_) return;
+  const std::vector<double>& q = contact_.load_distribution();
+  for (long s = (start / load_every_ + 1) * load_every_; s < step; s += load_every_) {
+    const double w = static_cast<double>(s - start) / span;
+    result_.load_times.push_back(lerp(t0, t1, w));
+    result_.load_wheel_positions.push_back(lerp(previous_wheel_position_, cs.wheel_position, w));
+    std::vector<double> values(q.size());
+    for (size_t k = 0; k < q.size(); ++k) values[k] = lerp(previous_q_[k], q[k], w);
+    result_.load_values.push_back(std::move(values));
+  }
+}
+
+void RunRecorder::ComputeValues(const TimeIntegrator& integrator, const ContactState& cs,
+                                double rate_change) {
   const Eigen::VectorXd* state[] = {&integrator.displacement(), &integrator.velocity(),
                                     &integrator.acceleration()};
+  size_t i = 0;
   for (const RailProbe& p : rail_)
-    if (p.full_rate < 0) p.out[row] = Interpolate(p, *state[p.vector]);
-  for (const DofProbe& p : dofs_) p.out[row] = (*state[p.acceleration ? 2 : 0])(p.dof);
+    if (p.full_rate < 0) values_[i++] = Interpolate(p, *state[p.vector]);
+  for (const DofProbe& p : dofs_) values_[i++] = (*state[p.acceleration ? 2 : 0])(p.dof);
   for (const ContactProbe& p : contact_probes_)
-    p.out[row] = ContactValue(p.quantity, cs, rate_change);
+    values_[i++] = ContactValue(p.quantity, cs, rate_change);
   for (const SupportProbe& p : support_probes_)
-    p.out[row] = SupportValue(p.quantity, supports_->elements()[p.element].law,
-                              supports_->accepted()[p.element]);
+    values_[i++] = SupportValue(p.quantity, supports_->elements()[p.element].law,
+                                supports_->accepted()[p.element]);
+}
+
+void RunRecorder::WriteRow(long row, double t, const std::vector<double>& values) {
+  result_.time[row] = t;
+  for (size_t i = 0; i < outputs_.size(); ++i) outputs_[i][row] = values[i];
 }
 
 void RunRecorder::Finish(SimulationResult* result) {

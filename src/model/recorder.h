@@ -24,18 +24,25 @@ class RunRecorder {
   // q(x) snapshots every `load_distribution_every` steps (0 = none) when `contact` is the
   // distributed one. The channels' locations must be in the model (ResolveChannel, with the
   // dimensions' nonlinear_supports in the order of `supports`' elements). `supports` (null when
-  // every support is linear) is read after each step like the contact.
+  // every support is linear) is read after each step like the contact. `variable_step`: the
+  // integrator may advance several steps at once (Record's span), so every channel is kept at
+  // each recorded state for the interpolation.
   RunRecorder(const OutputLayout& layout, const TrackModel& track, const VehicleChain& vehicle,
               const WheelRailContact& contact, const NonlinearSupports* supports, long steps,
-              double time_step, int every, int load_distribution_every);
+              double time_step, int every, int load_distribution_every, bool variable_step = false);
 
   // The DOFs read after each step (TimeIntegrator::Observe): the supports' displacements; the
   // motion of the rail points' DOFs and of the vehicle.
   const std::vector<int>& displacement_dofs() const { return displacement_dofs_; }
   const std::vector<int>& motion_dofs() const { return motion_dofs_; }
 
-  // Step `step` (0 = the initial state) of the integrator, with the contact's accepted state.
-  void Record(long step, const TimeIntegrator& integrator);
+  // Step `step` (0 = the initial state) of the integrator, with the contact's accepted state,
+  // reached in `span` steps from the last recorded one (TimeIntegrator::last_step_span; > 1 only
+  // with variable_step). The steps in between, which the integrator stepped over, get every
+  // per-step quantity (time, contact force, the full-rate series of the low-passed channels,
+  // the output rows, the load-distribution snapshots) interpolated linearly between the two
+  // states; the peaks and the supports' transitions are those of the states computed.
+  void Record(long step, const TimeIntegrator& integrator, int span = 1);
   // The low-passed channels, then everything into `result` (summary peaks included).
   void Finish(SimulationResult* result);
 
@@ -66,8 +73,11 @@ class RunRecorder {
     double* out = nullptr;
   };
 
-  void RecordOutputRow(long row, const TimeIntegrator& integrator, const ContactState& cs,
-                       double rate_change);
+  // The output channels of a state into values_, in the order of outputs_.
+  void ComputeValues(const TimeIntegrator& integrator, const ContactState& cs, double rate_change);
+  void WriteRow(long row, double t, const std::vector<double>& values);
+  // The steps (step - span, step) stepped over, interpolated (see Record).
+  void FillSpan(long step, int span, const ContactState& cs);
   void TrackPeaks(double t, const Eigen::VectorXd& a, const ContactState& cs);
   // The supports' transitions and peaks at step `step` (time t).
   void TrackSupports(long step, double t);
@@ -87,6 +97,13 @@ class RunRecorder {
   std::vector<int> displacement_dofs_, motion_dofs_;
   std::vector<char> was_in_contact_;  // per support element, at the previous step
   double previous_rate_ = 0.0;        // penetration rate of the previous step, m/s
+  // The output rows' channels (rail, DOF, contact, support probes in that order) and their
+  // values at the last two recorded states (variable step).
+  const bool variable_step_;
+  std::vector<double*> outputs_;
+  std::vector<double> values_, previous_values_, interpolated_;
+  std::vector<double> previous_q_;  // load distribution at the last recorded state
+  double previous_wheel_position_ = 0.0;
 };
 
 }  // namespace wt

@@ -132,14 +132,17 @@ SimulationResult Simulation::Record(const OutputRequest& request, bool check_cas
   const double dt = case_.simulation.time_step;
   const long steps = std::lround(case_.simulation.duration / dt);
   const bool distributed = case_.contact.model == ContactModel::kDistributed;
+  const bool variable_step =
+      case_.integration.solver == SolverKind::kModal && case_.integration.max_step_factor > 1;
   RunRecorder recorder(result.layout, *track_, *vehicle_, *contact_, supports_.get(), steps, dt,
-                       request.every, distributed ? request.load_distribution_every : 0);
+                       request.every, distributed ? request.load_distribution_every : 0,
+                       variable_step);
   std::unique_ptr<TimeIntegrator> integrator = MakeIntegrator();
   integrator->Observe(recorder.displacement_dofs(), recorder.motion_dofs());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(dofs());
   integrator->Initialize(0.0, summary.static_state.displacement, zero, zero);
-  summary.integrator = integrator->name();
-  Integrate(steps, integrator.get(), &recorder);
+  Integrate(steps, integrator.get(), &recorder, variable_step);
+  summary.integrator = integrator->name();  // after the run: a variable step's steps taken
   const IntegratorStats stats = integrator->stats();
   summary.steps = stats.steps;
   summary.newton_iterations = stats.newton_iterations;
@@ -151,12 +154,27 @@ SimulationResult Simulation::Record(const OutputRequest& request, bool check_cas
   return result;
 }
 
-void Simulation::Integrate(long steps, TimeIntegrator* integrator, RunRecorder* recorder) {
+void Simulation::Integrate(long steps, TimeIntegrator* integrator, RunRecorder* recorder,
+                           bool variable_step) {
   recorder->Record(0, *integrator);
-  for (long step = 1; step <= steps; ++step) {
+  if (!variable_step) {
+    for (long step = 1; step <= steps; ++step) {
+      integrator->Step();
+      recorder->Record(step, *integrator);
+      if ((step & 1023) == 0) ThrowIfInterrupted();
+    }
+    return;
+  }
+  // Up to the run's end, several steps of time_step at a time where the integrator can.
+  long taken = 0;
+  for (long step = 0; step < steps;) {
+    integrator->LimitNextSpan(steps - step);
     integrator->Step();
-    recorder->Record(step, *integrator);
-    if ((step & 1023) == 0) ThrowIfInterrupted();
+    const int span = integrator->last_step_span();
+    WT_CHECK(span >= 1 && span <= steps - step, "the integrator stepped past the run");
+    step += span;
+    recorder->Record(step, *integrator, span);
+    if ((++taken & 1023) == 0) ThrowIfInterrupted();
   }
 }
 

@@ -68,7 +68,8 @@ class Simulation {
  private:
   SimulationResult Record(const OutputRequest& request, bool check_case_outputs);
   void CheckCaseOutputs() const;
-  void Integrate(long steps, TimeIntegrator* integrator, RunRecorder* recorder);
+  // `variable_step`: the integrator may advance several steps at once (max_step_factor).
+  void Integrate(long steps, TimeIntegrator* integrator, RunRecorder* recorder, bool variable_step);
   // Contact loss and impacts from the full-rate contact force, into result->summary.
   void FindEvents(SimulationResult* result) const;
 

@@ -57,6 +57,8 @@ class NonlinearSupports final : public LocalNonlinearity {
 
   std::vector<int> PotentialDofs() const override { return dofs_; }
   void BeginStep(double) override {}
+  // SmoothUntil keeps the default (t: no hint): an element may open or close at any step, so a
+  // variable-step integrator takes only fine steps while the supports are nonlinear.
   std::span<const int> dofs() const override { return {dofs_.data(), dofs_.size()}; }
   void Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
                 LocalMatrix* dforce_du, LocalMatrix* dforce_dv) override;
