@@ -246,6 +246,7 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   stats_ = IntegratorStats{};
   SwitchLevel(0);
   next_level_ = 0;
+  span_limit_ = 1;  // fixed until the caller allows more (LimitNextSpan)
   last_span_ = previous_span_ = 1;
   fine_until_ = t0 + options_.dwell;
   force_norm_ = previous_force_norm_ = 0.0;

@@ -21,13 +21,16 @@ namespace {
 // The tolerances (tests/model/solver_agreement_test.cc).
 constexpr double kTight = 1e-3;     // contact force, penetration, vehicle accelerations
 constexpr double kRailLp5k = 1e-2;  // rail accelerations low-passed at 5 kHz
-// Against the fixed-step modal run: what the variable step adds. Measured on this window:
-// contact force 4e-5, penetration 2e-5, vehicle accelerations 2.4e-4 at 8 and 16 (the
-// post-impact ringing integrated once the step grows again); the bound leaves 2x.
-constexpr double kAgainstFixed = 5e-4;
-// Steps taken of 40,000 on the 0.2 s window: 9,820 at factor 8, 7,790 at 16 (the 18 ms
-// around the impact stay fine); the bounds leave ~10 %.
-constexpr double kMinReduction8 = 3.7, kMinReduction16 = 4.6;
+// Against the fixed-step modal run: what the variable step adds. Measured on this window
+// (wheeltrack simulate ... --set simulation.duration=0.2, RMS of the difference): vehicle
+// accelerations 1.4e-4 at factor 8 and 1.8e-4 at 16, contact force and penetration < 3e-5, the
+// low-passed rail accelerations 8.3e-4 and 1.16e-3 (the post-impact ringing integrated once the
+// step grows again); the bounds leave 2x.
+constexpr double kAgainstFixed = 4e-4;
+constexpr double kRailAgainstFixed = 2.5e-3;
+// Steps taken of 40,000 on the window: 8,862 at factor 8 (4.51x fewer), 7,120 at 16 (5.62x):
+// the 18 ms around the impact stay fine. The bounds leave ~10 %.
+constexpr double kMinReduction8 = 4.1, kMinReduction16 = 5.1;
 
 Case WindowCase(std::vector<std::string> overrides) {
   overrides.push_back("simulation.duration=0.2");  // the first impact at 0.14 s and its decay
@@ -89,7 +92,7 @@ TEST_F(VariableStep, AgreesWithTheDirectSolver) {
 
 TEST_F(VariableStep, AgreesWithTheFixedStep) {
   for (const SimulationResult* run : {factor8_.get(), factor16_.get()})
-    ExpectWithin(CompareRuns(*fixed_, *run), kAgainstFixed, kAgainstFixed);
+    ExpectWithin(CompareRuns(*fixed_, *run), kAgainstFixed, kRailAgainstFixed);
 }
 
 TEST_F(VariableStep, TakesFewerSteps) {
