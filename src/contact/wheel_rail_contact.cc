@@ -92,8 +92,20 @@ double WheelRailContact::SmoothUntil(double t) const {
   // Ray k meets material angle theta_bottom(t) + psi_k; the defect covers |theta| <
   // defect_half_angle_ (mod 2 pi), so it is within reach while |theta_bottom| < reach.
   const double rate = speed_ / radius_;
+  // A flat only removes material: on the distributed bed a ray out of contact stays out as the
+  // flat comes, so the reach is that of the rays in contact; otherwise (the deepest ray of
+  // minimum_gap, a table that may add material) every ray's.
+  const bool removes_only = params_.wheel.defect.type == DefectType::kChordFlat ||
+                            params_.wheel.defect.type == DefectType::kHaversineFlat;
+  const bool contact_rays = removes_only && model_ == ContactModel::kDistributed;
   double zone = 0.0;
-  for (const Ray& ray : rays_) zone = std::max(zone, std::abs(ray.psi));
+  bool touching = !contact_rays;
+  for (size_t k = 0; k < rays_.size(); ++k)
+    if (!contact_rays || accepted_q_[k] > 0.0) {
+      zone = std::max(zone, std::abs(rays_[k].psi));
+      touching = true;
+    }
+  if (!touching) return t;  // contact lost: no bound
   const double reach = defect_half_angle_ + zone + rate * kSmoothMargin;
   const double two_pi = 2 * std::numbers::pi;
   if (reach >= std::numbers::pi) return t;

@@ -63,10 +63,12 @@ class WheelRailContact final : public LocalNonlinearity {
   void Evaluate(const LocalVector& u, const LocalVector& v, LocalVector* force,
                 LocalMatrix* dforce_du, LocalMatrix* dforce_dv) override;
   void AcceptStep() override;
-  // The excitation is smooth while the defect stays out of reach of the contact zone's rays
-  // (defect half angle + the zone's largest |psi| + a margin of kSmoothMargin of rotation): the
-  // time the defect next comes within that reach, or t while it is there. A rail
-  // irregularity gives no bound (t); a wheel without a defect never ends it (infinity).
+  // The excitation is smooth while the defect stays out of reach of the rays (defect half
+  // angle + the largest |psi| of the rays that matter + a margin of kSmoothMargin of
+  // rotation): the time the defect next comes within that reach, or t while it is there. The
+  // rays that matter: for a flat on the distributed bed those in contact in the accepted state
+  // (a flat only removes material), otherwise all. A rail irregularity or no ray in contact
+  // gives no bound (t); a wheel without a defect never ends it (infinity).
   double SmoothUntil(double t) const override;
   static constexpr double kSmoothMargin = 1e-3;  // s of wheel rotation before the reach
 

@@ -5,6 +5,7 @@
 // irregular rail (no hint) and at factor 1 the run is the fixed-step run, bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -23,14 +24,14 @@ constexpr double kTight = 1e-3;     // contact force, penetration, vehicle accel
 constexpr double kRailLp5k = 1e-2;  // rail accelerations low-passed at 5 kHz
 // Against the fixed-step modal run: what the variable step adds. Measured on this window
 // (wheeltrack simulate ... --set simulation.duration=0.2, RMS of the difference): vehicle
-// accelerations 1.4e-4 at factor 8 and 1.8e-4 at 16, contact force and penetration < 3e-5, the
-// low-passed rail accelerations 8.3e-4 and 1.16e-3 (the post-impact ringing integrated once the
-// step grows again); the bounds leave 2x.
+// accelerations 1.6e-4 at factor 8 and 1.9e-4 at 16, contact force and penetration < 3.1e-5,
+// the low-passed rail accelerations 9.0e-4 and 1.16e-3 (the post-impact ringing integrated once
+// the step grows again); the bounds leave 2x.
 constexpr double kAgainstFixed = 4e-4;
 constexpr double kRailAgainstFixed = 2.5e-3;
-// Steps taken of 40,000 on the window: 8,862 at factor 8 (4.51x fewer), 7,120 at 16 (5.62x):
-// the 18 ms around the impact stay fine. The bounds leave ~10 %.
-constexpr double kMinReduction8 = 4.1, kMinReduction16 = 5.1;
+// Steps taken of 40,000 on the window: 8,363 at factor 8 (4.78x fewer), 6,622 at 16 (6.04x):
+// ~16 ms around the impact stay fine. The bounds leave ~10 %.
+constexpr double kMinReduction8 = 4.3, kMinReduction16 = 5.4;
 
 Case WindowCase(std::vector<std::string> overrides) {
   overrides.push_back("simulation.duration=0.2");  // the first impact at 0.14 s and its decay
@@ -129,12 +130,20 @@ TEST_F(VariableStep, DoesNotStepOverTheImpact) {
 TEST(VariableStepHint, ContactSmoothUntilTheFlatComesWithinReach) {
   Simulation simulation(WindowCase({}));
   const WheelRailContact& contact = simulation.contact();
+  EXPECT_EQ(contact.SmoothUntil(0.0), 0.0);               // no accepted contact yet: no bound
+  simulation.SolveStatic();                               // the wheel at rest on the rail
   const double passage = contact.defect_passage_time(0);  // ~0.14 s
   ASSERT_GT(passage, 0.1);
-  // Reach: the chord's half angle asin(L / 2R) + the zone's asin(0.08 / R) + 1 ms of rotation.
+  // Reach: the chord's half angle asin(L / 2R) + the largest |psi| of the rays in contact (the
+  // flat only removes material) + 1 ms of rotation.
   const double radius = 0.495, speed = 60.0 / 3.6;
-  const double reach = std::asin(0.05 / radius) + std::asin(0.08 / radius) +
-                       speed / radius * WheelRailContact::kSmoothMargin;
+  double patch = 0.0;
+  for (size_t k = 0; k < contact.ray_offsets().size(); ++k)
+    if (contact.load_distribution()[k] > 0.0)
+      patch = std::max(patch, std::asin(std::abs(contact.ray_offsets()[k]) / radius));
+  ASSERT_GT(patch, 0.005 / radius);  // the static patch: ~9 mm either side
+  const double reach =
+      std::asin(0.05 / radius) + patch + speed / radius * WheelRailContact::kSmoothMargin;
   const double entry = passage - reach * radius / speed;
   constexpr double kRoundOff = 1e-12;  // s
   EXPECT_NEAR(contact.SmoothUntil(0.0), entry, kRoundOff);
