@@ -1,7 +1,11 @@
 #include "integration/complex_modes.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <future>
+#include <limits>
 #include <numbers>
 
 #include "base/errors.h"
@@ -17,45 +21,164 @@ bool ComplexModesOptions::IsValid(std::string* error) const {
   if (!(cutoff_hz > 0) || !std::isfinite(cutoff_hz)) return fail("cutoff_hz must be > 0");
   if (!(basis_factor >= 1) || !std::isfinite(basis_factor))
     return fail("basis_factor must be >= 1");
+  if (!(reuse_tolerance > 0 && reuse_tolerance < 1))
+    return fail("reuse_tolerance must be in (0, 1)");
+  if (reuse_max_iterations < 1) return fail("reuse_max_iterations must be >= 1");
   return true;
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Relative residuals ||K v_j - w_j^2 M v_j|| / (w_j^2 ||M v_j||) of the first `count` pairs.
+double MaxResidual(const Eigen::MatrixXd& kv, const Eigen::MatrixXd& mv,
+                   const Eigen::VectorXd& values, int count) {
+  double worst = 0.0;
+  for (int j = 0; j < count; ++j) {
+    const double scale = values(j) * mv.col(j).norm();
+    worst = std::max(worst, (kv.col(j) - values(j) * mv.col(j)).norm() / scale);
+  }
+  return worst;
+}
+
+}  // namespace
 
 ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
                            const Eigen::SparseMatrix<double>& damping,
                            const Eigen::SparseMatrix<double>& stiffness,
-                           const ComplexModesOptions& options) {
+                           const ComplexModesOptions& options)
+    : ComplexModes(mass, damping, stiffness, options, nullptr, nullptr) {}
+
+ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
+                           const Eigen::SparseMatrix<double>& damping,
+                           const Eigen::SparseMatrix<double>& stiffness,
+                           const ComplexModesOptions& options,
+                           std::shared_ptr<const UndampedBasis> known, const UndampedBasis* start) {
   std::string error;
   WT_CHECK(options.IsValid(&error), error);
   const int n = static_cast<int>(mass.rows());
   WT_CHECK(n > 0 && mass.cols() == n && damping.rows() == n && stiffness.rows() == n,
            "complex modes need square matrices of one size");
+  Clock::time_point clock = Clock::now();
   stiffness_factor_.compute(stiffness);
   if (stiffness_factor_.info() != Eigen::Success)
     throw SimulationError("the track stiffness matrix is singular: the track is not supported");
   static_responses_.resize(n);
   have_static_response_.assign(n, 0);
+  times_.factor = Since(clock);
 
   // Undamped modes (K phi = w^2 M phi, phi^T M phi = 1) up to the basis frequency.
   const double cutoff = 2 * std::numbers::pi * options.cutoff_hz;
-  const double basis_limit = options.basis_factor * cutoff;
-  const SymmetricEigenResult undamped = GeneralizedSymmetricEigen(
-      Eigen::MatrixXd(stiffness), Eigen::MatrixXd(mass), basis_limit * basis_limit);
-  const int m = static_cast<int>(undamped.eigenvalues.size());
-  basis_size_ = m;
+  clock = Clock::now();
+  if (known) {
+    WT_CHECK(known->vectors.rows() == n, "a cached basis of another size");
+    basis_ = std::move(known);
+  } else if (start && start->vectors.rows() == n && start->vectors.cols() > 0) {
+    basis_ = IterateBasis(mass, stiffness, options, *start);
+  }
+  if (!basis_) {
+    const double basis_limit = options.basis_factor * cutoff;
+    SymmetricEigenResult undamped = GeneralizedSymmetricEigen(
+        Eigen::MatrixXd(stiffness), Eigen::MatrixXd(mass), basis_limit * basis_limit);
+    auto exact = std::make_shared<UndampedBasis>();
+    exact->eigenvalues = std::move(undamped.eigenvalues);
+    exact->vectors = std::move(undamped.eigenvectors);
+    basis_ = std::move(exact);
+  }
+  times_.undamped = Since(clock);
+  basis_size_ = static_cast<int>(basis_->eigenvalues.size());
+  SolveDamped(damping, cutoff);
+}
+
+std::shared_ptr<const UndampedBasis> ComplexModes::IterateBasis(
+    const Eigen::SparseMatrix<double>& mass, const Eigen::SparseMatrix<double>& stiffness,
+    const ComplexModesOptions& options, const UndampedBasis& start) {
+  const double cutoff = 2 * std::numbers::pi * options.cutoff_hz;
+  const double cutoff_squared = cutoff * cutoff;
+  const int m = static_cast<int>(start.vectors.cols());
+  Clock::time_point clock = Clock::now();
+  Eigen::MatrixXd v = start.vectors, mv = mass * v, kv = stiffness * v, y, reduced_stiffness;
+  // The start vectors with their Rayleigh quotients: if they already meet the tolerance (a
+  // small change of K), one Rayleigh-Ritz on span(V) finishes; otherwise iterate at once.
+  Eigen::VectorXd values = v.cwiseProduct(kv).colwise().sum().transpose();
+  int below_cutoff = 0;
+  while (below_cutoff < m && values(below_cutoff) <= cutoff_squared) ++below_cutoff;
+  bool rayleigh_ritz_on_start =
+      MaxResidual(kv, mv, values, below_cutoff) <= options.reuse_tolerance;
+  times_.iteration_products += Since(clock);
+  for (int iteration = rayleigh_ritz_on_start ? 0 : 1;; ++iteration) {
+    clock = Clock::now();
+    if (iteration == 0) {
+      y = v;
+      reduced_stiffness = RealProduct(y.transpose(), kv);
+    } else {
+      // y = K^-1 M v; then y^T K y = y^T M v.
+      y = stiffness_factor_.solve(mv);
+      times_.iteration_solves += Since(clock);
+      clock = Clock::now();
+      reduced_stiffness = RealProduct(y.transpose(), mv);
+    }
+    Eigen::MatrixXd reduced_mass = RealProduct(y.transpose(), Eigen::MatrixXd(mass * y));
+    reduced_stiffness = 0.5 * (reduced_stiffness + reduced_stiffness.transpose()).eval();
+    reduced_mass = 0.5 * (reduced_mass + reduced_mass.transpose()).eval();
+    // Unit M-norm columns: the reduced problem is well scaled (the columns of K^-1 M v
+    // shrink like 1 / w^2).
+    const Eigen::VectorXd scale = reduced_mass.diagonal().cwiseSqrt().cwiseInverse();
+    reduced_stiffness = scale.asDiagonal() * reduced_stiffness * scale.asDiagonal();
+    reduced_mass = scale.asDiagonal() * reduced_mass * scale.asDiagonal();
+    times_.iteration_products += Since(clock);
+    clock = Clock::now();
+    // Rayleigh-Ritz on span(y): (y^T K y) q = w^2 (y^T M y) q.
+    SymmetricEigenResult ritz = GeneralizedSymmetricEigenAll(reduced_stiffness, reduced_mass);
+    times_.iteration_eigen += Since(clock);
+    clock = Clock::now();
+    WT_CHECK(ritz.eigenvalues.size() == m, "the Rayleigh-Ritz problem lost vectors");
+    v = RealProduct(y, scale.asDiagonal() * ritz.eigenvectors);
+    mv = mass * v;
+    kv = stiffness * v;
+    values = std::move(ritz.eigenvalues);
+    below_cutoff = 0;
+    while (below_cutoff < m && values(below_cutoff) <= cutoff_squared) ++below_cutoff;
+    const double residual = MaxResidual(kv, mv, values, below_cutoff);
+    times_.iteration_products += Since(clock);
+    if (residual <= options.reuse_tolerance) {
+      auto basis = std::make_shared<UndampedBasis>();
+      basis->eigenvalues = std::move(values);
+      basis->vectors = std::move(v);
+      basis->iterations = iteration;
+      basis->max_residual = residual;
+      return basis;
+    }
+    if (iteration >= options.reuse_max_iterations) return nullptr;
+  }
+}
+
+void ComplexModes::SolveDamped(const Eigen::SparseMatrix<double>& damping, double cutoff) {
+  const int n = static_cast<int>(damping.rows()), m = basis_size_;
   if (m == 0) {
     shapes_.resize(n, 0);
     static_factors_.resize(0);
     return;
   }
-  const Eigen::MatrixXd& basis = undamped.eigenvectors;
-  const Eigen::MatrixXd reduced_damping = basis.transpose() * (damping * basis);
+  Clock::time_point clock = Clock::now();
+  const Eigen::MatrixXd& basis = basis_->vectors;
+  const Eigen::MatrixXd reduced_damping =
+      RealProduct(basis.transpose(), Eigen::MatrixXd(damping * basis));
 
   // Reduced first-order problem y' = S y, y = [q; q'].
   Eigen::MatrixXd state = Eigen::MatrixXd::Zero(2 * m, 2 * m);
   state.topRightCorner(m, m).setIdentity();
-  state.bottomLeftCorner(m, m).diagonal() = -undamped.eigenvalues;
+  state.bottomLeftCorner(m, m).diagonal() = -basis_->eigenvalues;
   state.bottomRightCorner(m, m) = -reduced_damping;
+  times_.products += Since(clock);
+  clock = Clock::now();
   const RealEigenResult solver = RealEigen(state);
+  times_.damped_eigen = Since(clock);
+  clock = Clock::now();
 
   std::vector<int> kept;
   for (int j = 0; j < 2 * m; ++j) {
@@ -90,51 +213,143 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
   }
   shapes_ = RealTimesComplex(basis, reduced_shapes);
   static_factors_ = weights_.cast<Complex>().cwiseQuotient(-eigenvalues_);
+  times_.products += Since(clock);
 }
 
 namespace {
 
-// FNV-1a over the bytes of the matrices' values and pattern and of the options.
-std::uint64_t Fingerprint(const std::vector<const Eigen::SparseMatrix<double>*>& matrices,
-                          const ComplexModesOptions& options) {
-  std::uint64_t hash = 1469598103934665603ull;
-  auto mix = [&hash](const void* data, size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < bytes; ++i) hash = (hash ^ p[i]) * 1099511628211ull;
-  };
-  for (const auto* m : matrices) {
-    Eigen::SparseMatrix<double> c = *m;
-    c.makeCompressed();
-    const Eigen::Index rows = c.rows(), nnz = c.nonZeros();
-    mix(&rows, sizeof(rows));
-    mix(&nnz, sizeof(nnz));
-    mix(c.valuePtr(), sizeof(double) * nnz);
-    mix(c.innerIndexPtr(), sizeof(int) * nnz);
-    mix(c.outerIndexPtr(), sizeof(int) * (c.outerSize() + 1));
-  }
-  mix(&options.cutoff_hz, sizeof(double));
-  mix(&options.basis_factor, sizeof(double));
+using Hash = std::uint64_t;
+
+// FNV-1a over bytes, continuing from `hash`.
+Hash Mix(Hash hash, const void* data, size_t bytes) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < bytes; ++i) hash = (hash ^ p[i]) * 1099511628211ull;
   return hash;
 }
+constexpr Hash kFnvOffset = 1469598103934665603ull;
+Hash Combine(Hash a, Hash b) { return Mix(a, &b, sizeof(b)); }
+
+// A matrix's pattern, and with `values` its values too.
+Hash Fingerprint(const Eigen::SparseMatrix<double>& matrix, bool values) {
+  Eigen::SparseMatrix<double> c = matrix;
+  c.makeCompressed();
+  const Eigen::Index rows = c.rows(), nnz = c.nonZeros();
+  Hash hash = Mix(kFnvOffset, &rows, sizeof(rows));
+  hash = Mix(hash, &nnz, sizeof(nnz));
+  if (values) hash = Mix(hash, c.valuePtr(), sizeof(double) * nnz);
+  hash = Mix(hash, c.innerIndexPtr(), sizeof(int) * nnz);
+  return Mix(hash, c.outerIndexPtr(), sizeof(int) * (c.outerSize() + 1));
+}
+
+// The options that shape the undamped basis.
+Hash OptionsFingerprint(const ComplexModesOptions& o, bool with_reuse) {
+  Hash hash = Mix(kFnvOffset, &o.cutoff_hz, sizeof(double));
+  hash = Mix(hash, &o.basis_factor, sizeof(double));
+  if (!with_reuse) return hash;
+  hash = Mix(hash, &o.reuse_tolerance, sizeof(double));
+  return Mix(hash, &o.reuse_max_iterations, sizeof(int));
+}
+
+using BasisPointer = std::shared_ptr<const UndampedBasis>;
+struct Reference {
+  Hash stiffness;  // of the reference track
+  std::shared_future<BasisPointer> basis;
+};
+template <typename T>
+using Entries = std::vector<std::pair<Hash, T>>;
+template <typename T>
+const T* Find(const Entries<T>& entries, Hash key) {
+  for (const auto& [k, value] : entries)
+    if (k == key) return &value;
+  return nullptr;
+}
+template <typename T>
+void Remember(Entries<T>* entries, Hash key, T value, size_t limit) {
+  if (Find(*entries, key)) return;
+  entries->emplace_back(key, std::move(value));
+  if (entries->size() > limit) entries->erase(entries->begin());
+}
+
+struct SharedCache {
+  std::mutex mutex;
+  Entries<std::shared_ptr<const ComplexModes>> modes;  // the most recent parameter sets
+  Entries<BasisPointer> bases;                         // by mass, stiffness and options
+  Entries<Reference> references;  // by mass, stiffness pattern and options; never replaced
+};
+SharedCache& Cache() {
+  static SharedCache cache;
+  return cache;
+}
+constexpr size_t kModeEntries = 4, kBasisEntries = 4;
+// Topologies with a reference basis; a ninth forgets the first (whose reference then changes).
+constexpr size_t kReferenceEntries = 8;
 
 }  // namespace
+
+void ComplexModes::ClearSharedCache() {
+  SharedCache& cache = Cache();
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  cache.modes.clear();
+  cache.bases.clear();
+  cache.references.clear();
+}
 
 std::shared_ptr<const ComplexModes> ComplexModes::Shared(
     const Eigen::SparseMatrix<double>& mass, const Eigen::SparseMatrix<double>& damping,
     const Eigen::SparseMatrix<double>& stiffness, const ComplexModesOptions& options) {
-  constexpr size_t kEntries = 4;  // the most recent parameter sets
-  static std::mutex mutex;
-  static std::vector<std::pair<std::uint64_t, std::shared_ptr<const ComplexModes>>> cache;
-  const std::uint64_t key = Fingerprint({&mass, &damping, &stiffness}, options);
+  SharedCache& cache = Cache();
+  const Hash mass_key = Fingerprint(mass, true), stiffness_key = Fingerprint(stiffness, true);
+  const Hash basis_key =
+      Combine(Combine(mass_key, stiffness_key), OptionsFingerprint(options, options.reuse_basis));
+  const Hash modes_key = Combine(basis_key, Fingerprint(damping, true));
+  const Hash reference_key =
+      Combine(Combine(mass_key, Fingerprint(stiffness, false)), OptionsFingerprint(options, false));
+  BasisPointer known;
+  std::shared_future<BasisPointer> reference;
+  std::promise<BasisPointer> claim;
+  bool claimed = false, is_reference_track = false;
   {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (const auto& [k, modes] : cache)
-      if (k == key) return modes;
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    if (const auto* modes = Find(cache.modes, modes_key)) return *modes;
+    if (const BasisPointer* basis = Find(cache.bases, basis_key)) known = *basis;
+    if (!known && options.reuse_basis) {
+      if (const Reference* r = Find(cache.references, reference_key)) {
+        reference = r->basis;
+        is_reference_track = r->stiffness == stiffness_key;
+      } else {
+        claimed = true;
+        Remember(&cache.references, reference_key,
+                 Reference{stiffness_key, claim.get_future().share()}, kReferenceEntries);
+      }
+    }
   }
-  auto modes = std::make_shared<const ComplexModes>(mass, damping, stiffness, options);
-  std::lock_guard<std::mutex> lock(mutex);
-  cache.emplace_back(key, modes);
-  if (cache.size() > kEntries) cache.erase(cache.begin());
+  std::shared_ptr<const ComplexModes> modes;
+  if (known) {
+    modes.reset(new ComplexModes(mass, damping, stiffness, options, known, nullptr));
+  } else if (reference.valid()) {
+    // Waits for the reference; the reference track itself (another damping) takes its exact
+    // basis as it is, any other starts from it (or solves exactly if the reference failed).
+    const BasisPointer start = reference.get();
+    if (start && is_reference_track)
+      modes.reset(new ComplexModes(mass, damping, stiffness, options, start, nullptr));
+    else
+      modes.reset(new ComplexModes(mass, damping, stiffness, options, nullptr, start.get()));
+  } else {
+    try {
+      modes.reset(new ComplexModes(mass, damping, stiffness, options, nullptr, nullptr));
+    } catch (...) {
+      if (claimed) {
+        std::lock_guard<std::mutex> lock(cache.mutex);
+        std::erase_if(cache.references, [&](const auto& e) { return e.first == reference_key; });
+        claim.set_value(nullptr);  // waiters solve exactly
+      }
+      throw;
+    }
+    if (claimed) claim.set_value(modes->basis_);
+  }
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  Remember(&cache.modes, modes_key, modes, kModeEntries);
+  Remember(&cache.bases, basis_key, modes->basis_, kBasisEntries);
   return modes;
 }
 

@@ -14,6 +14,19 @@
 // basis_factor * cutoff span the space, the damping is projected on it, and the reduced
 // state-space problem is solved densely. What the truncation leaves out is restored by the
 // static residual flexibility (ResidualFlexibility).
+//
+// Basis reuse (ComplexModes::Shared). Two tracks with the same mass and stiffness but another
+// damping (a pad damping finite-difference column) share the undamped basis as it is: the result
+// is bit-identical to a fresh setup. This exact reuse is always on (it changes nothing).
+// With options.reuse_basis, a track whose mass matrix and stiffness pattern equal those of the
+// reference track (the same topology, other support values) starts from the reference's basis V
+// and improves it by subspace iteration, V' = K^-1 M V, with Rayleigh-Ritz on (V'^T K V',
+// V'^T M V') (Bathe, Finite Element Procedures, 1996, sec. 11.6), until the Ritz pairs up to the
+// cutoff meet reuse_tolerance; otherwise the exact eigensolution. The reference of a mass matrix
+// and pattern is the first track of that topology whose setup starts in the process, solved
+// exactly, never replaced (concurrent callers wait for it): the modes of a parameter set then
+// depend only on that set and the first one, not on the order in which threads evaluate the
+// others (a calibration evaluates its start point first, alone).
 #pragma once
 
 #include <Eigen/Dense>
@@ -30,10 +43,29 @@ namespace wt {
 struct ComplexModesOptions {
   double cutoff_hz = 20000.0;  // Hz, keep the modes with |lambda| / 2 pi <= cutoff
   double basis_factor = 1.5;   // -, undamped modes up to basis_factor * cutoff span the basis
-  // Shared(): start from the Ritz basis of an earlier track of the same mass matrix and
-  // pattern (one subspace iteration) instead of a full undamped eigensolution.
+  // Shared(): start from the Ritz basis of the reference track of the same mass matrix and
+  // stiffness pattern and improve it by subspace iteration (see "Basis reuse" above).
   bool reuse_basis = false;
+  // Subspace iteration stops when every Ritz pair up to the cutoff has the relative residual
+  // ||K v - w^2 M v|| / (w^2 ||M v||) <= reuse_tolerance, or falls back to the exact undamped
+  // eigensolution after reuse_max_iterations solves with K.
+  double reuse_tolerance = 1e-3;  // -
+  int reuse_max_iterations = 6;   // -
   bool IsValid(std::string* error) const;
+};
+
+// The undamped Ritz basis of one track: K v = w^2 M v on a subspace, v^T M v = 1.
+struct UndampedBasis {
+  Eigen::VectorXd eigenvalues;  // w^2 [rad^2/s^2], ascending
+  Eigen::MatrixXd vectors;      // dofs x basis size, M-orthonormal
+  int iterations = 0;           // solves with K of the subspace iteration; 0: exact eigensolution
+  double max_residual = 0.0;    // of the Ritz pairs up to the cutoff (iterated bases only)
+};
+
+// Where the time of one setup went (seconds), for benchmarks.
+struct ComplexModesTimes {
+  double factor = 0, undamped = 0, iteration_solves = 0, iteration_eigen = 0,
+         iteration_products = 0, damped_eigen = 0, products = 0;
 };
 
 class ComplexModes {
@@ -46,6 +78,8 @@ class ComplexModes {
   int size() const { return static_cast<int>(eigenvalues_.size()); }  // kept modes
   int dofs() const { return static_cast<int>(shapes_.rows()); }
   int basis_size() const { return basis_size_; }  // undamped modes in the Ritz basis
+  const UndampedBasis& basis() const { return *basis_; }
+  const ComplexModesTimes& times() const { return times_; }
   const Eigen::VectorXcd& eigenvalues() const { return eigenvalues_; }  // rad/s
   const Eigen::VectorXd& weights() const { return weights_; }           // 1 or 2
   const Eigen::MatrixXcd& shapes() const { return shapes_; }            // dofs x size
@@ -63,17 +97,33 @@ class ComplexModes {
                                                     const Eigen::SparseMatrix<double>& stiffness,
                                                     const ComplexModesOptions& options);
 
+  // Forgets every cached track and reference basis (tests of the reuse order).
+  static void ClearSharedCache();
+
   // K^-1 load.
   Eigen::VectorXd SolveStatic(const Eigen::VectorXd& load) const;
   // K^-1 e_dof (computed on first use; thread-safe).
   const Eigen::VectorXd& StaticResponse(int dof) const;
 
  private:
+  // start: a basis to improve by subspace iteration; known: the track's own basis, as it is.
+  ComplexModes(const Eigen::SparseMatrix<double>& mass, const Eigen::SparseMatrix<double>& damping,
+               const Eigen::SparseMatrix<double>& stiffness, const ComplexModesOptions& options,
+               std::shared_ptr<const UndampedBasis> known, const UndampedBasis* start);
+  // The subspace iteration from `start`; null if it does not converge.
+  std::shared_ptr<const UndampedBasis> IterateBasis(const Eigen::SparseMatrix<double>& mass,
+                                                    const Eigen::SparseMatrix<double>& stiffness,
+                                                    const ComplexModesOptions& options,
+                                                    const UndampedBasis& start);
+  void SolveDamped(const Eigen::SparseMatrix<double>& damping, double cutoff);
+
   Eigen::VectorXcd eigenvalues_;
   Eigen::VectorXcd static_factors_;  // weight_j / (-lambda_j)
   Eigen::VectorXd weights_;
   Eigen::MatrixXcd shapes_;
   int basis_size_ = 0;
+  std::shared_ptr<const UndampedBasis> basis_;
+  ComplexModesTimes times_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> stiffness_factor_;
   mutable std::mutex static_mutex_;
   mutable std::vector<Eigen::VectorXd> static_responses_;

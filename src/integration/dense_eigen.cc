@@ -23,6 +23,9 @@ void dtrtrs_(const char* uplo, const char* trans, const char* diag, const int* n
 void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
             const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
             const double* beta, double* c, const int* ldc);
+void dsygvd_(const int* itype, const char* jobz, const char* uplo, const int* n, double* a,
+             const int* lda, double* b, const int* ldb, double* w, double* work, const int* lwork,
+             int* iwork, const int* liwork, int* info);
 void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* a, const int* lda,
             double* wr, double* wi, double* vl, const int* ldvl, double* vr, const int* ldvr,
             double* work, const int* lwork, int* info);
@@ -109,6 +112,33 @@ SymmetricEigenResult GeneralizedSymmetricEigen(const Eigen::MatrixXd& stiffness,
   SymmetricEigenResult result;
   result.eigenvalues = values.head(found);
   result.eigenvectors = vectors.leftCols(found);
+  return result;
+}
+
+SymmetricEigenResult GeneralizedSymmetricEigenAll(const Eigen::MatrixXd& stiffness,
+                                                  const Eigen::MatrixXd& mass) {
+  UseSingleThreadedBlas();
+  const int n = static_cast<int>(stiffness.rows());
+  WT_CHECK(n > 0 && stiffness.cols() == n && mass.rows() == n && mass.cols() == n,
+           "the eigenproblem needs square matrices of one size");
+  SymmetricEigenResult result;
+  result.eigenvectors = stiffness;
+  result.eigenvalues.resize(n);
+  Eigen::MatrixXd b = mass;
+  const int itype = 1;
+  int lwork = -1, liwork = -1, iwork_query = 0, info = 0;
+  double work_query = 0.0;
+  dsygvd_(&itype, "V", "L", &n, result.eigenvectors.data(), &n, b.data(), &n,
+          result.eigenvalues.data(), &work_query, &lwork, &iwork_query, &liwork, &info);
+  WT_CHECK(info == 0, "dsygvd workspace query failed");
+  lwork = static_cast<int>(work_query);
+  liwork = iwork_query;
+  std::vector<double> work(lwork);
+  std::vector<int> iwork(liwork);
+  dsygvd_(&itype, "V", "L", &n, result.eigenvectors.data(), &n, b.data(), &n,
+          result.eigenvalues.data(), work.data(), &lwork, iwork.data(), &liwork, &info);
+  if (info > n) throw SimulationError("a reduced mass matrix is not positive definite");
+  if (info != 0) throw SimulationError("a reduced undamped eigenproblem did not converge");
   return result;
 }
 

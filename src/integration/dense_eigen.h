@@ -18,6 +18,12 @@ struct SymmetricEigenResult {
 SymmetricEigenResult GeneralizedSymmetricEigen(const Eigen::MatrixXd& stiffness,
                                                const Eigen::MatrixXd& mass, double upper);
 
+// Every eigenpair of K x = w M x (K, M symmetric, M positive definite), ascending, x^T M x = 1:
+// divide and conquer (dsygvd). At the size of a Ritz basis (m = 248) it takes a third of the
+// time of the dsyevr path above asked for every pair.
+SymmetricEigenResult GeneralizedSymmetricEigenAll(const Eigen::MatrixXd& stiffness,
+                                                  const Eigen::MatrixXd& mass);
+
 // All eigenvalues and right eigenvectors of a real square matrix (dgeev): the QR algorithm with
 // aggressive early deflation. Eigenvectors have unit 2-norm.
 struct RealEigenResult {
