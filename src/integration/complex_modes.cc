@@ -45,6 +45,30 @@ double MaxResidual(const Eigen::MatrixXd& kv, const Eigen::MatrixXd& mv,
   return worst;
 }
 
+// V^T A V for a sparse symmetric A on the DOFs it touches only (the dampers: pads and ballast,
+// a fraction of the track's DOFs): two products of size m x |D| instead of m x n.
+Eigen::MatrixXd ProjectSparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& v) {
+  const int n = static_cast<int>(a.rows()), m = static_cast<int>(v.cols());
+  std::vector<int> position(n, -1), touched;
+  for (int k = 0; k < a.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(a, k); it; ++it)
+      for (const Eigen::Index dof : {it.row(), it.col()})
+        if (position[dof] < 0) {
+          position[dof] = 0;
+          touched.push_back(static_cast<int>(dof));
+        }
+  std::sort(touched.begin(), touched.end());
+  const int d = static_cast<int>(touched.size());
+  if (d == 0) return Eigen::MatrixXd::Zero(m, m);
+  for (int i = 0; i < d; ++i) position[touched[i]] = i;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(d, d), rows(d, m);
+  for (int k = 0; k < a.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(a, k); it; ++it)
+      dense(position[it.row()], position[it.col()]) += it.value();
+  for (int i = 0; i < d; ++i) rows.row(i) = v.row(touched[i]);
+  return RealProduct(rows.transpose(), RealProduct(dense, rows));
+}
+
 }  // namespace
 
 ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
@@ -166,8 +190,7 @@ void ComplexModes::SolveDamped(const Eigen::SparseMatrix<double>& damping, doubl
   }
   Clock::time_point clock = Clock::now();
   const Eigen::MatrixXd& basis = basis_->vectors;
-  const Eigen::MatrixXd reduced_damping =
-      RealProduct(basis.transpose(), Eigen::MatrixXd(damping * basis));
+  const Eigen::MatrixXd reduced_damping = ProjectSparse(damping, basis);
 
   // Reduced first-order problem y' = S y, y = [q; q'].
   Eigen::MatrixXd state = Eigen::MatrixXd::Zero(2 * m, 2 * m);

@@ -59,6 +59,47 @@ void BM_PaperCaseModalSetup(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperCaseModalSetup)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// A support never seen before in the process, 10 to 40 % from the paper's: pad stiffness up,
+// top ballast spring down (a golden-ratio sequence, so that no two calls repeat).
+void ChangeSupport(wt::Case* c) {
+  static int calls = 0;
+  const double fraction = std::fmod(0.6180339887498949 * ++calls, 1.0);
+  c->track.support.pad_stiffness *= 1.1 + 0.3 * fraction;
+  c->track.support.ballast_stiffness[0] *= 0.9 - 0.3 * fraction;
+}
+
+// Modal setup of new supports, exact: a full undamped eigensolution each time.
+void BM_PaperCaseModalSetupExact(benchmark::State& state) {
+  const wt::Case base = PaperCase(wt::SolverKind::kModal);
+  for (auto _ : state) {
+    wt::Case c = base;
+    ChangeSupport(&c);
+    wt::Simulation simulation(c);
+    simulation.PrepareSolver();
+    benchmark::DoNotOptimize(simulation.modes()->size());
+  }
+}
+BENCHMARK(BM_PaperCaseModalSetupExact)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// The same with integration.modal_basis_reuse: subspace iteration from the paper track's basis
+// (the reference, set up once outside the timing).
+void BM_PaperCaseModalSetupReused(benchmark::State& state) {
+  wt::Case base = PaperCase(wt::SolverKind::kModal);
+  base.integration.modal_basis_reuse = true;
+  wt::Simulation(base).PrepareSolver();
+  double iterations = 0;
+  for (auto _ : state) {
+    wt::Case c = base;
+    ChangeSupport(&c);
+    wt::Simulation simulation(c);
+    simulation.PrepareSolver();
+    iterations += simulation.modes()->basis().iterations;
+    benchmark::DoNotOptimize(simulation.modes()->size());
+  }
+  state.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_PaperCaseModalSetupReused)->Unit(benchmark::kMillisecond)->Iterations(5);
+
 // Modal after a parameter change: a new model, its modes and its run (one calibration
 // evaluation).
 void BM_PaperCaseModalChanged(benchmark::State& state) {
