@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "integration/complex_modes.h"
@@ -110,6 +111,15 @@ TEST(BasisReuse, ModesDoNotDependOnTheOrderOfEvaluations) {
   ASSERT_GE(a_first->basis().iterations, 1);
   ExpectBitIdentical(*a_first, *a_second);
   ExpectBitIdentical(*b_first, *b_second);
+  // Two threads at once, as a calibration's Jacobian columns run.
+  ComplexModes::ClearSharedCache();
+  SharedModes(start, true);
+  std::shared_ptr<const ComplexModes> a_thread, b_thread;
+  std::thread worker([&] { a_thread = SharedModes(a, true); });
+  b_thread = SharedModes(b, true);
+  worker.join();
+  ExpectBitIdentical(*a_first, *a_thread);
+  ExpectBitIdentical(*b_first, *b_thread);
 }
 
 TEST(BasisReuse, ModalRunAgreesWithExactModesAndTheDirectSolver) {
@@ -120,7 +130,9 @@ TEST(BasisReuse, ModalRunAgreesWithExactModesAndTheDirectSolver) {
     c.output.rail_accel_lowpass_hz = 5000.0;
     Simulation simulation(c);
     SimulationResult result = simulation.Run();
-    if (reuse) EXPECT_GE(simulation.modes()->basis().iterations, 1);
+    if (reuse) {
+      EXPECT_GE(simulation.modes()->basis().iterations, 1);
+    }
     return result;
   };
   ComplexModes::ClearSharedCache();
