@@ -34,15 +34,20 @@ double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Relative residuals ||K v_j - w_j^2 M v_j|| / (w_j^2 ||M v_j||) of the first `count` pairs.
+// The largest relative residual ||K v_j - w_j^2 M v_j|| / (w_j^2 ||M v_j||) of the pairs with
+// w_j^2 <= limit (a non-positive w_j^2 counts as unconverged).
 double MaxResidual(const Eigen::MatrixXd& kv, const Eigen::MatrixXd& mv,
-                   const Eigen::VectorXd& values, int count) {
+                   const Eigen::VectorXd& values, double limit) {
   double worst = 0.0;
-  for (int j = 0; j < count; ++j) {
+  for (int j = 0; j < values.size(); ++j) {
+    if (values(j) > limit) continue;
+    if (!(values(j) > 0)) return INFINITY;
     const double scale = values(j) * mv.col(j).norm();
     worst = std::max(worst, (kv.col(j) - values(j) * mv.col(j)).norm() / scale);
   }
   return worst;
+}
+return worst;
 }
 
 // V^T A V for a sparse symmetric A on the DOFs it touches only (the dampers: pads and ballast,
@@ -102,7 +107,11 @@ ComplexModes::ComplexModes(const Eigen::SparseMatrix<double>& mass,
     WT_CHECK(known->vectors.rows() == n, "a cached basis of another size");
     basis_ = std::move(known);
   } else if (start && start->vectors.rows() == n && start->vectors.cols() > 0) {
-    basis_ = IterateBasis(mass, stiffness, options, *start);
+    try {
+      basis_ = IterateBasis(mass, stiffness, options, *start);
+    } catch (const SimulationError&) {
+      basis_ = nullptr;  // a failed reduced eigenproblem: the exact eigensolution below
+    }
   }
   if (!basis_) {
     const double basis_limit = options.basis_factor * cutoff;
@@ -129,10 +138,8 @@ std::shared_ptr<const UndampedBasis> ComplexModes::IterateBasis(
   // The start vectors with their Rayleigh quotients: if they already meet the tolerance (a
   // small change of K), one Rayleigh-Ritz on span(V) finishes; otherwise iterate at once.
   Eigen::VectorXd values = v.cwiseProduct(kv).colwise().sum().transpose();
-  int below_cutoff = 0;
-  while (below_cutoff < m && values(below_cutoff) <= cutoff_squared) ++below_cutoff;
-  bool rayleigh_ritz_on_start =
-      MaxResidual(kv, mv, values, below_cutoff) <= options.reuse_tolerance;
+  const bool rayleigh_ritz_on_start =
+      MaxResidual(kv, mv, values, cutoff_squared) <= options.reuse_tolerance;
   times_.iteration_products += Since(clock);
   for (int iteration = rayleigh_ritz_on_start ? 0 : 1;; ++iteration) {
     clock = Clock::now();
@@ -165,9 +172,7 @@ std::shared_ptr<const UndampedBasis> ComplexModes::IterateBasis(
     mv = mass * v;
     kv = stiffness * v;
     values = std::move(ritz.eigenvalues);
-    below_cutoff = 0;
-    while (below_cutoff < m && values(below_cutoff) <= cutoff_squared) ++below_cutoff;
-    const double residual = MaxResidual(kv, mv, values, below_cutoff);
+    const double residual = MaxResidual(kv, mv, values, cutoff_squared);
     times_.iteration_products += Since(clock);
     if (residual <= options.reuse_tolerance) {
       auto basis = std::make_shared<UndampedBasis>();
