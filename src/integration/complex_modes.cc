@@ -47,8 +47,6 @@ double MaxResidual(const Eigen::MatrixXd& kv, const Eigen::MatrixXd& mv,
   }
   return worst;
 }
-return worst;
-}
 
 // V^T A V for a sparse symmetric A on the DOFs it touches only (the dampers: pads and ballast,
 // a fraction of the track's DOFs): two products of size m x |D| instead of m x n.
