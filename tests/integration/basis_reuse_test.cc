@@ -58,6 +58,19 @@ void ExpectBitIdentical(const ComplexModes& a, const ComplexModes& b) {
   EXPECT_TRUE(a.weights() == b.weights());
 }
 
+// The largest distance of an exact eigenvalue to the nearest reused one, relative to |lambda|
+// (dgeev returns the eigenvalues in no fixed order).
+double MaxEigenvalueError(const ComplexModes& exact, const ComplexModes& reused) {
+  double worst = 0.0;
+  for (int i = 0; i < exact.size(); ++i) {
+    double nearest = INFINITY;
+    for (int j = 0; j < reused.size(); ++j)
+      nearest = std::min(nearest, std::abs(reused.eigenvalues()(j) - exact.eigenvalues()(i)));
+    worst = std::max(worst, nearest / std::abs(exact.eigenvalues()(i)));
+  }
+  return worst;
+}
+
 const Support kNewSupport{1.4, 0.7, 1.0};  // pad stiffness +40 %, top ballast spring -30 %
 
 TEST(BasisReuse, ReusedModesMatchTheExactSetup) {
@@ -76,12 +89,36 @@ TEST(BasisReuse, ReusedModesMatchTheExactSetup) {
   // 5e-5): 2.7e-7 measured for the damped eigenvalues relative to |lambda|; 1e-5 leaves a
   // factor 40 and still fails if the iteration stops one step early on a 10 % residual.
   constexpr double kEigenvalueTolerance = 1e-5;
-  for (int i = 0; i < exact.size(); ++i) {
-    double nearest = INFINITY;
-    for (int j = 0; j < reused->size(); ++j)
-      nearest = std::min(nearest, std::abs(reused->eigenvalues()(j) - exact.eigenvalues()(i)));
-    EXPECT_LT(nearest / std::abs(exact.eigenvalues()(i)), kEigenvalueTolerance) << "mode " << i;
-  }
+  EXPECT_LT(MaxEigenvalueError(exact, *reused), kEigenvalueTolerance);
+}
+
+TEST(BasisReuse, ASmallChangeNeedsOnlyTheRayleighRitzOfTheStartBasis) {
+  // A finite-difference step of the pad stiffness (1e-4): the reference's vectors already meet
+  // the tolerance, so no solve with K, one Rayleigh-Ritz on span(V).
+  ComplexModes::ClearSharedCache();
+  SharedModes(PaperTrack({}), true);
+  const TrackMatrices track = PaperTrack({1.0001, 1.0, 1.0});
+  const auto reused = SharedModes(track, true);
+  EXPECT_EQ(reused->basis().iterations, 0);
+  EXPECT_GT(reused->basis().max_residual, 0.0);  // an approximation, not the exact basis
+  const ComplexModes exact(track.mass, track.damping, track.stiffness, ComplexModesOptions());
+  ASSERT_EQ(reused->size(), exact.size());
+  // Measured 3.8e-8; the tolerance of ReusedModesMatchTheExactSetup.
+  constexpr double kEigenvalueTolerance = 1e-5;
+  EXPECT_LT(MaxEigenvalueError(exact, *reused), kEigenvalueTolerance);
+}
+
+TEST(BasisReuse, OptionsAreChecked) {
+  ComplexModesOptions options;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error));
+  options.reuse_tolerance = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("reuse_tolerance"), std::string::npos);
+  options = ComplexModesOptions();
+  options.reuse_max_iterations = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("reuse_max_iterations"), std::string::npos);
 }
 
 TEST(BasisReuse, DampingOnlyChangeIsBitIdenticalToTheExactSetup) {
