@@ -86,8 +86,9 @@ TEST(BasisReuse, ReusedModesMatchTheExactSetup) {
   EXPECT_EQ(reused->basis_size(), exact.basis_size());
   ASSERT_EQ(reused->size(), exact.size());
   // Ritz values err by about the square of the Ritz vectors' residual (<= 1e-3, measured
-  // 5e-5): 2.7e-7 measured for the damped eigenvalues relative to |lambda|; 1e-5 leaves a
-  // factor 40 and still fails if the iteration stops one step early on a 10 % residual.
+  // 5e-5): 2.7e-7 measured for the damped eigenvalues relative to |lambda|. 1e-5 leaves a
+  // factor 40 and fails one step early: Rayleigh-Ritz on the reference's basis alone has the
+  // residual 0.19 and errs by 7.6e-5 (measured).
   constexpr double kEigenvalueTolerance = 1e-5;
   EXPECT_LT(MaxEigenvalueError(exact, *reused), kEigenvalueTolerance);
 }
