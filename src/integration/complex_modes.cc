@@ -69,7 +69,7 @@ Eigen::MatrixXd ProjectSparse(const Eigen::SparseMatrix<double>& a, const Eigen:
     for (Eigen::SparseMatrix<double>::InnerIterator it(a, k); it; ++it)
       dense(position[it.row()], position[it.col()]) += it.value();
   for (int i = 0; i < d; ++i) rows.row(i) = v.row(touched[i]);
-  return RealProduct(rows.transpose(), RealProduct(dense, rows));
+  return RealTransposeProduct(rows, RealProduct(dense, rows));
 }
 
 }  // namespace
@@ -143,15 +143,15 @@ std::shared_ptr<const UndampedBasis> ComplexModes::IterateBasis(
     clock = Clock::now();
     if (iteration == 0) {
       y = v;
-      reduced_stiffness = RealProduct(y.transpose(), kv);
+      reduced_stiffness = RealTransposeProduct(y, kv);
     } else {
       // y = K^-1 M v; then y^T K y = y^T M v.
       y = stiffness_factor_.solve(mv);
       times_.iteration_solves += Since(clock);
       clock = Clock::now();
-      reduced_stiffness = RealProduct(y.transpose(), mv);
+      reduced_stiffness = RealTransposeProduct(y, mv);
     }
-    Eigen::MatrixXd reduced_mass = RealProduct(y.transpose(), Eigen::MatrixXd(mass * y));
+    Eigen::MatrixXd reduced_mass = RealTransposeProduct(y, Eigen::MatrixXd(mass * y));
     reduced_stiffness = 0.5 * (reduced_stiffness + reduced_stiffness.transpose()).eval();
     reduced_mass = 0.5 * (reduced_mass + reduced_mass.transpose()).eval();
     // Unit M-norm columns: the reduced problem is well scaled (the columns of K^-1 M v

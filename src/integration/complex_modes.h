@@ -22,11 +22,19 @@
 // reference track (the same topology, other support values) starts from the reference's basis V
 // and improves it by subspace iteration, V' = K^-1 M V, with Rayleigh-Ritz on (V'^T K V',
 // V'^T M V') (Bathe, Finite Element Procedures, 1996, sec. 11.6), until the Ritz pairs up to the
-// cutoff meet reuse_tolerance; otherwise the exact eigensolution. The reference of a mass matrix
-// and pattern is the first track of that topology whose setup starts in the process, solved
-// exactly, never replaced (concurrent callers wait for it): the modes of a parameter set then
-// depend only on that set and the first one, not on the order in which threads evaluate the
-// others (a calibration evaluates its start point first, alone).
+// cutoff meet reuse_tolerance; otherwise the exact eigensolution. If the reference's vectors
+// already meet it (a finite-difference step of a stiffness), one Rayleigh-Ritz on span(V) and
+// no solve. The damped problem is then solved as for an exact basis.
+// Reproducibility: the reference of a mass matrix and pattern is the first track of that
+// topology whose setup starts in the process, solved exactly, never replaced (concurrent callers
+// wait for it). The modes of a parameter set depend only on that set and the first one, not on
+// the order in which threads evaluate the others (a calibration evaluates its start point
+// first, alone); the same inputs give the same bits (single-threaded BLAS).
+// Paper track (726 DOFs, 248 basis vectors), 10-40 % support changes: one iteration, residual
+// <= 5e-5, eigenvalues within 3e-7 of the exact setup's; setup 0.11 s against 0.23 s, of which
+// the damped dgeev of size 2m takes 0.075 s (its eigenvalues alone 0.05 s): the floor of this
+// design. Memory: each cached track also keeps its basis (n x m doubles, half its shapes), and
+// each reference stays for the life of the process (at most 8 topologies).
 #pragma once
 
 #include <Eigen/Dense>

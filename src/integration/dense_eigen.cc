@@ -63,6 +63,19 @@ Eigen::MatrixXd RealProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) 
   return product;
 }
 
+Eigen::MatrixXd RealTransposeProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  UseSingleThreadedBlas();
+  WT_CHECK(a.rows() == b.rows(), "RealTransposeProduct: inner sizes differ");
+  const int m = static_cast<int>(a.cols()), n = static_cast<int>(b.cols()),
+            k = static_cast<int>(a.rows());
+  Eigen::MatrixXd product(m, n);
+  if (m == 0 || n == 0) return product;
+  if (k == 0) return product.setZero();
+  const double one = 1.0, zero = 0.0;
+  dgemm_("T", "N", &m, &n, &k, &one, a.data(), &k, b.data(), &k, &zero, product.data(), &m);
+  return product;
+}
+
 Eigen::MatrixXcd RealTimesComplex(const Eigen::MatrixXd& a, const Eigen::MatrixXcd& b) {
   WT_CHECK(a.cols() == b.rows(), "RealTimesComplex: inner sizes differ");
   Eigen::MatrixXcd product(a.rows(), b.cols());

@@ -35,6 +35,9 @@ RealEigenResult RealEigen(const Eigen::MatrixXd& matrix);
 // a * b for real matrices (dgemm).
 Eigen::MatrixXd RealProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
 
+// a^T * b for real matrices (dgemm, no copy of the transpose).
+Eigen::MatrixXd RealTransposeProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
 // a * b for a real a and a complex b, as two real matrix products (dgemm).
 Eigen::MatrixXcd RealTimesComplex(const Eigen::MatrixXd& a, const Eigen::MatrixXcd& b);
 

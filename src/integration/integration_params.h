@@ -18,8 +18,8 @@ struct IntegrationParams {
   // Modal solver: steps of up to this many simulation.time_step away from contact events; 1 is
   // the fixed step.
   int max_step_factor = 1;
-  double rho_infinity = 0.8;         // generalized-alpha spectral radius at infinite frequency
-  double hht_alpha = 0.05;           // HHT alpha in [0, 1/3]
+  double rho_infinity = 0.8;  // generalized-alpha spectral radius at infinite frequency
+  double hht_alpha = 0.05;    // HHT alpha in [0, 1/3]
 };
 
 }  // namespace wt
