@@ -24,6 +24,8 @@ bool ComplexModesOptions::IsValid(std::string* error) const {
   if (!(reuse_tolerance > 0 && reuse_tolerance < 1))
     return fail("reuse_tolerance must be in (0, 1)");
   if (reuse_max_iterations < 1) return fail("reuse_max_iterations must be >= 1");
+  if (!(reuse_basis_factor >= 1) || !std::isfinite(reuse_basis_factor))
+    return fail("reuse_basis_factor must be >= 1");
   return true;
 }
 
@@ -130,9 +132,13 @@ std::shared_ptr<const UndampedBasis> ComplexModes::IterateBasis(
     const ComplexModesOptions& options, const UndampedBasis& start) {
   const double cutoff = 2 * std::numbers::pi * options.cutoff_hz;
   const double cutoff_squared = cutoff * cutoff;
-  const int m = static_cast<int>(start.vectors.cols());
+  const double keep = std::min(options.basis_factor, options.reuse_basis_factor) * cutoff;
+  int m = 0;
+  while (m < start.eigenvalues.size() && start.eigenvalues(m) <= keep * keep) ++m;
+  if (m == 0) return nullptr;
   Clock::time_point clock = Clock::now();
-  Eigen::MatrixXd v = start.vectors, mv = mass * v, kv = stiffness * v, y, reduced_stiffness;
+  Eigen::MatrixXd v = start.vectors.leftCols(m), mv = mass * v, kv = stiffness * v, y,
+                  reduced_stiffness;
   // The start vectors with their Rayleigh quotients: if they already meet the tolerance (a
   // small change of K), one Rayleigh-Ritz on span(V) finishes; otherwise iterate at once.
   Eigen::VectorXd values = v.cwiseProduct(kv).colwise().sum().transpose();
@@ -273,6 +279,7 @@ Hash OptionsFingerprint(const ComplexModesOptions& o, bool with_reuse) {
   hash = Mix(hash, &o.basis_factor, sizeof(double));
   if (!with_reuse) return hash;
   hash = Mix(hash, &o.reuse_tolerance, sizeof(double));
+  hash = Mix(hash, &o.reuse_basis_factor, sizeof(double));
   return Mix(hash, &o.reuse_max_iterations, sizeof(int));
 }
 

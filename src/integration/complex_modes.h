@@ -59,6 +59,11 @@ struct ComplexModesOptions {
   // eigensolution after reuse_max_iterations solves with K.
   double reuse_tolerance = 1e-3;  // -
   int reuse_max_iterations = 6;   // -
+  // The iterated basis keeps the reference's vectors up to min(basis_factor,
+  // reuse_basis_factor) * cutoff: fewer vectors for the damped dgeev of size 2m (paper case: 230
+  // instead of 248, dgeev 0.064 s instead of 0.09 s, the run against the direct solver within
+  // 1e-5 of the full basis's deviation: the residual flexibility restores the static part).
+  double reuse_basis_factor = 1.1;  // -
   bool IsValid(std::string* error) const;
 };
 

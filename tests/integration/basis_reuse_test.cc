@@ -81,10 +81,14 @@ TEST(BasisReuse, ReusedModesMatchTheExactSetup) {
   const auto reused = SharedModes(track, true);
   ASSERT_GE(reused->basis().iterations, 1);  // it did iterate from the reference
   EXPECT_LE(reused->basis().max_residual, ComplexModesOptions().reuse_tolerance);
-  const ComplexModes exact(track.mass, track.damping, track.stiffness, ComplexModesOptions());
-  // The same basis size and modes below the cutoff (none sits within 1e-5 of it).
+  // The exact setup on the basis size the reuse keeps (reuse_basis_factor): the iteration's
+  // error alone (the trimming's is in the run against the direct solver below).
+  ComplexModesOptions same_size;
+  same_size.basis_factor = same_size.reuse_basis_factor;
+  const ComplexModes exact(track.mass, track.damping, track.stiffness, same_size);
+  EXPECT_LT(reused->basis_size(), reference->basis_size());  // 230 of 248
   EXPECT_EQ(reused->basis_size(), exact.basis_size());
-  ASSERT_EQ(reused->size(), exact.size());
+  ASSERT_EQ(reused->size(), exact.size());  // no mode sits near the cutoff
   // Ritz values err by about the square of the Ritz vectors' residual (<= 1e-3, measured
   // 5e-5): 2.7e-7 measured for the damped eigenvalues relative to |lambda|. 1e-5 leaves a
   // factor 40 and fails one step early: Rayleigh-Ritz on the reference's basis alone has the
@@ -102,7 +106,9 @@ TEST(BasisReuse, ASmallChangeNeedsOnlyTheRayleighRitzOfTheStartBasis) {
   const auto reused = SharedModes(track, true);
   EXPECT_EQ(reused->basis().iterations, 0);
   EXPECT_GT(reused->basis().max_residual, 0.0);  // an approximation, not the exact basis
-  const ComplexModes exact(track.mass, track.damping, track.stiffness, ComplexModesOptions());
+  ComplexModesOptions same_size;
+  same_size.basis_factor = same_size.reuse_basis_factor;
+  const ComplexModes exact(track.mass, track.damping, track.stiffness, same_size);
   ASSERT_EQ(reused->size(), exact.size());
   // Measured 3.8e-8; the tolerance of ReusedModesMatchTheExactSetup.
   constexpr double kEigenvalueTolerance = 1e-5;
@@ -164,6 +170,8 @@ TEST(BasisReuse, ModalRunAgreesWithExactModesAndTheDirectSolver) {
   // 0.2 s of the paper case: the flat's impacts at 0.14 s.
   auto run = [](SolverKind solver, bool reuse) {
     Case c = PaperCase(kNewSupport, solver, reuse);
+    // The exact modes on the basis size the reuse keeps: the comparison isolates the iteration.
+    if (!reuse) c.integration.modal_basis_factor = ComplexModesOptions().reuse_basis_factor;
     c.simulation.duration = 0.2;
     c.output.rail_accel_lowpass_hz = 5000.0;
     Simulation simulation(c);
@@ -186,9 +194,11 @@ TEST(BasisReuse, ModalRunAgreesWithExactModesAndTheDirectSolver) {
   EXPECT_LT(d.penetration, kTight);
   EXPECT_LT(d.vehicle_accel, kTight);
   EXPECT_LT(d.rail_accel_lp5k, kRailLp5k);
-  // Against the exact modes: the basis error alone, a small part of the truncation's
-  // (vehicle accel 6e-4 against direct); measured 2.7e-5 (vehicle accel), 3e-8 (force), 1e-8
-  // (penetration), 7e-7 (rail): the vehicle accelerations carry the basis error the most.
+  // Against the exact modes of the same basis size: the iteration's error alone, a small part
+  // of the truncation's (vehicle accel 6e-4 against direct); measured 2.8e-5 (vehicle accel),
+  // 5e-8 (force), 2e-8 (penetration), 1.7e-6 (rail). Against the exact modes of the full
+  // basis (1.5 x cutoff) the trimmed basis moves the rail accelerations by 9e-4 and the others
+  // by <= 8e-5, while its deviations from the direct solver stay those of the full basis.
   constexpr double kReuseVsExact = 1e-4;
   const SolverDeviation e = CompareRuns(exact, reused);
   EXPECT_LT(e.contact_force, kReuseVsExact);
