@@ -30,11 +30,12 @@
 // wait for it). The modes of a parameter set depend only on that set and the first one, not on
 // the order in which threads evaluate the others (a calibration evaluates its start point
 // first, alone); the same inputs give the same bits (single-threaded BLAS).
-// Paper track (726 DOFs, 248 basis vectors), 10-40 % support changes: one iteration, residual
-// <= 5e-5, eigenvalues within 3e-7 of the exact setup's; setup 0.11 s against 0.23 s, of which
-// the damped dgeev of size 2m takes 0.075 s (its eigenvalues alone 0.05 s): the floor of this
-// design. Memory: each cached track also keeps its basis (n x m doubles, half its shapes), and
-// each reference stays for the life of the process (at most 8 topologies).
+// Paper track (726 DOFs), 10-40 % support changes: one iteration, residual <= 1.1e-4, the
+// eigenvalues within 7e-7 of the exact setup's on the same 230 vectors; setup 0.09-0.10 s
+// against 0.20-0.21 s exact, of which the damped dgeev of size 2m = 460 takes 0.065-0.07 s
+// (eigenvalues alone would take two thirds of it): the floor of this design. Memory: each cached
+// track also keeps its basis (n x m doubles, half its shapes), and each reference stays for the
+// life of the process (at most 8 topologies).
 #pragma once
 
 #include <Eigen/Dense>
@@ -61,8 +62,9 @@ struct ComplexModesOptions {
   int reuse_max_iterations = 6;   // -
   // The iterated basis keeps the reference's vectors up to min(basis_factor,
   // reuse_basis_factor) * cutoff: fewer vectors for the damped dgeev of size 2m (paper case: 230
-  // instead of 248, dgeev 0.064 s instead of 0.09 s, the run against the direct solver within
-  // 1e-5 of the full basis's deviation: the residual flexibility restores the static part).
+  // instead of 248, the dgeev a quarter faster). The residual flexibility restores the static
+  // part of the dropped ones: the full paper run against the direct solver deviates as with the
+  // full basis (vehicle accel 6.90e-4 against 6.85e-4, rail accel 1.3e-3 against 1.6e-3).
   double reuse_basis_factor = 1.1;  // -
   bool IsValid(std::string* error) const;
 };

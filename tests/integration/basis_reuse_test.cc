@@ -90,9 +90,9 @@ TEST(BasisReuse, ReusedModesMatchTheExactSetup) {
   EXPECT_EQ(reused->basis_size(), exact.basis_size());
   ASSERT_EQ(reused->size(), exact.size());  // no mode sits near the cutoff
   // Ritz values err by about the square of the Ritz vectors' residual (<= 1e-3, measured
-  // 5e-5): 2.7e-7 measured for the damped eigenvalues relative to |lambda|. 1e-5 leaves a
-  // factor 40 and fails one step early: Rayleigh-Ritz on the reference's basis alone has the
-  // residual 0.19 and errs by 7.6e-5 (measured).
+  // 1.1e-4): 6.4e-7 measured for the damped eigenvalues relative to |lambda|. 1e-5 leaves a
+  // factor 15 and fails one step early: Rayleigh-Ritz on the reference's vectors alone has the
+  // residual 0.21 and errs by 1.1e-4 (measured).
   constexpr double kEigenvalueTolerance = 1e-5;
   EXPECT_LT(MaxEigenvalueError(exact, *reused), kEigenvalueTolerance);
 }
