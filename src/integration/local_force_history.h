@@ -24,6 +24,15 @@ class LocalForceHistory {
     }
   }
 
+  // Keeps the most recent step only: after a change of the step length the older entries are
+  // not equally spaced, and the extrapolation starts again from f0.
+  void KeepLastOnly() {
+    for (int k = 1; k < kDepth; ++k) {
+      entries_[k].dofs.clear();
+      entries_[k].force.resize(0);
+    }
+  }
+
   // Records the accepted force of a step on `dofs` (the oldest entry is dropped).
   void Push(std::span<const int> dofs, const LocalVector& force) {
     for (int k = kDepth - 1; k > 0; --k) {

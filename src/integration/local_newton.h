@@ -106,6 +106,12 @@ class LocalNewton {
   void Reset();
   void Record(std::span<const int> dofs, const LocalVector& force) { history_.Push(dofs, force); }
   const LocalForceHistory& history() const { return history_; }
+  // The step length changed: the factored Jacobian (its H) is stale and the history's steps are
+  // not equally spaced; the next Solve refactors and extrapolates from the last force only.
+  void StepChanged() {
+    history_.KeepLastOnly();
+    jacobian_valid_ = false;
+  }
   long jacobian_factorizations() const { return factorizations_; }
 
  private:

@@ -78,7 +78,7 @@ ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_do
     levels_.emplace_back();
     BuildLevel(span, &levels_.back());
   }
-  SwitchLevel(0);
+  SwitchLevel(0, true);
   physical_load_ = system_.constant_load.tail(np);
   for (auto* v : {&physical_u_, &physical_v_, &physical_a_, &physical_pred_, &physical_abar_,
                   &physical_vbar_, &physical_rhs_, &physical_force_})
@@ -244,10 +244,11 @@ void ModalTrapezoidal::Initialize(double t0, const Eigen::VectorXd& u0, const Ei
   v_ = v0;
   a_ = a0;
   stats_ = IntegratorStats{};
-  SwitchLevel(0);
+  SwitchLevel(0, true);
   next_level_ = 0;
   span_limit_ = 1;  // fixed until the caller allows more (LimitNextSpan)
   last_span_ = previous_span_ = 1;
+  previous_h_ = options_.time_step;
   fine_until_ = t0 + options_.dwell;
   force_norm_ = previous_force_norm_ = 0.0;
   local_dofs_.clear();
@@ -322,6 +323,7 @@ void ModalTrapezoidal::Step() {
   if (nonlinearity_) nonlinearity_->AcceptStep();
   UpdateModes();
   UpdateObserved();
+  previous_h_ = step_size();
   UpdatePhysical();
   time_ = t_next;
   stats_.steps += span;
@@ -343,8 +345,9 @@ int ModalTrapezoidal::ChooseLevel() const {
   return level;
 }
 
-void ModalTrapezoidal::SwitchLevel(int level) {
+void ModalTrapezoidal::SwitchLevel(int level, bool initial) {
   WT_CHECK(level >= 0 && level < static_cast<int>(levels_.size()), "step level");
+  if (level == level_ && !initial) return;
   const StepLevel& from = levels_[level_];
   const StepLevel& to = levels_[level];
   if (level != level_) {
@@ -374,6 +377,7 @@ void ModalTrapezoidal::SwitchLevel(int level) {
   const bool changed = level != level_;
   level_ = level;
   if (!changed) return;
+  newton_.StepChanged();
   if (to.local_stamp == local_stamp_) {
     local_flexibility_ = to.local_flexibility;
     local_rate_flexibility_ = to.local_rate_flexibility;
@@ -564,8 +568,9 @@ void ModalTrapezoidal::UpdateObserved() {
       residual_work_.setZero();
     for (int o = 0; o < rows; ++o) {
       const int dof = motion_rows_.dofs[o];
+      // Mean velocities over this step and the last, whose midpoints are (h_last + h) / 2 apart.
       const double residual_v = (residual_work_(o) - residual_u_(o)) / h;
-      const double residual_a = (residual_v - residual_v_(o)) / h;
+      const double residual_a = (residual_v - residual_v_(o)) / (0.5 * (previous_h_ + h));
       residual_u_(o) = residual_work_(o);
       residual_v_(o) = residual_v;
       u_(dof) = static_offset_(dof) + motion_u_(o) + residual_work_(o);

@@ -31,8 +31,11 @@
 // linear extrapolation by more than force_tolerance, or (c) the kept modes with
 // |lambda| h > ringing_threshold hold more than ringing_tolerance of the modal energy
 // E_j = |accel_j|^2 / (|lambda_j|^3 |weight_j|) (the dynamic part, |eta - eta_static|^2 |lambda|
-// / |weight|, invariant to the shapes' scaling), and for `dwell` after (a) or (b); then K
-// doubles per step while (b) and (c) stay quiet for the doubled step.
+// / |weight|, invariant to the shapes' scaling), and for `dwell` after (b) (while the defect is
+// in the zone (a) keeps it fine); then K doubles per step while (b) and (c) stay quiet for the
+// doubled step. At a change of K the contact's Jacobian is refactored (its H changed) and its
+// warm start restarts from the last force (the history is no longer equally spaced); the
+// residual's acceleration divides by the distance of the two steps' midpoints.
 #pragma once
 
 #include <Eigen/LU>
@@ -136,7 +139,8 @@ class ModalTrapezoidal final : public TimeIntegrator {
   // The level of the next step (hint, span limit, the last step's verdict), and the switch to
   // it: the per-mode constants, the predictor rebuilt for the new h, the cached matrices.
   int ChooseLevel() const;
-  void SwitchLevel(int level);
+  // `initial`: set the level's constants even when it is the current level.
+  void SwitchLevel(int level, bool initial = false);
   // After a step: the level the next step may use by (b) and (c), and the dwell.
   void AssessStep(const LocalVector* force);
   double RingingShare(double h) const;
@@ -196,6 +200,7 @@ class ModalTrapezoidal final : public TimeIntegrator {
   double fine_until_ = 0.0;                              // s: the dwell
   double force_norm_ = 0.0, previous_force_norm_ = 0.0;  // N at the last two steps
   int previous_span_ = 1;
+  double previous_h_ = 0.0;  // s, the last step's length (the residual's backward differences)
 
   double time_ = 0.0;
   Eigen::VectorXd u_, v_, a_;

@@ -249,6 +249,9 @@ void RunRecorder::Record(long step, const TimeIntegrator& integrator, int span) 
 }
 
 void RunRecorder::FillSpan(long step, int span, const ContactState& cs) {
+  // Support states (open/closed) must not be interpolated: NonlinearSupports gives no
+  // SmoothUntil hint, so a run with supports takes only fine steps.
+  WT_CHECK(supports_ == nullptr, "a step longer than time_step in a run with nonlinear supports");
   const long start = step - span;
   const double t0 = result_.step_time[start], t1 = result_.step_time[step];
   auto lerp = [](double a, double b, double w) { return a + w * (b - a); };
