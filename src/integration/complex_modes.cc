@@ -50,6 +50,18 @@ double MaxResidual(const Eigen::MatrixXd& kv, const Eigen::MatrixXd& mv,
   return worst;
 }
 
+// The number of eigenvalues of K phi = w^2 M phi below `shift` (Sylvester's law of inertia: the
+// negative pivots of the LDL^T of K - shift M); -1 if the factorisation fails.
+int CountEigenvaluesBelow(const Eigen::SparseMatrix<double>& stiffness,
+                          const Eigen::SparseMatrix<double>& mass, double shift) {
+  const Eigen::SparseMatrix<double> shifted = stiffness - shift * mass;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(shifted);
+  if (factor.info() != Eigen::Success) return -1;
+  const Eigen::VectorXd d = factor.vectorD();
+  if (!d.allFinite() || (d.array() == 0.0).any()) return -1;
+  return static_cast<int>((d.array() < 0.0).count());
+}
+
 // V^T A V for a sparse symmetric A on the DOFs it touches only (the dampers: pads and ballast,
 // a fraction of the track's DOFs): two products of size m x |D| instead of m x n.
 Eigen::MatrixXd ProjectSparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& v) {
@@ -179,6 +191,11 @@ std::shared_ptr<const UndampedBasis> ComplexModes::IterateBasis(
     const double residual = MaxResidual(kv, mv, values, cutoff_squared);
     times_.iteration_products += Since(clock);
     if (residual <= options.reuse_tolerance) {
+      // Converged pairs can still miss a mode the subspace does not hold: the Ritz values are
+      // upper bounds, so count the true eigenvalues below the cutoff (Sturm) and take the exact
+      // solution if the subspace has fewer.
+      const int ritz_below = static_cast<int>((values.array() <= cutoff_squared).count());
+      if (CountEigenvaluesBelow(stiffness, mass, cutoff_squared) != ritz_below) return nullptr;
       auto basis = std::make_shared<UndampedBasis>();
       basis->eigenvalues = std::move(values);
       basis->vectors = std::move(v);
