@@ -100,6 +100,7 @@ nlohmann::json SummaryJson(const Case& c, const RunSummary& s) {
   json["wall_time_s"] = s.wall_time;
   json["solver"] = {{"integrator", s.integrator},
                     {"steps", s.steps},
+                    {"steps_taken", s.steps_taken},
                     {"newton_iterations", s.newton_iterations},
                     {"max_newton_iterations_per_step", s.max_newton_iterations}};
   return json;

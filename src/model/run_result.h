@@ -58,6 +58,7 @@ struct RunSummary {
   std::vector<SupportElementSummary> supports;  // the nonlinear support elements; empty if none
   double wall_time = 0.0;                       // s
   long steps = 0;
+  long steps_taken = 0;  // the steps solved: fewer than `steps` with a variable step
   long newton_iterations = 0;
   int max_newton_iterations = 0;
   std::string integrator;

@@ -145,6 +145,7 @@ SimulationResult Simulation::Record(const OutputRequest& request, bool check_cas
   summary.integrator = integrator->name();  // after the run: a variable step's steps taken
   const IntegratorStats stats = integrator->stats();
   summary.steps = stats.steps;
+  summary.steps_taken = stats.steps_taken > 0 ? stats.steps_taken : stats.steps;
   summary.newton_iterations = stats.newton_iterations;
   summary.max_newton_iterations = stats.max_newton_iterations;
   recorder.Finish(&result);

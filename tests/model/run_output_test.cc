@@ -29,6 +29,7 @@ RunSummary HandMadeSummary() {
   s.contact_loss = {{0.13882, 0.14015}};
   s.wall_time = 6.9;
   s.steps = 80000;
+  s.steps_taken = 12722;
   s.newton_iterations = 158498;
   s.max_newton_iterations = 4;
   s.integrator = "generalized-alpha";
@@ -65,6 +66,7 @@ TEST(SummaryJson, ValuesReadBackExactlyWithSortedKeys) {
   EXPECT_FALSE(json["impacts"][1].contains("landing_s"));
   EXPECT_EQ(json["contact_loss"][0]["end_s"].get<double>(), 0.14015);
   EXPECT_EQ(json["solver"]["newton_iterations"].get<long>(), 158498);
+  EXPECT_EQ(json["solver"]["steps_taken"].get<long>(), 12722);
   // wall_time_s on a line of its own (tests/cli/simulate_test.cc drops that line).
   EXPECT_NE(text.find("\n    \"wall_time_s\": 6.9"), std::string::npos) << text;
 }

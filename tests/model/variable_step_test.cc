@@ -51,10 +51,15 @@ SimulationResult RunModal(int max_step_factor, std::vector<std::string> override
 long StepsTaken(const RunSummary& summary) {
   const std::string key = " steps taken of ";
   const size_t at = summary.integrator.find(key);
-  if (at == std::string::npos) return summary.steps;
+  if (at == std::string::npos) {
+    EXPECT_EQ(summary.steps_taken, summary.steps);
+    return summary.steps;
+  }
   const size_t start = summary.integrator.rfind(' ', at - 1) + 1;
   EXPECT_EQ(std::stol(summary.integrator.substr(at + key.size())), summary.steps);
-  return std::stol(summary.integrator.substr(start, at - start));
+  const long taken = std::stol(summary.integrator.substr(start, at - start));
+  EXPECT_EQ(summary.steps_taken, taken) << "summary.json's solver.steps_taken";
+  return taken;
 }
 
 // The runs shared by the tests (each takes 0.2-1.5 s).
