@@ -186,22 +186,6 @@ Json BenchJson(const BenchOptions& options, const Case& base, const Case& fast,
   return json;
 }
 
-// The evaluation settings: DefaultEvalSettings() with each --eval-set KEY=VALUE replacing the
-// setting of its KEY, or added after them.
-std::vector<std::string> EvalSettings(const std::vector<std::string>& eval_set) {
-  std::vector<std::string> settings = DefaultEvalSettings();
-  auto key_of = [](const std::string& s) { return s.substr(0, s.find('=')); };
-  for (const std::string& s : eval_set) {
-    auto same_key = [&](const std::string& t) { return key_of(t) == key_of(s); };
-    const auto it = std::find_if(settings.begin(), settings.end(), same_key);
-    if (it != settings.end())
-      *it = s;
-    else
-      settings.push_back(s);
-  }
-  return settings;
-}
-
 // The bench of the case: the two solvers, the receptance, the throughput and a calibration's
 // evaluation (cli/bench_eval.h).
 Json CaseBench(const BenchOptions& options) {
@@ -300,9 +284,10 @@ bool BenchOptions::IsValid(std::string* why) const {
   if (repeat < 1) return fail("--repeat: must be at least 1");
   if (case_file.empty() && calibration_spec.empty())
     return fail("bench: give a case file, a --calibration spec or both");
-  for (const std::string& s : eval_settings)
-    if (s.find('=') == std::string::npos || s.front() == '=')
-      return fail("--eval-set: '" + s + "': expected KEY=VALUE");
+  EvalBenchOptions eval;
+  eval.eval_settings = eval_settings;
+  std::string reason;
+  if (!eval.IsValid(&reason)) return fail("--eval-set: " + reason);
   return true;
 }
 

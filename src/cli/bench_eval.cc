@@ -138,6 +138,24 @@ const std::vector<std::string>& DefaultEvalSettings() {
   return settings;
 }
 
+std::vector<std::string> EvalSettings(const std::vector<std::string>& eval_set) {
+  auto key_of = [](const std::string& s) {
+    const std::string key = s.substr(0, s.find('='));
+    const size_t first = key.find_first_not_of(" \t"), last = key.find_last_not_of(" \t");
+    return first == std::string::npos ? std::string() : key.substr(first, last - first + 1);
+  };
+  std::vector<std::string> settings = DefaultEvalSettings();
+  for (const std::string& s : eval_set) {
+    auto same_key = [&](const std::string& t) { return key_of(t) == key_of(s); };
+    const auto it = std::find_if(settings.begin(), settings.end(), same_key);
+    if (it != settings.end())
+      *it = s;
+    else
+      settings.push_back(s);
+  }
+  return settings;
+}
+
 bool EvalBenchOptions::IsValid(std::string* why) const {
   for (const std::string& s : eval_settings) {
     const size_t eq = s.find('=');

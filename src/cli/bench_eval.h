@@ -15,6 +15,9 @@ namespace wt {
 // The evaluation settings: the case overrides every timed evaluation runs with (bench's
 // --eval-set replaces them). Defined here and nowhere else.
 const std::vector<std::string>& DefaultEvalSettings();
+// DefaultEvalSettings() with each KEY=VALUE of `eval_set` replacing the setting of its KEY
+// (blanks around KEY ignored), or added after them.
+std::vector<std::string> EvalSettings(const std::vector<std::string>& eval_set);
 
 // The measured channels of an evaluation: a rail accelerometer at node 71 (the twin's sleeper 8,
 // tests/calibration/twin_support.h) and the wheelset's acceleration. A case with fewer rail

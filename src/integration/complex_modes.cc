@@ -304,6 +304,7 @@ using BasisPointer = std::shared_ptr<const UndampedBasis>;
 struct Reference {
   Hash stiffness;  // of the reference track
   std::shared_future<BasisPointer> basis;
+  const void* claimer;  // the promise that fulfils `basis` (its failure removes this entry only)
 };
 template <typename T>
 using Entries = std::vector<std::pair<Hash, T>>;
@@ -369,7 +370,7 @@ std::shared_ptr<const ComplexModes> ComplexModes::Shared(
       } else {
         claimed = true;
         Remember(&cache.references, reference_key,
-                 Reference{stiffness_key, claim.get_future().share()}, kReferenceEntries);
+                 Reference{stiffness_key, claim.get_future().share(), &claim}, kReferenceEntries);
       }
     }
   }
@@ -390,7 +391,9 @@ std::shared_ptr<const ComplexModes> ComplexModes::Shared(
     } catch (...) {
       if (claimed) {
         std::lock_guard<std::mutex> lock(cache.mutex);
-        std::erase_if(cache.references, [&](const auto& e) { return e.first == reference_key; });
+        std::erase_if(cache.references, [&](const auto& e) {
+          return e.first == reference_key && e.second.claimer == &claim;
+        });
         claim.set_value(nullptr);  // waiters solve exactly
       }
       throw;

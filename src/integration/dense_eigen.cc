@@ -50,30 +50,33 @@ std::string BlasLibrary() {
   return "";
 }
 
-Eigen::MatrixXd RealProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+namespace {
+
+// op(a) b by dgemm, op(a) = a or a^T.
+Eigen::MatrixXd Gemm(bool transpose_a, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   UseSingleThreadedBlas();
-  WT_CHECK(a.cols() == b.rows(), "RealProduct: inner sizes differ");
-  const int m = static_cast<int>(a.rows()), n = static_cast<int>(b.cols()),
-            k = static_cast<int>(a.cols());
+  const int m = static_cast<int>(transpose_a ? a.cols() : a.rows());
+  const int k = static_cast<int>(transpose_a ? a.rows() : a.cols());
+  const int n = static_cast<int>(b.cols());
+  WT_CHECK(k == b.rows(), "dense product: inner sizes differ");
   Eigen::MatrixXd product(m, n);
   if (m == 0 || n == 0) return product;
   if (k == 0) return product.setZero();
   const double one = 1.0, zero = 0.0;
-  dgemm_("N", "N", &m, &n, &k, &one, a.data(), &m, b.data(), &k, &zero, product.data(), &m);
+  const int lda = static_cast<int>(a.rows());
+  dgemm_(transpose_a ? "T" : "N", "N", &m, &n, &k, &one, a.data(), &lda, b.data(), &k, &zero,
+         product.data(), &m);
   return product;
 }
 
+}  // namespace
+
+Eigen::MatrixXd RealProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return Gemm(false, a, b);
+}
+
 Eigen::MatrixXd RealTransposeProduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  UseSingleThreadedBlas();
-  WT_CHECK(a.rows() == b.rows(), "RealTransposeProduct: inner sizes differ");
-  const int m = static_cast<int>(a.cols()), n = static_cast<int>(b.cols()),
-            k = static_cast<int>(a.rows());
-  Eigen::MatrixXd product(m, n);
-  if (m == 0 || n == 0) return product;
-  if (k == 0) return product.setZero();
-  const double one = 1.0, zero = 0.0;
-  dgemm_("T", "N", &m, &n, &k, &one, a.data(), &k, b.data(), &k, &zero, product.data(), &m);
-  return product;
+  return Gemm(true, a, b);
 }
 
 Eigen::MatrixXcd RealTimesComplex(const Eigen::MatrixXd& a, const Eigen::MatrixXcd& b) {

@@ -49,16 +49,18 @@ ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_do
                  "the modal and physical blocks are coupled by the linear system");
 
   mode_count_ = modes_->size();
-  for (auto* v : {&decay_re_, &decay_im_, &input_re_, &input_im_, &lambda_re_, &lambda_im_,
-                  &weight_, &state_re_, &state_im_, &state_rate_re_, &state_rate_im_, &eta_re_,
-                  &eta_im_, &eta_rate_re_, &eta_rate_im_, &accel_re_, &accel_im_, &energy_scale_})
+  for (auto* v :
+       {&decay_re_, &decay_im_, &input_re_, &input_im_, &lambda_re_, &lambda_im_, &weight_,
+        &state_re_, &state_im_, &state_rate_re_, &state_rate_im_, &eta_re_, &eta_im_, &eta_rate_re_,
+        &eta_rate_im_, &accel_re_, &accel_im_, &energy_scale_, &lambda_abs_})
     v->assign(mode_count_, 0.0);
   for (int j = 0; j < mode_count_; ++j) {
     const std::complex<double> lambda = modes_->eigenvalues()(j);
     lambda_re_[j] = lambda.real();
     lambda_im_[j] = lambda.imag();
     weight_[j] = modes_->weights()(j);
-    energy_scale_[j] = 1.0 / (std::pow(std::abs(lambda), 3) * std::abs(modes_->weights()(j)));
+    lambda_abs_[j] = std::abs(lambda);
+    energy_scale_[j] = 1.0 / (std::pow(lambda_abs_[j], 3) * std::abs(modes_->weights()(j)));
   }
   for (LocalNonlinearity* member : nonlinearities)
     if (member) members_.push_back(member);
@@ -87,7 +89,7 @@ ModalTrapezoidal::ModalTrapezoidal(const SecondOrderSystem& system, int modal_do
 }
 
 void ModalTrapezoidal::BuildLevel(int span, StepLevel* level) const {
-  const double h = span == 1 ? options_.time_step : span * options_.time_step;
+  const double h = span * options_.time_step;  // exactly time_step at span 1
   level->span = span;
   level->h = h;
   for (auto* v : {&level->decay_re, &level->decay_im, &level->input_re, &level->input_im})
@@ -309,7 +311,7 @@ void ModalTrapezoidal::Step() {
   if (levels_.size() > 1) SwitchLevel(ChooseLevel());
   const int span = levels_[level_].span;
   const long step_index = stats_.steps + span;
-  const double t_next = time_ + (span == 1 ? options_.time_step : step_size());
+  const double t_next = time_ + step_size();
 
   std::span<const int> dofs;
   if (nonlinearity_) {
@@ -394,7 +396,7 @@ double ModalTrapezoidal::RingingShare(double h) const {
   for (int j = 0; j < mode_count_; ++j) {
     const double e = (accel_re_[j] * accel_re_[j] + accel_im_[j] * accel_im_[j]) * energy_scale_[j];
     total += e;
-    if (std::hypot(lambda_re_[j], lambda_im_[j]) * h > options_.ringing_threshold) unresolved += e;
+    if (lambda_abs_[j] * h > options_.ringing_threshold) unresolved += e;
   }
   return total > 0.0 ? unresolved / total : 0.0;
 }

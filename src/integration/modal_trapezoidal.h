@@ -194,6 +194,7 @@ class ModalTrapezoidal final : public TimeIntegrator {
   std::vector<StepLevel> levels_;            // levels_[l].span = 2^l; levels_[0]: time_step
   std::vector<LocalNonlinearity*> members_;  // the nonlinearities, for SmoothUntil
   std::vector<double> energy_scale_;         // 1 / (|lambda|^3 |weight|) per mode
+  std::vector<double> lambda_abs_;           // |lambda| per mode (rad/s)
   int level_ = 0, next_level_ = 0, last_span_ = 1;
   long span_limit_ = 1;                                  // LimitNextSpan
   long local_stamp_ = 0;                                 // counts the changes of the local DOFs
