@@ -8,10 +8,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries are linked into the Python module (python/) too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(WHEELTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WHEELTRACK_BUILD_TESTS "Build the tests" ON)
 option(WHEELTRACK_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(WHEELTRACK_PYTHON "Build the Python module wheeltrack (python/; pybind11, NumPy)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(WHEELTRACK_SANITIZE)
@@ -39,6 +42,12 @@ find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
 set(KLU_LIBRARIES ${KLU_LIBRARY} ${SUITESPARSE_AMD_LIBRARY} ${SUITESPARSE_COLAMD_LIBRARY}
                   ${SUITESPARSE_BTF_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
 
+# Measured data in MATLAB .mat files (matio: v4, v5/v7 and v7.3) and HDF5 files (the C
+# library): io/trace_mat.h, io/trace_hdf5.h. Debian's matio has no CMake config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)  # Debian: hdf5-serial
+
 # The core library: physics and I/O. It never includes Ceres or NLopt.
 file(GLOB_RECURSE WHEELTRACK_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
 list(FILTER WHEELTRACK_CORE_SOURCES EXCLUDE REGEX ".*/src/cli/.*")
@@ -50,7 +59,8 @@ set_source_files_properties(src/integration/modal_kernels.cc PROPERTIES COMPILE_
 target_include_directories(wheeltrack_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
                                              nlohmann_json::nlohmann_json Threads::Threads
-                                             LAPACK::LAPACK ${KLU_LIBRARIES} ${CMAKE_DL_LIBS})
+                                             LAPACK::LAPACK ${KLU_LIBRARIES} PkgConfig::MATIO
+                                             PkgConfig::HDF5 ${CMAKE_DL_LIBS})
 target_include_directories(wheeltrack_core SYSTEM PUBLIC ${KLU_INCLUDE_DIR})
 target_compile_definitions(wheeltrack_core PUBLIC WHEELTRACK_VERSION="${PROJECT_VERSION}")
 
@@ -92,6 +102,11 @@ target_link_libraries(wheeltrack_cli PUBLIC wheeltrack_core wheeltrack_calibrati
 
 add_executable(wheeltrack src/cli/main.cc)
 target_link_libraries(wheeltrack PRIVATE wheeltrack_cli)
+
+# The Python module (python/): built when pybind11 and Debian's python3 with NumPy are found.
+if(WHEELTRACK_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(WHEELTRACK_BUILD_TESTS)
   enable_testing()
@@ -157,7 +172,7 @@ if(WHEELTRACK_FUZZ)
                              WHEELTRACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(wheeltrack_fuzz_core PUBLIC Eigen3::Eigen CLI11::CLI11
                                              nlohmann_json::nlohmann_json Threads::Threads
-                                             ${KLU_LIBRARIES})
+                                             ${KLU_LIBRARIES} PkgConfig::MATIO PkgConfig::HDF5)
   # The calibration spec loader and synth's option checks, over the instrumented core.
   add_library(wheeltrack_fuzz_calibration STATIC calibration/core/spec.cc
               calibration/core/sensors.cc src/cli/synth.cc)

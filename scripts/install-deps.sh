@@ -16,6 +16,12 @@ packages=(
   clang libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh)
   chromium               # headless browser of the report test (tests/report/)
   python3                # the layering and code-shape checks (scripts/include-graph.py, code-shape.py)
+  libmatio-dev           # matio: measured traces and FRFs in MATLAB .mat files (io/trace_mat.h)
+  libhdf5-dev            # HDF5: measured data in HDF5 files, channels.h5 of a run (io/trace_hdf5.h)
+  pybind11-dev python3-dev python3-numpy  # the Python module (python/)
+  python3-pytest         # its tests, run from ctest (tests/python/)
+  python3-scipy python3-h5py  # independent writers of .mat/HDF5 test files; the SciPy cross-check
+  python3-matplotlib     # the plots of examples/python/
 )
 missing=()
 for p in "${packages[@]}"; do
