@@ -1,12 +1,20 @@
 #include "base/interrupt.h"
 
+#include <signal.h>
+
 #include <atomic>
 #include <csignal>
+#include <mutex>
 
 namespace wt {
 namespace {
 std::atomic<bool> interrupt_requested{false};
 extern "C" void OnSignal(int) { interrupt_requested.store(true); }
+
+// ScopedInterruptHandler's count and the actions it replaced.
+std::mutex scope_mutex;
+int scope_count = 0;
+struct sigaction previous_int, previous_term;
 }  // namespace
 
 void InstallInterruptHandler() {
@@ -18,6 +26,26 @@ bool InterruptRequested() { return interrupt_requested.load(std::memory_order_re
 
 void ThrowIfInterrupted() {
   if (InterruptRequested()) throw Interrupted();
+}
+
+void ClearInterrupt() { interrupt_requested.store(false); }
+
+ScopedInterruptHandler::ScopedInterruptHandler() {
+  const std::lock_guard<std::mutex> lock(scope_mutex);
+  if (scope_count++ > 0) return;
+  ClearInterrupt();
+  struct sigaction action = {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &previous_int);
+  sigaction(SIGTERM, &action, &previous_term);
+}
+
+ScopedInterruptHandler::~ScopedInterruptHandler() {
+  const std::lock_guard<std::mutex> lock(scope_mutex);
+  if (--scope_count > 0) return;
+  sigaction(SIGINT, &previous_int, nullptr);
+  sigaction(SIGTERM, &previous_term, nullptr);
 }
 
 }  // namespace wt
