@@ -18,11 +18,18 @@ namespace py = pybind11;
 // A case as Python holds it: the tree it came from (a file or a dict), the --set overrides
 // applied since, and the case they resolve to.
 struct PyCase {
-  toml::table doc;
+  toml::table doc;                     // from a dict
+  std::string text;                    // from a file: its text (parsed again for each use, so
+                                       // that messages keep the file's line numbers)
   std::string source;                  // the file, or "<dict>"
-  bool from_file = false;              // source is a readable case file
+  bool from_file = false;
   std::vector<std::string> overrides;  // "key=value", as --set
   Case resolved;
+
+  // The tree before the overrides, with its source positions (a copied toml::table has none).
+  toml::table Tree() const { return from_file ? toml::parse(text, source) : doc; }
+  // The case of the tree with `with` applied, as LoadCase(source, with) resolves it.
+  Case Resolve(const std::vector<std::string>& with) const;
 };
 
 // Runs `work` without the GIL and with the project's Ctrl-C handler installed (restoring

@@ -3,7 +3,9 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -107,10 +109,13 @@ std::string ValueText(const py::handle& raw, const std::string& key, bool in_lis
 
 PyCase LoadPyCase(const std::string& path) {
   PyCase c;
-  c.doc = ReadTomlFile(path);
+  ReadTomlFile(path);  // the file's checks and messages
+  std::ifstream file(path, std::ios::binary);
+  c.text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  if (c.text.compare(0, 3, "\xEF\xBB\xBF") == 0) c.text.erase(0, 3);
   c.source = path;
   c.from_file = true;
-  c.resolved = CaseFromToml(c.doc, c.source);
+  c.resolved = c.Resolve({});
   return c;
 }
 
@@ -118,7 +123,7 @@ PyCase PyCaseFromDict(const py::dict& dict) {
   PyCase c;
   c.source = "<dict>";
   c.doc = TableFromDict(dict, c.source);
-  c.resolved = CaseFromToml(c.doc, c.source);
+  c.resolved = c.Resolve({});
   return c;
 }
 
@@ -127,7 +132,7 @@ PyCase PyCaseFromDict(const py::dict& dict) {
 void SetValue(PyCase& c, const std::string& key, const py::handle& value) {
   std::vector<std::string> overrides = c.overrides;
   overrides.push_back(key + "=" + ValueText(value, key));
-  c.resolved = CaseFromToml(c.doc, c.source, overrides);
+  c.resolved = c.Resolve(overrides);
   c.overrides = std::move(overrides);
 }
 
@@ -139,6 +144,10 @@ py::object GetValue(const PyCase& c, const std::string& key) {
 }
 
 }  // namespace
+
+Case PyCase::Resolve(const std::vector<std::string>& with) const {
+  return CaseFromToml(Tree(), source, with);
+}
 
 toml::table TableFromDict(const py::dict& dict, const std::string& source,
                           const std::string& prefix) {

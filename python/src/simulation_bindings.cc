@@ -46,7 +46,7 @@ std::shared_ptr<PyRun> Simulate(const PyCase& py_case,
   std::vector<std::string> overrides = py_case.overrides;
   if (solver) overrides.push_back("integration.solver=" + *solver);
   auto run = std::make_shared<PyRun>();
-  run->c = solver ? CaseFromToml(py_case.doc, py_case.source, overrides) : py_case.resolved;
+  run->c = solver ? py_case.Resolve(overrides) : py_case.resolved;
   RunReleased([&] {
     run->simulation = std::make_unique<Simulation>(run->c);
     if (!channels) {
