@@ -60,7 +60,7 @@ if(WHEELTRACK_BUILD_TESTS AND NOT WHEELTRACK_SANITIZE)
   set(WHEELTRACK_PYTEST_ENV
       PYTHONPATH=${PROJECT_BINARY_DIR}/python WHEELTRACK_BINARY=$<TARGET_FILE:wheeltrack>
       WHEELTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1)
-  foreach(suite api runs calibration cross_check)
+  foreach(suite api runs calibration cross_check examples docs)
     add_test(NAME Python.${suite}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${PROJECT_SOURCE_DIR}/tests/python/test_${suite}.py
