@@ -6,6 +6,13 @@
 # Installed:         cmake --install build --prefix P   ->   P/lib/python3/dist-packages/wheeltrack
 #                    (WHEELTRACK_PYTHON_INSTALL_DIR changes the folder under P)
 
+# The sanitizer build runs no Python (an ASan runtime in a module dlopened by python3 needs
+# LD_PRELOAD): nothing to build here.
+if(WHEELTRACK_SANITIZE)
+  message(STATUS "wheeltrack Python module: skipped in the sanitizer build")
+  return()
+endif()
+
 # PATH may hold a python3 without NumPy (pyenv): prefer Debian's unless the user chose one.
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -27,7 +34,8 @@ message(STATUS "wheeltrack Python module: ${Python3_EXECUTABLE} (NumPy ${Python3
 
 set(WHEELTRACK_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/wheeltrack)
 file(GLOB WHEELTRACK_PYTHON_BINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
-pybind11_add_module(wheeltrack_python MODULE ${WHEELTRACK_PYTHON_BINDINGS})
+# NO_EXTRAS: no link-time optimisation of the module (the static libraries are not built for it).
+pybind11_add_module(wheeltrack_python MODULE NO_EXTRAS ${WHEELTRACK_PYTHON_BINDINGS})
 target_link_libraries(wheeltrack_python PRIVATE wheeltrack_cli)
 target_include_directories(wheeltrack_python PRIVATE ${PROJECT_SOURCE_DIR}/src/cli
                                                      ${PROJECT_SOURCE_DIR}/src)
@@ -54,9 +62,9 @@ set(WHEELTRACK_PYTHON_INSTALL_DIR lib/python3/dist-packages
 install(TARGETS wheeltrack_python LIBRARY DESTINATION ${WHEELTRACK_PYTHON_INSTALL_DIR}/wheeltrack)
 install(FILES ${WHEELTRACK_PYTHON_FILES} DESTINATION ${WHEELTRACK_PYTHON_INSTALL_DIR}/wheeltrack)
 
-# pytest (python3-pytest) from ctest, in a few entries that run in parallel. Not in the sanitizer
-# build: ASan in a module dlopened by python3 needs LD_PRELOAD of the runtime.
-if(WHEELTRACK_BUILD_TESTS AND NOT WHEELTRACK_SANITIZE)
+# pytest (python3-pytest) from ctest, in a few entries that run in parallel.
+if(WHEELTRACK_BUILD_TESTS)
+  enable_testing()  # this folder is added before the top level enables testing
   set(WHEELTRACK_PYTEST_ENV
       PYTHONPATH=${PROJECT_BINARY_DIR}/python WHEELTRACK_BINARY=$<TARGET_FILE:wheeltrack>
       WHEELTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR} PYTHONDONTWRITEBYTECODE=1)

@@ -18,10 +18,10 @@ namespace py = pybind11;
 // A case as Python holds it: the tree it came from (a file or a dict), the --set overrides
 // applied since, and the case they resolve to.
 struct PyCase {
-  toml::table doc;                     // from a dict
-  std::string text;                    // from a file: its text (parsed again for each use, so
-                                       // that messages keep the file's line numbers)
-  std::string source;                  // the file, or "<dict>"
+  toml::table doc;     // from a dict
+  std::string text;    // from a file: its text (parsed again for each use, so
+                       // that messages keep the file's line numbers)
+  std::string source;  // the file, or "<dict>"
   bool from_file = false;
   std::vector<std::string> overrides;  // "key=value", as --set
   Case resolved;

@@ -23,7 +23,7 @@ py::object FromNode(const toml::node& node) {
   if (const auto* array = node.as_array()) {
     py::list list;
     for (const toml::node& element : *array) list.append(FromNode(element));
-    return std::move(list);
+    return list;
   }
   if (const auto* v = node.as_boolean()) return py::bool_(v->get());
   if (const auto* v = node.as_integer()) return py::int_(v->get());
@@ -169,10 +169,12 @@ py::dict DictFromTable(const toml::table& table) {
 }
 
 void BindCase(py::module_& m) {
-  py::class_<PyCase>(m, "Case", R"(A simulation case: every key of the case file (docs/config-reference.md),
+  py::class_<PyCase>(m, "Case",
+                     R"(A simulation case: every key of the case file (docs/config-reference.md),
 with its unit, default and range, checked as `wheeltrack simulate` checks it.)")
-      .def_static("load", &LoadPyCase, py::arg("path"),
-                  "Loads and validates a case file (TOML). Raises InputError with the CLI's message.")
+      .def_static(
+          "load", &LoadPyCase, py::arg("path"),
+          "Loads and validates a case file (TOML). Raises InputError with the CLI's message.")
       .def_static("from_dict", &PyCaseFromDict, py::arg("d"),
                   "A case from a dict shaped like the case file (sections as nested dicts, "
                   "[[...]] lists as lists of dicts); omitted keys take their defaults. Raises "
@@ -185,20 +187,27 @@ with its unit, default and range, checked as `wheeltrack simulate` checks it.)")
       .def("get", &GetValue, py::arg("key"),
            "The resolved value of one key (e.g. 'vehicle.speed_kmh', in km/h), "
            "as case.resolved.toml holds it.")
-      .def("to_dict", [](const PyCase& c) { return DictFromTable(toml::parse(CaseToToml(c.resolved))); },
-           "The resolved case as a dict: every key (defaults included), in the case file's "
-           "units, as case.resolved.toml holds it; Case.from_dict gives the same case back.")
-      .def("to_toml", [](const PyCase& c) { return CaseToToml(c.resolved); },
-           "The resolved case as TOML text (case.resolved.toml).")
-      .def("copy", [](const PyCase& c) { return PyCase(c); }, "An independent copy.")
+      .def(
+          "to_dict",
+          [](const PyCase& c) { return DictFromTable(toml::parse(CaseToToml(c.resolved))); },
+          "The resolved case as a dict: every key (defaults included), in the case file's "
+          "units, as case.resolved.toml holds it; Case.from_dict gives the same case back.")
+      .def(
+          "to_toml", [](const PyCase& c) { return CaseToToml(c.resolved); },
+          "The resolved case as TOML text (case.resolved.toml).")
+      .def(
+          "copy", [](const PyCase& c) { return PyCase(c); }, "An independent copy.")
       .def("__copy__", [](const PyCase& c) { return PyCase(c); })
-      .def("__deepcopy__", [](const PyCase& c, py::dict) { return PyCase(c); }, py::arg("memo"))
-      .def_property_readonly("name", [](const PyCase& c) { return c.resolved.name; },
-                             "The case's name (key 'name').")
-      .def_property_readonly("source", [](const PyCase& c) { return c.source; },
-                             "The file the case was loaded from, or '<dict>'.")
-      .def_property_readonly("overrides", [](const PyCase& c) { return c.overrides; },
-                             "The set() calls applied, as --set KEY=VALUE texts.")
+      .def(
+          "__deepcopy__", [](const PyCase& c, py::dict) { return PyCase(c); }, py::arg("memo"))
+      .def_property_readonly(
+          "name", [](const PyCase& c) { return c.resolved.name; }, "The case's name (key 'name').")
+      .def_property_readonly(
+          "source", [](const PyCase& c) { return c.source; },
+          "The file the case was loaded from, or '<dict>'.")
+      .def_property_readonly(
+          "overrides", [](const PyCase& c) { return c.overrides; },
+          "The set() calls applied, as --set KEY=VALUE texts.")
       .def("__repr__", [](const PyCase& c) {
         return "<wheeltrack.Case '" + c.resolved.name + "' from " + c.source + ", " +
                std::to_string(c.overrides.size()) + " override(s)>";

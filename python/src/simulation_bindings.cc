@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "base/errors.h"
@@ -102,8 +102,8 @@ std::vector<double> FrequencyGrid(double from_hz, double to_hz, int points,
   std::vector<double> f(points);
   for (int i = 0; i < points; ++i) {
     const double t = static_cast<double>(i) / (points - 1);
-    f[i] = spacing == "log" ? from_hz * std::pow(to_hz / from_hz, t)
-                            : from_hz + (to_hz - from_hz) * t;
+    f[i] =
+        spacing == "log" ? from_hz * std::pow(to_hz / from_hz, t) : from_hz + (to_hz - from_hz) * t;
   }
   f.back() = to_hz;
   return f;
@@ -146,9 +146,8 @@ py::dict Receptance(const PyCase& py_case, const std::string& excite,
     py::array_t<std::complex<double>> column(static_cast<py::ssize_t>(f.size()));
     auto out = column.mutable_unchecked<1>();
     for (size_t i = 0; i < f.size(); ++i)
-      out(static_cast<py::ssize_t>(i)) =
-          FromReceptance(h(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(r)), f[i],
-                         quantity);
+      out(static_cast<py::ssize_t>(i)) = FromReceptance(
+          h(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(r)), f[i], quantity);
     values[py::str(responses[r].id())] = column;
   }
   py::dict out;
@@ -165,19 +164,21 @@ py::dict Receptance(const PyCase& py_case, const std::string& excite,
 void BindSimulation(py::module_& m) {
   py::class_<PyRun, std::shared_ptr<PyRun>>(m, "Result", "A finished run of the model.")
       .def_property_readonly(
-          "time", [](const py::object& self) { return View(self.cast<const PyRun&>().result.time, self); },
+          "time",
+          [](const py::object& self) { return View(self.cast<const PyRun&>().result.time, self); },
           "Output times (s), float64, read-only, no copy (every output.every-th step).")
       .def_property_readonly("channels", &Channels,
                              "dict: channel id (model/output_layout.h, e.g. "
                              "'rail_accel:node=71') -> float64 array over `time`, read-only, no "
                              "copy; units in `units`.")
-      .def_property_readonly("units", [](const PyRun& r) { return Units(r, false); },
-                             "dict: channel id -> unit ('m', 'm/s', 'm/s^2', 'N', ...).")
-      .def_property_readonly("labels", [](const PyRun& r) { return Units(r, true); },
-                             "dict: channel id -> CSV column name in the run folder.")
       .def_property_readonly(
-          "summary_json",
-          [](const PyRun& r) { return ToJson(SummaryJson(r.c, r.result.summary)); },
+          "units", [](const PyRun& r) { return Units(r, false); },
+          "dict: channel id -> unit ('m', 'm/s', 'm/s^2', 'N', ...).")
+      .def_property_readonly(
+          "labels", [](const PyRun& r) { return Units(r, true); },
+          "dict: channel id -> CSV column name in the run folder.")
+      .def_property_readonly(
+          "summary_json", [](const PyRun& r) { return ToJson(SummaryJson(r.c, r.result.summary)); },
           "summary.json's text (Result.summary is it parsed).")
       .def_property_readonly(
           "contact_force",

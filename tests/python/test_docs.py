@@ -53,3 +53,26 @@ def test_docstrings_are_there():
         assert getattr(wt.Case, member).__doc__, member
     for member in ("time", "channels", "units", "contact_force", "save"):
         assert getattr(wt.Result, member).__doc__, member
+
+
+def test_cmake_install_gives_an_importable_package(tmp_path):
+    """docs/python.md's install command: the package under P/lib/python3/dist-packages."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+    from conftest import BINARY
+    cmake = shutil.which("cmake")
+    build = os.path.dirname(BINARY)
+    subprocess.run([cmake, "--install", build, "--prefix", str(tmp_path)], check=True,
+                   capture_output=True)
+    site = tmp_path / "lib" / "python3" / "dist-packages"
+    code = ("import wheeltrack as wt, sys; assert wt.__file__.startswith(sys.argv[1]); "
+            "print(wt.Case.load(sys.argv[2]).name)")
+    out = subprocess.run([sys.executable, "-c", code, str(site),
+                          str(SOURCE_DIR / "data" / "cases" / "twin-short.toml")],
+                         env=dict(os.environ, PYTHONPATH=str(site)), check=True,
+                         capture_output=True, text=True).stdout
+    assert out.strip() == "twin-short"
+    assert (site / "wheeltrack" / "py.typed").exists()
+    assert (site / "wheeltrack" / "__init__.pyi").exists()
