@@ -2,6 +2,7 @@
 the GIL released (two threads), Ctrl-C."""
 
 import filecmp
+import hashlib
 import json
 import os
 import signal
@@ -20,8 +21,9 @@ from conftest import BINARY, SOURCE_DIR, cli
 # Keys of summary.json that are wall-clock measurements, not results.
 TIMING_KEYS = {"wall_time_s"}
 # Two runs in two threads against the same two in sequence: the bound asserted when the machine
-# gives the threads two cores (process CPU time / wall time >= MIN_CORES_GIVEN; on a machine
-# busy with other jobs it does not, and the ratio says nothing about the GIL). Held GIL: ~1.0.
+# gives the threads two cores (process CPU time / wall time, and the same ratio of a GIL-free
+# hashlib control, >= MIN_CORES_GIVEN; on a machine busy with other jobs it does not, and the
+# ratio says nothing about the GIL). Held GIL: ~1.0.
 MIN_THREAD_SPEEDUP = 1.5
 MIN_CORES_GIVEN = 1.6
 # The main thread's longest pause while a run works in another thread, as a fraction of the
@@ -159,6 +161,13 @@ def test_the_gil_is_released_during_a_run(twin_case_file):
     assert longest < MAX_PAUSE_FRACTION * run
 
 
+def _control():
+    """Work that releases the GIL in the standard library (hashlib on 64 MB), as a measure of
+    what two threads of this process get from the machine now."""
+    data = b"x" * (64 << 20)
+    return lambda: hashlib.sha256(data).digest()
+
+
 def test_two_threads_run_in_parallel(twin_case_file):
     case = wt.Case.load(twin_case_file)
     case.set("simulation.duration", 0.07)  # ~0.3 s a run
@@ -166,12 +175,16 @@ def test_two_threads_run_in_parallel(twin_case_file):
     runs[0]()  # warm-up
     sequential = min(_timed(runs, False)[0] for _ in range(3))
     parallel, cores = min(_timed(runs, True) for _ in range(3))
+    control = [_control()] * 2
+    control_ratio = (min(_timed(control, False)[0] for _ in range(3)) /
+                     min(_timed(control, True)[0] for _ in range(3)))
     ratio = sequential / parallel
     print(f"\ntwo runs: sequential {sequential:.3f} s, two threads {parallel:.3f} s, "
-          f"ratio {ratio:.2f} (CPU/wall in the threads: {cores:.2f})")
-    if cores < MIN_CORES_GIVEN:
-        pytest.skip(f"the machine gave the two threads {cores:.2f} cores, not two (busy); "
-                    f"ratio {ratio:.2f}")
+          f"ratio {ratio:.2f} (CPU/wall in the threads: {cores:.2f}; hashlib in two threads: "
+          f"{control_ratio:.2f})")
+    if min(cores, control_ratio) < MIN_CORES_GIVEN:
+        pytest.skip(f"the machine gives two threads of this process {cores:.2f} cores (hashlib's "
+                    f"ratio {control_ratio:.2f}), not two: busy; simulate's ratio {ratio:.2f}")
     assert ratio >= MIN_THREAD_SPEEDUP
 
 
