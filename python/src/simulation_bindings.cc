@@ -114,7 +114,7 @@ py::dict Receptance(const PyCase& py_case, const std::string& excite,
                     const std::optional<std::vector<double>>& frequencies_hz, double from_hz,
                     double to_hz, int points, const std::string& spacing,
                     const std::string& quantity_name, int threads) {
-  const Case& c = py_case.resolved;
+  const Case c = py_case.resolved;  // a copy: another thread may set() the case meanwhile
   const FrfQuantity quantity = ParseFrfQuantity(quantity_name, "quantity", quantity_name);
   const std::vector<double> f =
       frequencies_hz ? *frequencies_hz : FrequencyGrid(from_hz, to_hz, points, spacing);
