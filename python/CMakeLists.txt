@@ -63,7 +63,12 @@ install(TARGETS wheeltrack_python LIBRARY DESTINATION ${WHEELTRACK_PYTHON_INSTAL
 install(FILES ${WHEELTRACK_PYTHON_FILES} DESTINATION ${WHEELTRACK_PYTHON_INSTALL_DIR}/wheeltrack)
 
 # pytest (python3-pytest) from ctest, in a few entries that run in parallel.
-if(WHEELTRACK_BUILD_TESTS)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, scipy, matplotlib"
+                RESULT_VARIABLE WHEELTRACK_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
+if(WHEELTRACK_BUILD_TESTS AND WHEELTRACK_PYTEST_MISSING)
+  message(STATUS "wheeltrack Python tests: skipped (python3-pytest, python3-scipy or "
+                 "python3-matplotlib not found; scripts/install-deps.sh installs them)")
+elseif(WHEELTRACK_BUILD_TESTS)
   enable_testing()  # this folder is added before the top level enables testing
   set(WHEELTRACK_PYTEST_ENV
       PYTHONPATH=${PROJECT_BINARY_DIR}/python WHEELTRACK_BINARY=$<TARGET_FILE:wheeltrack>
