@@ -25,10 +25,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Above this estimated CSV output a run says how much it will write (stderr, one line).
+// Above this estimated output a run says how much it will write (stderr, one line).
 constexpr double kOutputWarningBytes = 200e6;
 // Average bytes of one CSV number: 9 significant digits, sign, point, exponent, separator.
 constexpr double kBytesPerCsvNumber = 15.0;
+// Bytes of one number of channels.h5 before compression (float64): the estimate's upper bound.
+constexpr double kBytesPerHdf5Number = 8.0;
 
 std::string Gigabytes(double bytes) {
   std::ostringstream text;
@@ -37,10 +39,12 @@ std::string Gigabytes(double bytes) {
   return text.str();
 }
 
-// The CSV files of a run folder: rows (every output.every-th step) and columns, from the case's
-// output settings (model/run_output.cc writes them).
+// The channel files of a run folder (the CSVs, channels.h5 or both, by output.format): rows
+// (every output.every-th step) and columns, from the case's output settings
+// (model/run_output.cc writes them).
 struct OutputEstimate {
   double rows = 0, columns = 0, bytes = 0;
+  std::string what;  // "CSV", "HDF5 (before compression)", "CSV and HDF5 (...)"
 };
 
 OutputEstimate EstimateOutput(const Case& c) {
@@ -52,7 +56,13 @@ OutputEstimate EstimateOutput(const Case& c) {
               (c.track.discrete_supports ? c.output.sleepers.size() * (1 + layers) : 0.0) +
               2.0 * c.vehicle.masses.size() + 1 + 6 + 4;  // + contact.csv, the time columns
   const double snapshots = steps / std::max(1, c.output.load_distribution_every);
-  e.bytes = (e.rows * e.columns + snapshots * (c.contact.points + 2)) * kBytesPerCsvNumber;
+  const double numbers = e.rows * e.columns + snapshots * (c.contact.points + 2);
+  const bool csv = c.output.format != OutputFormat::kHdf5;
+  const bool hdf5 = c.output.format != OutputFormat::kCsv;
+  e.bytes = numbers * ((csv ? kBytesPerCsvNumber : 0.0) + (hdf5 ? kBytesPerHdf5Number : 0.0));
+  e.what = csv && hdf5 ? "CSV and HDF5 (HDF5 before compression)"
+           : hdf5      ? "HDF5 (before compression)"
+                       : "CSV";
   return e;
 }
 
@@ -61,16 +71,31 @@ void CheckOutputSize(const Case& c, const SimulateOptions& options) {
   const OutputEstimate e = EstimateOutput(c);
   std::ostringstream figures;
   figures.precision(10);
-  figures << "about " << Gigabytes(e.bytes) << " of CSV (" << e.rows << " rows x " << e.columns
-          << " columns)";
+  figures << "about " << Gigabytes(e.bytes) << " of " << e.what << " (" << e.rows << " rows x "
+          << e.columns << " columns)";
   if (e.bytes > options.max_output_gb * 1e9)
     throw InputError(options.case_file, "--max-output-gb",
                      "the run would write " + figures.str() + ", above the limit of " +
                          Gigabytes(options.max_output_gb * 1e9) +
                          "; raise output.every, shorten simulation.duration, list fewer "
-                         "output.rail_nodes, or raise --max-output-gb");
+                         "output.rail_nodes, set output.format = \"hdf5\", or raise "
+                         "--max-output-gb");
   if (e.bytes > kOutputWarningBytes)
     std::cerr << "wheeltrack: warning: the run will write " << figures.str() << "\n";
+}
+
+// The files of the run folder, for the last line of simulate.
+std::string RunFolderFiles(const Case& c) {
+  const std::string csvs = "rail.csv, track.csv, vehicle.csv, contact.csv, load_distribution.csv, ";
+  switch (c.output.format) {
+    case OutputFormat::kCsv:
+      return "summary.json, " + csvs + "wheel_profile.csv, case.resolved.toml";
+    case OutputFormat::kCsvAndHdf5:
+      return "summary.json, " + csvs + "channels.h5, wheel_profile.csv, case.resolved.toml";
+    case OutputFormat::kHdf5:
+      return "summary.json, channels.h5, wheel_profile.csv, case.resolved.toml";
+  }
+  return "";
 }
 
 // Refuses to start when the file system of `folder` has less free space than `bytes`.
@@ -99,9 +124,7 @@ int RunSimulate(const SimulateOptions& options) {
   staged.Commit();
   if (!options.quiet) {
     std::cout << BriefReport(c, result.summary);
-    std::cout << "results: " << staged.target().string() << "/ (summary.json, rail.csv, "
-              << "track.csv, vehicle.csv, contact.csv, load_distribution.csv, "
-                 "wheel_profile.csv, case.resolved.toml)\n";
+    std::cout << "results: " << staged.target().string() << "/ (" << RunFolderFiles(c) << ")\n";
   }
   return 0;
 }

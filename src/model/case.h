@@ -21,6 +21,13 @@ struct SimulationParams {
   double gravity = 9.81;    // m/s^2
 };
 
+// The files the channels go to (docs/user-guide.md, "The run folder").
+enum class OutputFormat {
+  kCsv,         // the channel CSVs
+  kCsvAndHdf5,  // the channel CSVs and channels.h5
+  kHdf5,        // channels.h5 instead of the channel CSVs
+};
+
 struct OutputParams {
   std::vector<int> rail_nodes = {31, 41, 51, 61, 71};  // 1-based node numbers
   std::vector<double> rail_positions;                  // m, extra rail points
@@ -28,6 +35,7 @@ struct OutputParams {
   int every = 1;                                       // write every n-th step
   double rail_accel_lowpass_hz = 5000;                 // Hz, 0 = off
   int load_distribution_every = 40;                    // steps between q(x) snapshots
+  OutputFormat format = OutputFormat::kCsv;
 };
 
 struct Case {

@@ -53,6 +53,17 @@ void DeclareOutput(Schema<Case>& s) {
       "output.load_distribution_every", Range::Closed(1, 1000000),
       "Steps between snapshots of q(x) in load_distribution.csv.",
       [](C & c) -> auto& { return c.output.load_distribution_every; });
+  s.Choice<OutputFormat>(
+      "output.format",
+      {{"csv", OutputFormat::kCsv},
+       {"csv+hdf5", OutputFormat::kCsvAndHdf5},
+       {"hdf5", OutputFormat::kHdf5}},
+      "The files of the channels: csv (rail.csv, track.csv, vehicle.csv, contact.csv, "
+      "load_distribution.csv; 9 significant digits), csv+hdf5 (the CSVs and channels.h5: one "
+      "group per CSV, full float64, compressed) or hdf5 (channels.h5 instead of the channel "
+      "CSVs, for long runs). summary.json, case.resolved.toml and wheel_profile.csv are always "
+      "written.",
+      [](C & c) -> auto& { return c.output.format; });
 }
 
 void DeclareTopLevel(Schema<Case>& s) {

@@ -8,6 +8,7 @@
 
 #include "base/errors.h"
 #include "base/interrupt.h"
+#include "io/channels_hdf5.h"
 #include "model/case_io.h"
 
 namespace wt {
@@ -108,30 +109,53 @@ nlohmann::json SummaryJson(const Case& c, const RunSummary& s) {
 
 std::string ToJson(const nlohmann::json& value) { return value.dump(4) + "\n"; }
 
+namespace {
+
+// load_distribution.csv's columns: the wheel position and q at each offset of the zone.
+std::vector<Channel> LoadDistributionChannels(const SimulationResult& result) {
+  std::vector<Channel> channels;
+  channels.push_back(Channel{"wheel_position", "m", result.load_wheel_positions});
+  for (size_t k = 0; k < result.load_offsets.size(); ++k) {
+    Channel ch;
+    std::ostringstream name;
+    name << "q_at_" << result.load_offsets[k] * 1000 << "mm";
+    ch.name = name.str();
+    ch.unit = "N/m";
+    ch.values.resize(result.load_values.size());
+    for (size_t i = 0; i < result.load_values.size(); ++i) ch.values[i] = result.load_values[i][k];
+    channels.push_back(std::move(ch));
+  }
+  return channels;
+}
+
+// "rail.csv" -> "rail".
+std::string Stem(const std::string& file) { return fs::path(file).stem().string(); }
+
+}  // namespace
+
 void WriteRunFolder(const fs::path& folder, const Case& c, const Simulation& sim,
                     const SimulationResult& result) {
   WriteText(folder / "summary.json", ToJson(SummaryJson(c, result.summary)));
   WriteText(folder / "case.resolved.toml", CaseToToml(c));
+  const bool csv = c.output.format != OutputFormat::kHdf5;
+  const bool hdf5 = c.output.format != OutputFormat::kCsv;
+  const std::vector<Channel> load =
+      result.load_values.empty() ? std::vector<Channel>{} : LoadDistributionChannels(result);
   // A signal stops the writing between files (the caller removes the staged folder).
-  for (const ChannelGroup& g : result.groups) {
-    ThrowIfInterrupted();
-    WriteCsv(folder / g.file, result.time, g.channels);
-  }
-  if (!result.load_values.empty()) {
-    std::vector<Channel> channels;
-    channels.push_back(Channel{"wheel_position", "m", result.load_wheel_positions});
-    for (size_t k = 0; k < result.load_offsets.size(); ++k) {
-      Channel ch;
-      std::ostringstream name;
-      name << "q_at_" << result.load_offsets[k] * 1000 << "mm";
-      ch.name = name.str();
-      ch.unit = "N/m";
-      ch.values.resize(result.load_values.size());
-      for (size_t i = 0; i < result.load_values.size(); ++i)
-        ch.values[i] = result.load_values[i][k];
-      channels.push_back(std::move(ch));
+  if (csv) {
+    for (const ChannelGroup& g : result.groups) {
+      ThrowIfInterrupted();
+      WriteCsv(folder / g.file, result.time, g.channels);
     }
-    WriteCsv(folder / "load_distribution.csv", result.load_times, channels);
+    if (!load.empty()) WriteCsv(folder / "load_distribution.csv", result.load_times, load);
+  }
+  if (hdf5) {
+    ThrowIfInterrupted();
+    std::vector<ChannelsHdf5GroupView> groups;
+    for (const ChannelGroup& g : result.groups)
+      groups.push_back({Stem(g.file), result.time, g.channels});
+    if (!load.empty()) groups.push_back({"load_distribution", result.load_times, load});
+    WriteChannelsHdf5(folder / kChannelsHdf5File, {WHEELTRACK_VERSION, c.name}, groups);
   }
   // Wheel radius profile, exact and Fourier (eq. 6), over the defect region and a full turn.
   const WheelProfile& p = sim.profile();

@@ -1,5 +1,5 @@
-// A simulation's run folder: summary.json, case.resolved.toml and the channel CSVs, staged
-// and written by io/run_folder.h.
+// A simulation's run folder: summary.json, case.resolved.toml, the channel CSVs and/or
+// channels.h5, staged and written by io/run_folder.h.
 #pragma once
 
 #include <filesystem>
@@ -19,8 +19,9 @@ nlohmann::json SummaryJson(const Case& c, const RunSummary& summary);
 // JSON text as the run folders hold it: indented by 4, keys sorted, a final newline.
 std::string ToJson(const nlohmann::json& value);
 
-// Everything of one simulation: summary.json, case.resolved.toml, the channel CSVs,
-// load_distribution.csv (distributed contact) and wheel_profile.csv.
+// Everything of one simulation: summary.json, case.resolved.toml, the channel CSVs and
+// load_distribution.csv (distributed contact), or channels.h5 instead of or besides them
+// (output.format), and wheel_profile.csv.
 void WriteRunFolder(const std::filesystem::path& folder, const Case& c, const Simulation& sim,
                     const SimulationResult& result);
 

@@ -14,6 +14,7 @@
 
 #include "base/errors.h"
 #include "base/format.h"
+#include "io/channels_hdf5.h"
 #include "model/case_io.h"
 #include "report/assets.h"
 #include "report/decimate.h"
@@ -247,6 +248,63 @@ std::vector<fs::path> CsvFiles(const fs::path& folder) {
       files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+namespace {
+
+// The channel CSVs output.format = "hdf5" leaves out.
+constexpr const char* kChannelCsvs[] = {"rail.csv", "track.csv", "vehicle.csv", "contact.csv"};
+
+// A group of channels.h5 as the table of its CSV: "time [s]", then "name [unit]" per channel.
+CsvTable GroupTable(const fs::path& file, const ChannelsHdf5Group& group) {
+  CsvTable table;
+  table.file = file;
+  table.rows = group.time.size();
+  table.columns.push_back({"time [" + group.time_unit + "]", "time", group.time_unit, group.time});
+  for (const Channel& c : group.channels)
+    table.columns.push_back({c.name + " [" + c.unit + "]", c.name, c.unit, c.values});
+  return table;
+}
+
+}  // namespace
+
+ChannelTables ReadChannelTables(const fs::path& folder) {
+  ChannelTables out;
+  std::error_code ec;
+  bool any_csv = false;
+  for (const char* name : kChannelCsvs) any_csv = any_csv || fs::exists(folder / name, ec);
+  const fs::path h5 = folder / kChannelsHdf5File;
+  if (!any_csv && fs::exists(h5, ec)) {
+    const ChannelsHdf5Content content = ReadChannelsHdf5(h5);
+    for (const ChannelsHdf5Group& group : content.groups) {
+      const std::string label = std::string(kChannelsHdf5File) + " /" + group.name;
+      if (group.name == "load_distribution") {
+        out.load_distribution = GroupTable(h5, group);
+        out.load_distribution_label = label;
+        continue;
+      }
+      CsvTable table = GroupTable(h5, group);
+      if (!IsTimeTable(table)) continue;
+      out.labels[group.name] = label;
+      out.time_tables.emplace(group.name, std::move(table));
+    }
+    return out;
+  }
+  for (const fs::path& file : CsvFiles(folder)) {
+    const std::string name = file.filename().string();
+    if (name == "wheel_profile.csv") continue;
+    if (name == "load_distribution.csv") {
+      out.load_distribution = ReadCsvTable(file);
+      out.load_distribution_label = name;
+      continue;
+    }
+    CsvTable table = ReadCsvTable(file);
+    if (!IsTimeTable(table)) continue;
+    const std::string stem = file.stem().string();
+    out.labels[stem] = name;
+    out.time_tables.emplace(stem, std::move(table));
+  }
+  return out;
 }
 
 }  // namespace wt::report

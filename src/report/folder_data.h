@@ -5,6 +5,8 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,5 +60,16 @@ std::vector<size_t> AllChannels(const CsvTable& table);
 bool IsTimeTable(const CsvTable& table);
 // The folder's .csv files, sorted by name.
 std::vector<std::filesystem::path> CsvFiles(const std::filesystem::path& folder);
+
+// The channels of a simulate folder: its channel CSVs, or, in a folder written with
+// output.format = "hdf5" (channels.h5 and none of rail.csv, track.csv, vehicle.csv,
+// contact.csv), the groups of channels.h5 as tables of the same columns.
+struct ChannelTables {
+  std::map<std::string, CsvTable> time_tables;  // by stem ("rail"), load_distribution aside
+  std::map<std::string, std::string> labels;    // by stem: "rail.csv" or "channels.h5 /rail"
+  std::optional<CsvTable> load_distribution;
+  std::string load_distribution_label;
+};
+ChannelTables ReadChannelTables(const std::filesystem::path& folder);
 
 }  // namespace wt::report

@@ -43,10 +43,9 @@ void LoadColumns(const CsvTable& table, std::vector<size_t>* q_columns,
 }
 
 // q(x) at t = 0 and at the row nearest each impact.
-Json LoadDistribution(const fs::path& file, const Json& summary) {
-  const CsvTable table = ReadCsvTable(file);
+Json LoadDistribution(const CsvTable& table, const std::string& label, const Json& summary) {
   Json out = Json::object();
-  out["file"] = file.filename().string();
+  out["file"] = label;
   out["rows"] = table.rows;
   const CsvColumn* position = table.Find("wheel_position");
   std::vector<size_t> q_columns;
@@ -186,18 +185,15 @@ Json SimulationData(const fs::path& folder, const ReportOptions& options) {
         nominal_radius = JsonNumberOr(JsonMember(f, "value"), NAN);
     data["parameters"] = std::move(parameters);
   }
-  // Time histories: every CSV with a time column, but the load distribution.
+  // Time histories: every CSV with a time column but the load distribution (or channels.h5's
+  // groups, in a folder without the channel CSVs).
+  ChannelTables channels = ReadChannelTables(folder);
   Json files = Json::object();
-  std::map<std::string, CsvTable> tables;
-  for (const fs::path& file : CsvFiles(folder)) {
-    const std::string name = file.filename().string();
-    if (name == "load_distribution.csv" || name == "wheel_profile.csv") continue;
-    CsvTable table = ReadCsvTable(file);
-    if (!IsTimeTable(table)) continue;
-    const std::string stem = file.stem().string();
+  const std::map<std::string, CsvTable>& tables = channels.time_tables;
+  for (const auto& [stem, table] : tables) {
     files[stem] =
         SeriesGroup(table, 0, table.rows, options.buckets, kTimeDigits, AllChannels(table));
-    tables.emplace(stem, std::move(table));
+    files[stem]["file"] = channels.labels[stem];
   }
   data["files"] = std::move(files);
   Json windows = Json::array();
@@ -209,8 +205,9 @@ Json SimulationData(const fs::path& folder, const ReportOptions& options) {
     windows.push_back(ImpactWindow(summary, impact, index, tables, options));
   }
   data["windows"] = std::move(windows);
-  if (fs::exists(folder / "load_distribution.csv"))
-    data["load_distribution"] = LoadDistribution(folder / "load_distribution.csv", summary);
+  if (channels.load_distribution)
+    data["load_distribution"] =
+        LoadDistribution(*channels.load_distribution, channels.load_distribution_label, summary);
   if (fs::exists(folder / "wheel_profile.csv"))
     data["wheel_profile"] = WheelProfile(folder / "wheel_profile.csv", nominal_radius);
   return data;

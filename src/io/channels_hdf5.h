@@ -1,0 +1,66 @@
+// A run's channels in one HDF5 file (channels.h5, output.format = "csv+hdf5" or "hdf5"): one
+// group per channel CSV ("/rail", "/track", ...), each with its own `time` dataset and one
+// float64 dataset per channel named by its CSV label, every dataset with a `unit` attribute;
+// the root holds the wheeltrack version, the case name and the layout's format_version.
+// Layout: docs/user-guide.md, "The run folder".
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "io/run_folder.h"
+
+namespace wt {
+
+inline constexpr const char* kChannelsHdf5File = "channels.h5";
+inline constexpr int kChannelsHdf5FormatVersion = 1;
+
+// One group of the file: a CSV's time column and channels (every channel as long as `time`).
+struct ChannelsHdf5GroupView {
+  std::string name;  // "rail": the CSV's stem
+  std::span<const double> time;
+  std::span<const Channel> channels;
+};
+
+// The root attributes.
+struct ChannelsHdf5Info {
+  std::string wheeltrack_version;
+  std::string case_name;
+  int format_version = kChannelsHdf5FormatVersion;
+};
+
+// Writes `path` (created or truncated) with `groups` in order. A group of at least
+// kChannelsHdf5ChunkRows rows is chunked and deflate-compressed; a shorter one is contiguous.
+// The file is built in memory (its compressed size) and then written whole. Throws InputError
+// naming the file and the reason (HDF5's, or the system's: "No space left on device").
+void WriteChannelsHdf5(const std::filesystem::path& path, const ChannelsHdf5Info& info,
+                       std::span<const ChannelsHdf5GroupView> groups);
+
+// Rows of one chunk (and the shortest compressed dataset): 64 KiB doubles, 512 KiB.
+inline constexpr size_t kChannelsHdf5ChunkRows = 65536;
+// Deflate level (docs/user-guide.md has the measurement behind it).
+inline constexpr int kChannelsHdf5DeflateLevel = 1;
+
+// A group read back: its time and its channels in the order they were written.
+struct ChannelsHdf5Group {
+  std::string name;
+  std::string time_unit;
+  std::vector<double> time;
+  std::vector<Channel> channels;
+};
+
+struct ChannelsHdf5Content {
+  ChannelsHdf5Info info;
+  std::vector<ChannelsHdf5Group> groups;  // in the order they were written
+
+  const ChannelsHdf5Group* Find(const std::string& name) const;
+};
+
+// Reads a file WriteChannelsHdf5 wrote. Throws InputError naming the file (and the object) when
+// it is not one: not HDF5, a missing attribute or `time`, a dataset that is not 1-D float64 or
+// not as long as the group's time.
+ChannelsHdf5Content ReadChannelsHdf5(const std::filesystem::path& path);
+
+}  // namespace wt
