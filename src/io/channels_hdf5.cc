@@ -142,20 +142,22 @@ void WriteDataset(hid_t group, const std::string& name, std::span<const double> 
   const hsize_t rows = values.size();
   const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose);
   const Handle creation(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (values.size() >= kChannelsHdf5ChunkRows) {
-    const hsize_t chunk = kChannelsHdf5ChunkRows;
+  if (values.size() >= kChannelsHdf5CompressedRows) {
+    const hsize_t chunk = std::min<hsize_t>(rows, kChannelsHdf5ChunkRows);
     H5Pset_chunk(creation.get(), 1, &chunk);
     H5Pset_shuffle(creation.get());  // bytes of equal significance together: deflates better
     H5Pset_deflate(creation.get(), kChannelsHdf5DeflateLevel);
   }
-  const Handle dataset = Require(Handle(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space.get(),
-                                                   H5P_DEFAULT, creation.get(), H5P_DEFAULT),
-                                        H5Dclose),
-                                 path, where, "cannot create the dataset");
+  Handle dataset = Require(Handle(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space.get(),
+                                             H5P_DEFAULT, creation.get(), H5P_DEFAULT),
+                                  H5Dclose),
+                           path, where, "cannot create the dataset");
   RequireOk(
       H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
       path, where, "cannot write the dataset");
   WriteStringAttribute(dataset.get(), "unit", unit, path, where);
+  // Closing writes the last chunks (compressed) of the dataset.
+  if (!dataset.Close()) Fail(path, where, "cannot write the dataset");
 }
 
 // A dataset or group name HDF5 takes as one link: not empty, no '/', not "." (the channel labels
@@ -191,9 +193,9 @@ void WriteChannelsHdf5(const fs::path& path, const ChannelsHdf5Info& info,
   std::string image;
   {
     const QuietHdf5Errors quiet;
-    // Built in memory (the core driver, no backing store), then written by WriteText: a full
-    // disk is then an errno of ours, not an HDF5 file that can neither flush nor close (the
-    // library would loop on it at exit).
+    // Built in memory (the core driver, no backing store), then written by WriteText: HDF5
+    // 1.10 writing to a full disk itself crashes or loops at exit; a failed POSIX write is a
+    // clean errno ("No space left on device").
     const Handle creation = OrderedCreation(H5P_FILE_CREATE);
     const Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     RequireOk(H5Pset_fapl_core(access.get(), kCoreIncrementBytes, false), path, "",

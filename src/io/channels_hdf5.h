@@ -31,16 +31,21 @@ struct ChannelsHdf5Info {
   int format_version = kChannelsHdf5FormatVersion;
 };
 
-// Writes `path` (created or truncated) with `groups` in order. A group of at least
-// kChannelsHdf5ChunkRows rows is chunked and deflate-compressed; a shorter one is contiguous.
-// The file is built in memory (its compressed size) and then written whole. Throws InputError
-// naming the file and the reason (HDF5's, or the system's: "No space left on device").
+// Writes `path` (created or truncated) with `groups` in order. A dataset of at least
+// kChannelsHdf5CompressedRows rows is chunked (kChannelsHdf5ChunkRows, or its length when
+// shorter), shuffled and deflated; a shorter one is contiguous.
+// The file is assembled in memory (its compressed size; twice that while it is copied out) and
+// written whole. Throws InputError naming the file (and the object) and the reason: HDF5's, or
+// the system's ("No space left on device").
 void WriteChannelsHdf5(const std::filesystem::path& path, const ChannelsHdf5Info& info,
                        std::span<const ChannelsHdf5GroupView> groups);
 
-// Rows of one chunk (and the shortest compressed dataset): 64 KiB doubles, 512 KiB.
+// Rows of one chunk: 64 Ki doubles, 512 KiB.
 inline constexpr size_t kChannelsHdf5ChunkRows = 65536;
-// Deflate level (docs/user-guide.md has the measurement behind it).
+// The shortest dataset compressed (8 KiB): below it, the chunk index costs more than it saves.
+inline constexpr size_t kChannelsHdf5CompressedRows = 1024;
+// Deflate level: levels 1 to 4 give files within 2 % of each other on the paper case, level 1
+// is the fastest (docs/user-guide.md, "channels.h5").
 inline constexpr int kChannelsHdf5DeflateLevel = 1;
 
 // A group read back: its time and its channels in the order they were written.

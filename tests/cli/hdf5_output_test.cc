@@ -107,6 +107,7 @@ TEST_F(OutputFormatRun, H5pyReadsEveryCsvChannel) {
       ASSERT_NE(d, nullptr) << name << ": " << column.name;
       EXPECT_EQ(d->dtype, "float64");
       EXPECT_EQ(d->unit, column.unit) << name << ": " << column.name;
+      EXPECT_EQ(d->compression, csv.rows >= kChannelsHdf5CompressedRows ? "gzip" : "") << name;
       ASSERT_EQ(d->values.size(), csv.rows) << name << ": " << column.name;
       for (size_t i = 0; i < csv.rows; ++i) {
         const double full = d->values[i], text = column.values[i];

@@ -89,7 +89,7 @@ TEST(ChannelsHdf5, H5pyReadsTheLayoutUnitsAndEveryBit) {
       EXPECT_EQ(d->shape, std::vector<long>{static_cast<long>(time->size())});
       EXPECT_EQ(d->unit, c.unit) << c.name;
       ExpectBitsEqual(d->values, c.values, c.name);
-      const bool long_one = time->size() >= kChannelsHdf5ChunkRows;
+      const bool long_one = time->size() >= kChannelsHdf5CompressedRows;
       EXPECT_EQ(d->chunk_rows, long_one ? static_cast<long>(kChannelsHdf5ChunkRows) : 0) << c.name;
       EXPECT_EQ(d->compression, long_one ? "gzip" : "") << c.name;
       EXPECT_EQ(d->compression_level, long_one ? kChannelsHdf5DeflateLevel : 0) << c.name;
