@@ -53,24 +53,33 @@ class OutputFormatRun : public testing::Test {
              {"csv", {"--set", "output.format=csv"}},
              {"both", {"--set", "output.format=csv+hdf5"}},
              {"hdf5", {"--set", "output.format=hdf5"}}}) {
-      std::vector<std::string> args = {"simulate", kTwinCase.string(), "--quiet"};
+      std::vector<std::string> args = {"simulate", kTwinCase.string()};
       args.insert(args.end(), extra.begin(), extra.end());
       args.insert(args.end(), {"--out", folder});
       const RunResult result = RunWheeltrack(args, scratch_->path());
       ASSERT_EQ(result.exit_code, 0) << folder << ": " << result.err;
+      results_line_[folder] = result.out.substr(result.out.find("results: "));
     }
   }
   static void TearDownTestSuite() { scratch_.reset(); }
   static fs::path Folder(const std::string& name) { return scratch_->path() / name; }
   static std::unique_ptr<ScratchDir> scratch_;
+  static std::map<std::string, std::string> results_line_;  // "results: DIR/ (files)"
 };
 std::unique_ptr<ScratchDir> OutputFormatRun::scratch_;
+std::map<std::string, std::string> OutputFormatRun::results_line_;
 
 TEST_F(OutputFormatRun, EachFormatWritesItsFiles) {
   EXPECT_EQ(Entries(Folder("default")), Union(kAlwaysWritten, kChannelCsvs));
   EXPECT_EQ(Entries(Folder("csv")), Entries(Folder("default")));
   EXPECT_EQ(Entries(Folder("both")), Union(Entries(Folder("default")), {"channels.h5"}));
   EXPECT_EQ(Entries(Folder("hdf5")), Union(kAlwaysWritten, {"channels.h5"}));
+  // The last line of simulate names the files written.
+  EXPECT_EQ(results_line_["default"].find("channels.h5"), std::string::npos);
+  EXPECT_NE(results_line_["both"].find("rail.csv"), std::string::npos);
+  EXPECT_NE(results_line_["both"].find("channels.h5"), std::string::npos);
+  EXPECT_EQ(results_line_["hdf5"].find("rail.csv"), std::string::npos);
+  EXPECT_NE(results_line_["hdf5"].find("channels.h5"), std::string::npos);
   // The marker lists channels.h5 (so that --overwrite may replace the folder).
   EXPECT_NE(ReadFile(Folder("hdf5") / ".wheeltrack-run.json").find("\"channels.h5\""),
             std::string::npos);
