@@ -7,11 +7,9 @@ on Ctrl-C with KeyboardInterrupt, leaving no half-written folder. docs/python.md
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 import tempfile
-from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -74,43 +72,28 @@ def receptance(case: Case, excite: str, respond: Union[str, Sequence[str], None]
         float(from_hz), float(to_hz), int(points), spacing, quantity, int(threads))
 
 
-def _case_file(case: Case, folder: str) -> tuple:
-    """(file, overrides) that `wheeltrack` loads as `case`: its own file and set() calls, or the
-    resolved case written into `folder` (a case from a dict)."""
-    if case.source != "<dict>":
-        return case.source, list(case.overrides)
-    path = os.path.join(folder, "case.resolved.toml")
-    Path(path).write_text(case.to_toml())
-    return path, []
-
-
-def _read_csv(path: str) -> Dict[str, np.ndarray]:
-    with open(path, newline="") as f:
-        header = next(csv.reader(f))
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    names = [h.split("[")[0].strip() for h in header]
-    return {name: np.ascontiguousarray(data[:, k]) for k, name in enumerate(names)}
-
-
 def synth(case: Case, channels: Mapping[str, str], rate_hz: float = 25600.0,
           noise_fraction: float = 0.0, offset_s: float = 0.0, seed: int = 1,
           out: Optional[str] = None, noise: float = 0.0,
           overwrite: bool = False) -> Dict[str, np.ndarray]:
-    """A synthetic measurement, as `wheeltrack synth` makes it (the same file, the same numbers).
+    """A synthetic measurement, as `wheeltrack synth` makes it (the same numbers).
 
     channels: {NAME: channel id}, e.g. {"s8": "rail_accel:node=71"}. rate_hz: sample rate (Hz).
     noise_fraction: white noise sd as a fraction of each channel's RMS; noise: absolute sd (the
     channel's unit). offset_s (s): measured time = model time - offset. seed: the noise's.
-    out: the CSV to write (None: none is kept). Returns {"time": s, NAME: values} as float64
-    arrays, read back from the CSV (9 significant digits, as `calibrate` reads it).
+    out: the CSV to write as `wheeltrack synth --out` writes it (None: no file). Returns
+    {"time": s, NAME: values} as float64 arrays at full precision (the CSV holds 9 significant
+    digits), and {"units": {NAME: unit}}.
     """
     specs = [f"{name}={channel}" for name, channel in channels.items()]
-    with tempfile.TemporaryDirectory(prefix="wheeltrack-synth-") as folder:
-        case_file, overrides = _case_file(case, folder)
-        target = out if out is not None else os.path.join(folder, "trace.csv")
-        _core._synth(case_file, overrides, specs, float(rate_hz), float(noise),
-                     float(noise_fraction), float(offset_s), int(seed), str(target), overwrite)
-        return _read_csv(str(target))
+    time, series = _core._synth(case, specs, float(rate_hz), float(noise), float(noise_fraction),
+                                float(offset_s), int(seed), "" if out is None else os.fspath(out),
+                                bool(overwrite))
+    trace: Dict[str, Any] = {"time": time}
+    for name, _, values in series:
+        trace[name] = values
+    trace["units"] = {name: unit for name, unit, _ in series}
+    return trace
 
 
 class Fit:
@@ -120,14 +103,16 @@ class Fit:
     case file's; "<column>.offset": s). parameter_names: in the spec's order. correlation:
     NumPy 2-D (parameter order). s2: residual variance factor 2 cost / (m - n). success:
     converged and the fit describes the data (calibrate's exit 0). warnings: list of str.
-    evaluations: {"parameters": (evaluations x parameters), "cost": (evaluations,),
-    "purpose": list of "residual" | "jacobian"} from evaluations.csv. summary: calibration.json
-    as a dict. exit_code: calibrate's (0, 4 not converged, 5 does not describe the data).
+    evaluations: {"parameters": (evaluations x parameters), "cost": (evaluations,), "wall_s",
+    "purpose": list of "residual" | "jacobian", "status"}: evaluations.csv's rows at full
+    precision. summary: calibration.json as a dict. exit_code: calibrate's (0, 4 not converged,
+    5 does not describe the data). folder: the folder written (out=), else None.
     """
 
-    def __init__(self, folder: str, exit_code: int) -> None:
-        self.summary: Dict[str, Any] = json.loads(Path(folder, "calibration.json").read_text())
-        self.exit_code = exit_code
+    def __init__(self, outcome: Dict[str, Any]) -> None:
+        self.summary: Dict[str, Any] = json.loads(outcome["result"])
+        self.exit_code: int = int(outcome["exit_code"])
+        self.folder: Optional[str] = outcome["folder"] or None
         params = self.summary["parameters"]
         self.parameter_names: List[str] = [p["name"] for p in params]
         self.values: Dict[str, float] = {p["name"]: p["value"] for p in params}
@@ -139,17 +124,10 @@ class Fit:
         self.success: bool = bool(self.summary["success"])
         self.warnings: List[str] = list(self.summary["warnings"])
         self.s2: float = float(self.summary.get("s2", float("nan")))
-        self.evaluations = self._read_evaluations(Path(folder, "evaluations.csv"))
-
-    def _read_evaluations(self, path: Path) -> Dict[str, Any]:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-        parameters = np.array([[float(r[name]) for name in self.parameter_names] for r in rows],
-                              dtype=float).reshape(len(rows), len(self.parameter_names))
-        cost = np.array([float(r["cost"]) if r["cost"] else np.nan for r in rows], dtype=float)
-        return {"parameters": parameters, "cost": cost,
-                "purpose": [r["purpose"] for r in rows],
-                "status": [r["status"] for r in rows]}
+        self.evaluations: Dict[str, Any] = {
+            "parameters": outcome["values"], "cost": outcome["cost"],
+            "wall_s": outcome["wall_s"], "purpose": list(outcome["purpose"]),
+            "status": list(outcome["status"])}
 
     def __repr__(self) -> str:
         body = ", ".join(f"{k}={v:.6g}" for k, v in self.values.items())
@@ -173,12 +151,11 @@ def calibrate(spec: Union[str, os.PathLike, Mapping[str, Any]],
             fd, spec_file = tempfile.mkstemp(prefix=".wheeltrack-spec-", suffix=".toml", dir=".")
             os.close(fd)
             _core._write_toml(dict(spec), spec_file)
-        with tempfile.TemporaryDirectory(prefix="wheeltrack-calibrate-") as scratch:
-            folder = str(out) if out is not None else os.path.join(scratch, "fit")
-            code = _core._calibrate(spec_file or os.fspath(spec), overrides, folder, overwrite)
-            if code < 0:
-                raise KeyboardInterrupt("calibration interrupted by a signal")
-            return Fit(folder, code)
+        outcome = _core._calibrate(spec_file or os.fspath(spec), overrides,
+                                   "" if out is None else os.fspath(out), overwrite)
+        if outcome["exit_code"] < 0:
+            raise KeyboardInterrupt("calibration interrupted by a signal")
+        return Fit(outcome)
     finally:
         if spec_file:
             os.remove(spec_file)

@@ -100,8 +100,11 @@ class Fit:
     s2: float
     """Residual variance factor 2 cost / (m - n) (1 when the noise sd is right)."""
     evaluations: Dict[str, Any]
-    """The evaluation log: 'parameters' (evaluations x parameters), 'cost' (0.5 |r|^2, NaN if
-    failed), 'purpose' and 'status' (lists of str)."""
+    """The evaluation log at full precision: 'parameters' (evaluations x parameters, physical
+    units), 'cost' (0.5 |r|^2, NaN if failed), 'wall_s' (s), 'purpose' and 'status' (lists of
+    str)."""
+    folder: Optional[str]
+    """The folder written (calibrate's out=), else None."""
 
 def simulate(case: Case, channels: Optional[Sequence[str]] = None,
              solver: Optional[str] = None) -> Result:
@@ -119,8 +122,9 @@ def synth(case: Case, channels: Mapping[str, str], rate_hz: float = 25600.0,
           noise_fraction: float = 0.0, offset_s: float = 0.0, seed: int = 1,
           out: Optional[str] = None, noise: float = 0.0,
           overwrite: bool = False) -> Dict[str, FloatArray]:
-    """A synthetic trace as `wheeltrack synth` makes it: {'time' (s), NAME: values}; rate_hz
-    (Hz), offset_s (s), noise (channel unit) or noise_fraction (of the RMS)."""
+    """A synthetic trace as `wheeltrack synth` makes it: {'time' (s), NAME: values at full
+    precision, 'units': {NAME: unit}}; rate_hz (Hz), offset_s (s), noise (channel unit) or
+    noise_fraction (of the RMS); out: also write the CSV (None: no file)."""
 
 def calibrate(spec: Union[str, os.PathLike, Mapping[str, Any]],
               set: Optional[Sequence[str]] = None, out: Optional[str] = None,

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "base/errors.h"
@@ -296,40 +297,33 @@ void WriteFittedFrf(const fs::path& folder, const FittedFrf& f) {
   WriteCsv(folder / ("fitted_" + f.name + ".csv"), f.frequency_hz, channels, "frequency [Hz]");
 }
 
-}  // namespace
-
-int RunCalibrateCommand(const CalibrateOptions& options) {
-  CalibrationSpec spec = LoadCalibrationSpec(options.spec_file, options.overrides);
-  const fs::path out = options.out.empty() ? fs::path("runs") / spec.name : fs::path(options.out);
-  CalibrationProblem problem(spec);
-  StagedDirectory staged(out, {options.overwrite, options.force_delete, "calibrate"});
-  std::cerr << "calibrate: " << problem.num_parameters() << " parameters, "
-            << problem.num_residuals() << " residuals, method "
-            << MethodName(problem.spec().optimizer.method) << "\n";
-  const CalibrationRun run = RunCalibration(problem);
+void WriteCalibrationFolder(const fs::path& folder, const CalibrationSpec& spec,
+                            const CalibrationProblem& problem, const CalibrationRun& run) {
   // Keys sorted at every level (nlohmann::json's std::map), as calibration.json always had them.
-  WriteText(staged.path() / "calibration.json", ToJson(nlohmann::json(ResultJson(problem, run))));
-  WriteEvaluations(staged.path() / "evaluations.csv", problem);
-  if (!run.best.u.empty()) {
-    for (const FittedChannel& f : problem.FittedTraces(run.best.u)) {
-      std::vector<Channel> channels = {{"measured", f.unit, f.measured},
-                                       {"simulated", f.unit, f.simulated},
-                                       {"residual", "sd", f.residual}};
-      WriteCsv(staged.path() / ("fitted_" + f.column + ".csv"), f.time, channels);
-    }
-    for (const FittedFrf& f : problem.FittedFrfs(run.best.u)) WriteFittedFrf(staged.path(), f);
-    for (const FittedDecayRate& d : problem.FittedDecayRates(run.best.u))
-      WriteCsv(staged.path() / ("fitted_" + d.name + ".csv"), d.centre_hz,
-               std::vector<Channel>{{"measured", "dB/m", d.measured}, {"fitted", "dB/m", d.fitted}},
-               "band_centre [Hz]");
-    WriteText(staged.path() / "case.fitted.toml", CaseToToml(problem.CaseAt(run.best.u)));
-    std::ostringstream seeded;
-    seeded << "# The spec " << spec.source
-           << " with every initial value at this fit: calibrate it again to restart from here.\n"
-           << CalibrationSpecSchema().Encode(problem.SpecAt(run.best.u)) << "\n";
-    WriteText(staged.path() / "spec.fitted.toml", seeded.str());
+  WriteText(folder / "calibration.json", ToJson(nlohmann::json(ResultJson(problem, run))));
+  WriteEvaluations(folder / "evaluations.csv", problem);
+  if (run.best.u.empty()) return;
+  for (const FittedChannel& f : problem.FittedTraces(run.best.u)) {
+    std::vector<Channel> channels = {{"measured", f.unit, f.measured},
+                                     {"simulated", f.unit, f.simulated},
+                                     {"residual", "sd", f.residual}};
+    WriteCsv(folder / ("fitted_" + f.column + ".csv"), f.time, channels);
   }
-  staged.Commit();
+  for (const FittedFrf& f : problem.FittedFrfs(run.best.u)) WriteFittedFrf(folder, f);
+  for (const FittedDecayRate& d : problem.FittedDecayRates(run.best.u))
+    WriteCsv(folder / ("fitted_" + d.name + ".csv"), d.centre_hz,
+             std::vector<Channel>{{"measured", "dB/m", d.measured}, {"fitted", "dB/m", d.fitted}},
+             "band_centre [Hz]");
+  WriteText(folder / "case.fitted.toml", CaseToToml(problem.CaseAt(run.best.u)));
+  std::ostringstream seeded;
+  seeded << "# The spec " << spec.source
+         << " with every initial value at this fit: calibrate it again to restart from here.\n"
+         << CalibrationSpecSchema().Encode(problem.SpecAt(run.best.u)) << "\n";
+  WriteText(folder / "spec.fitted.toml", seeded.str());
+}
+
+std::string ReportLines(const CalibrationSpec& spec, const CalibrationProblem& problem,
+                        const CalibrationRun& run, const std::string& folder) {
   std::ostringstream report;
   report << "calibration " << spec.name << ": " << run.best.termination << ", cost "
          << run.best.cost << ", " << problem.evaluations().size() << " evaluations, "
@@ -343,15 +337,57 @@ int RunCalibrateCommand(const CalibrateOptions& options) {
     if (h.found) report << "  " << h.line << "\n";
   }
   for (const std::string& w : run.analysis.warnings) report << "  warning: " << w << "\n";
-  report << "results: " << staged.target().string()
-         << "/ (calibration.json, evaluations.csv, fitted_*.csv, case.fitted.toml, "
-            "spec.fitted.toml)\n";
-  std::cout << report.str();
-  if (InterruptRequested()) return 130;
+  if (!folder.empty())
+    report << "results: " << folder
+           << "/ (calibration.json, evaluations.csv, fitted_*.csv, case.fitted.toml, "
+              "spec.fitted.toml)\n";
+  return report.str();
+}
+
+}  // namespace
+
+CalibrationOutcome Calibrate(const CalibrateOptions& options) {
+  CalibrationSpec spec = LoadCalibrationSpec(options.spec_file, options.overrides);
+  const fs::path out = options.out.empty() ? fs::path("runs") / spec.name : fs::path(options.out);
+  CalibrationProblem problem(spec);
+  std::optional<StagedDirectory> staged;
+  if (options.write_folder)
+    staged.emplace(out, StagingOptions{options.overwrite, options.force_delete, "calibrate"});
+  std::cerr << "calibrate: " << problem.num_parameters() << " parameters, "
+            << problem.num_residuals() << " residuals, method "
+            << MethodName(problem.spec().optimizer.method) << "\n";
+  const CalibrationRun run = RunCalibration(problem);
+  CalibrationOutcome outcome;
+  if (staged) {
+    WriteCalibrationFolder(staged->path(), spec, problem, run);
+    staged->Commit();
+    outcome.folder = staged->target().string();
+  }
+  outcome.result = nlohmann::json(ResultJson(problem, run));
+  for (const ParameterInfo& p : problem.parameters()) outcome.parameter_names.push_back(p.name);
+  for (const EvaluationRecord& r : problem.evaluations()) {
+    outcome.evaluation_values.push_back(r.physical);
+    outcome.evaluation_cost.push_back(std::isfinite(r.cost) ? r.cost : NAN);
+    outcome.evaluation_wall_s.push_back(r.wall_s);
+    outcome.evaluation_purpose.push_back(r.purpose);
+    outcome.evaluation_status.push_back(r.status);
+  }
+  outcome.report = ReportLines(spec, problem, run, outcome.folder);
   // docs/user-guide.md, "Exit codes": 4 not converged, 5 converged but the fit does not
   // describe the data (s^2 above the noise band, a parameter on a bound).
-  if (!(run.best.success && run.analysis.converged)) return kExitNotConverged;
-  return run.analysis.DescribesData() ? 0 : kExitFitDoesNotDescribeData;
+  if (InterruptRequested())
+    outcome.exit_code = 130;
+  else if (!(run.best.success && run.analysis.converged))
+    outcome.exit_code = kExitNotConverged;
+  else
+    outcome.exit_code = run.analysis.DescribesData() ? 0 : kExitFitDoesNotDescribeData;
+  return outcome;
+}
+
+int RunCalibrateCommand(const CalibrateOptions& options) {
+  const CalibrationOutcome outcome = Calibrate(options);
+  std::cout << outcome.report;
+  return outcome.exit_code;
 }
 
 }  // namespace wt::calib

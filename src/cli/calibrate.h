@@ -1,8 +1,11 @@
 // The calibrate and synth commands (cli/calibrate.cc, cli/synth.cc).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "io/run_folder.h"  // Channel
 
 namespace wt {
 struct Case;
@@ -16,7 +19,28 @@ struct CalibrateOptions {
   std::string out;
   bool overwrite = false;
   bool force_delete = false;  // --force-delete: replace any --out folder
+  bool write_folder = true;   // false: only the outcome (the Python module without out=)
 };
+
+// A calibration's outcome as values: what calibration.json and evaluations.csv hold, at full
+// precision.
+struct CalibrationOutcome {
+  nlohmann::json result;                     // calibration.json's content
+  std::vector<std::string> parameter_names;  // in the spec's order, as evaluations.csv's columns
+  // One row per evaluation, in the order of evaluations.csv: the physical parameter values,
+  // the cost (NaN when the simulation failed), the purpose ("residual", "jacobian") and status.
+  std::vector<std::vector<double>> evaluation_values;
+  std::vector<double> evaluation_cost, evaluation_wall_s;
+  std::vector<std::string> evaluation_purpose, evaluation_status;
+  std::string report;  // the lines `calibrate` prints on stdout
+  std::string folder;  // the folder written (empty with write_folder = false)
+  int exit_code = 0;   // calibrate's: 0, 4 (not converged), 5 (does not describe the data), 130
+};
+
+// Runs the spec and, with write_folder, writes its folder (staged). Prints only the optimiser's
+// progress lines on stderr. Throws InputError for a bad spec.
+CalibrationOutcome Calibrate(const CalibrateOptions& options);
+// Calibrate(), then the report on stdout; returns the exit code.
 int RunCalibrateCommand(const CalibrateOptions& options);
 
 struct SynthOptions {
@@ -43,6 +67,18 @@ struct SynthOptions {
   bool decay_rate = false;
 };
 int RunSynthCommand(const SynthOptions& options);
+
+// A synthetic trace (not an FRF): the channels' names, units and noisy values at `time`.
+struct SynthTrace {
+  std::vector<double> time;           // s, measured time
+  std::vector<Channel> channels;      // the NAMEs of options.channels, in their order
+  std::vector<double> rms, noise_sd;  // per channel, before the noise; the noise's sd
+};
+// The trace RunSynthCommand writes, as values (options.out is neither needed nor checked).
+// Throws InputError like CheckSynthOptions.
+SynthTrace MakeSynthTrace(const SynthOptions& options, const Case& c);
+// --out names a file that may be written (not a folder; existing only with overwrite).
+void CheckSynthOut(const SynthOptions& options);
 
 // Limits of synth's options (docs/reliability.md, "Input checks"): the offset lies below the
 // duration (the trace overlaps the window) and above -kSynthMaxLeadSeconds, and the trace's

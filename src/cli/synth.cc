@@ -267,25 +267,19 @@ long CheckSynthOptions(const SynthOptions& options, const Case& c) {
   return static_cast<long>(samples);
 }
 
-int RunSynthCommand(const SynthOptions& options) {
-  const Case c = LoadCase(options.case_file, options.overrides);
-  if (!options.frf_excite.empty()) return RunSynthFrf(options, c);
-  const long samples = CheckSynthOptions(options, c);
-  std::error_code ec;
-  if (fs::is_directory(options.out, ec))
-    throw InputError(options.out, "--out",
-                     "is a folder; name the CSV file to write (--overwrite replaces a file only)");
-  if (fs::exists(options.out) && !options.overwrite)
-    throw InputError(options.out, "--out", "the file exists; pass --overwrite");
+SynthTrace MakeSynthTrace(const SynthOptions& options, const Case& c) {
+  SynthOptions checked = options;
+  if (checked.out.empty()) checked.out = "-";  // the trace is returned, not written
+  const long samples = CheckSynthOptions(checked, c);
   const OutputDimensions dimensions = DimensionsOf(c);
   std::vector<SensorRequest> requests;
   for (const std::string& text : options.channels)
     requests.push_back({ParseChannel(text, dimensions), 0.4 * options.rate_hz});
   const SensorSeries series = SimulateSensors(c, requests);
-  std::vector<double> time, shifted;
-  MeasuredTimes(options, c.simulation.duration, samples, time, shifted);
+  SynthTrace trace;
+  std::vector<double> shifted;
+  MeasuredTimes(options, c.simulation.duration, samples, trace.time, shifted);
   std::mt19937 random(options.seed);
-  std::vector<Channel> channels;
   for (size_t k = 0; k < requests.size(); ++k) {
     std::vector<double> values = ResampleLinear(series.time, series.channel[k], shifted);
     double rms = 0;
@@ -299,14 +293,35 @@ int RunSynthCommand(const SynthOptions& options) {
       throw InputError(options.noise > 0 ? "--noise" : "--noise-fraction", requests[k].map.column,
                        "the noise sd " + FormatShortest(sd) +
                            " makes samples overflow to infinity; give a smaller one");
-    channels.push_back({requests[k].map.column, UnitOf(requests[k].map.output), values});
-    std::cerr << "synth: " << requests[k].map.column << ": rms " << rms << " "
-              << channels.back().unit << ", noise sd " << sd << "\n";
+    trace.channels.push_back({requests[k].map.column, UnitOf(requests[k].map.output), values});
+    trace.rms.push_back(rms);
+    trace.noise_sd.push_back(sd);
   }
+  return trace;
+}
+
+void CheckSynthOut(const SynthOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(options.out, ec))
+    throw InputError(options.out, "--out",
+                     "is a folder; name the CSV file to write (--overwrite replaces a file only)");
+  if (fs::exists(options.out) && !options.overwrite)
+    throw InputError(options.out, "--out", "the file exists; pass --overwrite");
+}
+
+int RunSynthCommand(const SynthOptions& options) {
+  const Case c = LoadCase(options.case_file, options.overrides);
+  if (!options.frf_excite.empty()) return RunSynthFrf(options, c);
+  CheckSynthOptions(options, c);
+  CheckSynthOut(options);
+  const SynthTrace trace = MakeSynthTrace(options, c);
+  for (size_t k = 0; k < trace.channels.size(); ++k)
+    std::cerr << "synth: " << trace.channels[k].name << ": rms " << trace.rms[k] << " "
+              << trace.channels[k].unit << ", noise sd " << trace.noise_sd[k] << "\n";
   const fs::path target = fs::absolute(options.out);
-  WriteCsvAtomically(target, time, channels);
-  std::cout << "synthetic trace: " << target.string() << " (" << time.size() << " rows, "
-            << channels.size() << " channels)\n";
+  WriteCsvAtomically(target, trace.time, trace.channels);
+  std::cout << "synthetic trace: " << target.string() << " (" << trace.time.size() << " rows, "
+            << trace.channels.size() << " channels)\n";
   return 0;
 }
 

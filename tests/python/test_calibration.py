@@ -23,6 +23,9 @@ def without_timing(value):
     return value
 
 
+CSV_ROUNDING = 5e-9  # relative rounding of evaluations.csv's 9 significant digits
+
+
 def test_calibrate_gives_the_clis_fit(tmp_path):
     cli_out = tmp_path / "cli"
     process = subprocess.Popen([BINARY, "calibrate", TWIN_SPEC, "--out", str(cli_out)],
@@ -47,8 +50,10 @@ def test_calibrate_gives_the_clis_fit(tmp_path):
     assert fit.evaluations["cost"].shape == (len(rows),)
     # The same evaluations; the Jacobian's columns run in parallel, so their order in the log
     # may differ between two runs.
-    cli_points = sorted(tuple(float(r[n]) for n in names) for r in rows)
-    assert sorted(map(tuple, fit.evaluations["parameters"].tolist())) == cli_points
+    # The CSV rounds to 9 significant digits; the arrays carry full precision.
+    cli_points = np.array(sorted(tuple(float(r[n]) for n in names) for r in rows))
+    points = np.array(sorted(map(tuple, fit.evaluations["parameters"].tolist())))
+    np.testing.assert_allclose(points, cli_points, rtol=CSV_ROUNDING, atol=0)
     # The truth of the twin (the spec's comment) within 3 SE.
     truth = {"track.support.pad_stiffness": 140e6, "track.support.pad_damping": 45e3,
              "track.support.ballast_stiffness[0]": 180e6, "wheel.defect.depth": 0.001,

@@ -111,6 +111,9 @@ def test_errors_are_exceptions(twin_case_file):
     assert issubclass(wt.InputError, ValueError)
 
 
+CSV_ROUNDING = 5e-9  # relative rounding of the CSV's 9 significant digits
+
+
 def test_synth_equals_the_clis_trace(twin_case_file, tmp_path):
     args = ["--rate", "25600", "--noise-fraction", "0.05", "--offset", "0.0008", "--seed", "3"]
     cli("synth", twin_case_file, "--channel", "s8=rail_accel:node=71", *args,
@@ -119,8 +122,11 @@ def test_synth_equals_the_clis_trace(twin_case_file, tmp_path):
                      noise_fraction=0.05, offset_s=0.0008, seed=3, out=str(tmp_path / "py.csv"))
     assert filecmp.cmp(tmp_path / "cli.csv", tmp_path / "py.csv", shallow=False)
     data = np.loadtxt(tmp_path / "cli.csv", delimiter=",", skiprows=1)
-    np.testing.assert_array_equal(trace["time"], data[:, 0])
-    np.testing.assert_array_equal(trace["s8"], data[:, 1])
+    # The arrays carry full precision; the CSV rounds to 9 significant digits (half a unit in
+    # the 9th digit, relative).
+    np.testing.assert_allclose(trace["time"], data[:, 0], rtol=CSV_ROUNDING, atol=0)
+    np.testing.assert_allclose(trace["s8"], data[:, 1], rtol=CSV_ROUNDING, atol=0)
+    assert trace["units"] == {"s8": "m/s^2"}
     kept = wt.synth(wt.Case.from_dict(wt.Case.load(twin_case_file).to_dict()),
                     {"s8": "rail_accel:node=71"}, noise_fraction=0.05, offset_s=0.0008, seed=3)
     np.testing.assert_array_equal(kept["s8"], trace["s8"])
