@@ -14,6 +14,7 @@
 #include "base/errors.h"
 #include "base/format.h"
 #include "bindings.h"
+#include "cli/frequency_commands.h"
 #include "frequency/frequency_response.h"
 #include "frequency/track_point.h"
 #include "io/run_folder.h"
@@ -88,25 +89,17 @@ py::dict Units(const PyRun& run, bool labels) {
   return units;
 }
 
-// The frequency grid of `wheeltrack receptance` (cli/receptance.cc, FrequencyGrid).
-std::vector<double> FrequencyGrid(double from_hz, double to_hz, int points,
-                                  const std::string& spacing) {
-  if (!(from_hz > 0.0) || !std::isfinite(from_hz))
-    throw InputError("from_hz", FormatShortest(from_hz), "must be a positive frequency (Hz)");
-  if (!(to_hz > from_hz) || !std::isfinite(to_hz))
-    throw InputError("to_hz", FormatShortest(to_hz),
-                     "must be above from_hz (" + FormatShortest(from_hz) + " Hz)");
-  if (points < 2) throw InputError("points", std::to_string(points), "must be at least 2");
-  if (spacing != "log" && spacing != "linear")
-    throw InputError("spacing", spacing, "expected log or linear");
-  std::vector<double> f(points);
-  for (int i = 0; i < points; ++i) {
-    const double t = static_cast<double>(i) / (points - 1);
-    f[i] =
-        spacing == "log" ? from_hz * std::pow(to_hz / from_hz, t) : from_hz + (to_hz - from_hz) * t;
+// Frequencies given by the caller: finite, > 0 and increasing, as a grid's are.
+void CheckFrequencies(const std::vector<double>& f) {
+  if (f.empty()) throw InputError("frequencies_hz", "", "give at least one frequency");
+  for (size_t i = 0; i < f.size(); ++i) {
+    if (!std::isfinite(f[i]) || !(f[i] > 0.0))
+      throw InputError("frequencies_hz", "[" + std::to_string(i) + "]",
+                       FormatShortest(f[i]) + " is not a positive frequency (Hz)");
+    if (i > 0 && !(f[i] > f[i - 1]))
+      throw InputError("frequencies_hz", "[" + std::to_string(i) + "]",
+                       "the frequencies must increase");
   }
-  f.back() = to_hz;
-  return f;
 }
 
 py::dict Receptance(const PyCase& py_case, const std::string& excite,
@@ -116,13 +109,15 @@ py::dict Receptance(const PyCase& py_case, const std::string& excite,
                     const std::string& quantity_name, int threads) {
   const Case c = py_case.resolved;  // a copy: another thread may set() the case meanwhile
   const FrfQuantity quantity = ParseFrfQuantity(quantity_name, "quantity", quantity_name);
-  const std::vector<double> f =
-      frequencies_hz ? *frequencies_hz : FrequencyGrid(from_hz, to_hz, points, spacing);
+  const std::vector<double> f = frequencies_hz
+                                    ? *frequencies_hz
+                                    : FrequencyGrid(from_hz, to_hz, points, spacing,
+                                                    {"from_hz", "to_hz", "points", "spacing"});
+  if (frequencies_hz) CheckFrequencies(f);
   const TrackPoint force = ParseTrackPoint(excite, "excite");
   std::vector<TrackPoint> responses;
   for (const std::string& r : respond) responses.push_back(ParseTrackPoint(r, "respond"));
   if (responses.empty()) responses.push_back(force);
-  constexpr size_t kChunk = 64;  // frequencies between two checks for Ctrl-C
   const Eigen::MatrixXcd h = RunReleased([&] {
     const TrackAtRest rest = SolveTrackAtRest(c.rail, c.track, c.simulation.gravity);
     const TrackFrequencyResponse response(c.rail, rest.linearized);
@@ -130,16 +125,7 @@ py::dict Receptance(const PyCase& py_case, const std::string& excite,
     std::vector<PointWeights> read;
     for (const TrackPoint& r : responses) read.push_back(WeightsOf(response.track(), r, "respond"));
     const int n = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-    Eigen::MatrixXcd result(static_cast<Eigen::Index>(f.size()),
-                            static_cast<Eigen::Index>(read.size()));
-    for (size_t start = 0; start < f.size(); start += kChunk) {
-      ThrowIfInterrupted();
-      const size_t count = std::min(kChunk, f.size() - start);
-      result.middleRows(static_cast<Eigen::Index>(start), static_cast<Eigen::Index>(count)) =
-          response.Receptance(w, read, std::span(f).subspan(start, count), n);
-    }
-    ThrowIfInterrupted();
-    return result;
+    return SolveInChunks(response, w, read, f, n);
   });
   py::dict values;
   for (size_t r = 0; r < responses.size(); ++r) {

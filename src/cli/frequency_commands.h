@@ -3,8 +3,11 @@
 // processed into an H1 FRF). Thin wrappers over the library, like commands.h.
 #pragma once
 
+#include <Eigen/Dense>
 #include <string>
 #include <vector>
+
+#include "frequency/frequency_response.h"
 
 namespace wt {
 
@@ -27,6 +30,23 @@ struct ReceptanceOptions {
   bool quiet = false;
 };
 int RunReceptance(const ReceptanceOptions& options);
+
+// The option names a frequency grid's errors give (the CLI's; the Python module's arguments).
+struct FrequencyGridNames {
+  const char* from = "--from";
+  const char* to = "--to";
+  const char* points = "--points";
+  const char* spacing = "--spacing";
+};
+// `points` frequencies (Hz) from from_hz to to_hz, "log" or "linear" spaced, the last exactly
+// to_hz. Throws InputError naming the option.
+std::vector<double> FrequencyGrid(double from_hz, double to_hz, int points,
+                                  const std::string& spacing, const FrequencyGridNames& names = {});
+// The receptances (m/N; rows: frequencies, columns: `read`) to a unit force at `force`, solved
+// in chunks with a Ctrl-C check between them (throws Interrupted).
+Eigen::MatrixXcd SolveInChunks(const TrackFrequencyResponse& response, const PointWeights& force,
+                               const std::vector<PointWeights>& read,
+                               const std::vector<double>& frequencies, int threads);
 
 struct HammerOptions {
   std::string case_file;

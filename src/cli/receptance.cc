@@ -33,46 +33,6 @@ int ThreadsOf(const ReceptanceOptions& o) {
   return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
 }
 
-// Frequencies solved between two checks for Ctrl-C (about 5 ms of work on the paper track on
-// one thread).
-constexpr size_t kChunk = 64;
-
-std::vector<double> FrequencyGrid(const ReceptanceOptions& o) {
-  const std::string source = o.case_file;
-  if (!(o.from_hz > 0.0) || !std::isfinite(o.from_hz))
-    throw InputError("--from", FormatShortest(o.from_hz), "must be a positive frequency (Hz)");
-  if (!(o.to_hz > o.from_hz) || !std::isfinite(o.to_hz))
-    throw InputError("--to", FormatShortest(o.to_hz),
-                     "must be above --from (" + FormatShortest(o.from_hz) + " Hz)");
-  if (o.points < 2) throw InputError("--points", std::to_string(o.points), "must be at least 2");
-  if (o.spacing != "log" && o.spacing != "linear")
-    throw InputError("--spacing", o.spacing, "expected log or linear");
-  std::vector<double> f(o.points);
-  for (int i = 0; i < o.points; ++i) {
-    const double t = static_cast<double>(i) / (o.points - 1);
-    f[i] = o.spacing == "log" ? o.from_hz * std::pow(o.to_hz / o.from_hz, t)
-                              : o.from_hz + (o.to_hz - o.from_hz) * t;
-  }
-  f.back() = o.to_hz;
-  return f;
-}
-
-// The receptances in chunks, checking for Ctrl-C between them.
-Eigen::MatrixXcd SolveInChunks(const TrackFrequencyResponse& response, const PointWeights& force,
-                               const std::vector<PointWeights>& read,
-                               const std::vector<double>& frequencies, int threads) {
-  Eigen::MatrixXcd h(static_cast<Eigen::Index>(frequencies.size()),
-                     static_cast<Eigen::Index>(read.size()));
-  for (size_t start = 0; start < frequencies.size(); start += kChunk) {
-    ThrowIfInterrupted();
-    const size_t count = std::min(kChunk, frequencies.size() - start);
-    h.middleRows(static_cast<Eigen::Index>(start), static_cast<Eigen::Index>(count)) =
-        response.Receptance(force, read, std::span(frequencies).subspan(start, count), threads);
-  }
-  ThrowIfInterrupted();
-  return h;
-}
-
 // receptance.csv columns: per response <id>.real, .imag, .magnitude [U] and .phase [deg].
 std::vector<Channel> FrfChannels(const std::vector<TrackPoint>& responses,
                                  const Eigen::MatrixXcd& h, const std::vector<double>& f,
@@ -217,7 +177,7 @@ int RunReceptance(const ReceptanceOptions& o) {
   // Nonlinear supports: the linear track of small motions about the rest state.
   const TrackAtRest rest = SolveTrackAtRest(c.rail, c.track, c.simulation.gravity);
   if (const std::string note = TrackAtRestNote(rest); !note.empty()) std::cerr << note << "\n";
-  const std::vector<double> frequencies = FrequencyGrid(o);
+  const std::vector<double> frequencies = FrequencyGrid(o.from_hz, o.to_hz, o.points, o.spacing);
   const FrfQuantity quantity = ParseFrfQuantity(o.quantity, "--quantity", o.quantity);
   const TrackPoint excite = ParseTrackPoint(o.excite, "--excite");
   std::vector<TrackPoint> responses;
@@ -288,6 +248,45 @@ int RunReceptance(const ReceptanceOptions& o) {
     PrintBrief(c.name, excite, responses.size(), frequencies.size(), o, solve_s, summary,
                decay ? &*decay : nullptr, staged.target());
   return 0;
+}
+
+std::vector<double> FrequencyGrid(double from_hz, double to_hz, int points,
+                                  const std::string& spacing, const FrequencyGridNames& names) {
+  if (!(from_hz > 0.0) || !std::isfinite(from_hz))
+    throw InputError(names.from, FormatShortest(from_hz), "must be a positive frequency (Hz)");
+  if (!(to_hz > from_hz) || !std::isfinite(to_hz))
+    throw InputError(
+        names.to, FormatShortest(to_hz),
+        std::string("must be above ") + names.from + " (" + FormatShortest(from_hz) + " Hz)");
+  if (points < 2) throw InputError(names.points, std::to_string(points), "must be at least 2");
+  if (spacing != "log" && spacing != "linear")
+    throw InputError(names.spacing, spacing, "expected log or linear");
+  std::vector<double> f(points);
+  for (int i = 0; i < points; ++i) {
+    const double t = static_cast<double>(i) / (points - 1);
+    f[i] =
+        spacing == "log" ? from_hz * std::pow(to_hz / from_hz, t) : from_hz + (to_hz - from_hz) * t;
+  }
+  f.back() = to_hz;
+  return f;
+}
+
+Eigen::MatrixXcd SolveInChunks(const TrackFrequencyResponse& response, const PointWeights& force,
+                               const std::vector<PointWeights>& read,
+                               const std::vector<double>& frequencies, int threads) {
+  // Frequencies solved between two checks for Ctrl-C (about 5 ms of work on the paper track on
+  // one thread).
+  constexpr size_t kChunk = 64;
+  Eigen::MatrixXcd h(static_cast<Eigen::Index>(frequencies.size()),
+                     static_cast<Eigen::Index>(read.size()));
+  for (size_t start = 0; start < frequencies.size(); start += kChunk) {
+    ThrowIfInterrupted();
+    const size_t count = std::min(kChunk, frequencies.size() - start);
+    h.middleRows(static_cast<Eigen::Index>(start), static_cast<Eigen::Index>(count)) =
+        response.Receptance(force, read, std::span(frequencies).subspan(start, count), threads);
+  }
+  ThrowIfInterrupted();
+  return h;
 }
 
 }  // namespace wt

@@ -102,6 +102,19 @@ def test_receptance_equals_the_clis_receptance_csv(tmp_path):
     assert result["unit"] == "m/N"
     with pytest.raises(wt.InputError, match="^respond: "):
         wt.receptance(wt.Case.load(case_file), "rail:node=156", "rail:node=99999")
+    # Given frequencies: the solve's values there; a NaN or a non-increasing list is refused
+    # (no silent NaN in the result).
+    given = wt.receptance(wt.Case.load(case_file), "rail:node=156",
+                          frequencies_hz=result["frequency_hz"][[3, 7]])
+    np.testing.assert_allclose(given["responses"]["rail:node=156"],
+                               result["responses"]["rail:node=156"][[3, 7]], rtol=1e-12)
+    for bad, why in (([100.0, float("nan")], r"\[1\]: nan is not a positive frequency"),
+                     ([200.0, 100.0], r"\[1\]: the frequencies must increase"),
+                     ([0.0], r"\[0\]: 0 is not a positive frequency")):
+        with pytest.raises(wt.InputError, match="^frequencies_hz: " + why):
+            wt.receptance(wt.Case.load(case_file), "rail:node=156", frequencies_hz=bad)
+    with pytest.raises(wt.InputError, match="^to_hz: 10: must be above from_hz"):
+        wt.receptance(wt.Case.load(case_file), "rail:node=156", from_hz=50, to_hz=10)
 
 
 def test_report_writes_the_clis_report(twin_case_file, tmp_path):
