@@ -32,7 +32,11 @@ double EstimateMemoryBytes(const Case& c) {
                           12;
   const double records = steps / c.output.every * channels * 8 + steps * 4 * 8;
   const double snapshots = steps / c.output.load_distribution_every * c.contact.points * 8;
-  return responses + matrices + records + snapshots;
+  // channels.h5 is built in memory before it is written (io/channels_hdf5.h): at most the
+  // uncompressed numbers, and as much again while the file image is copied out.
+  const double hdf5_image =
+      c.output.format == OutputFormat::kCsv ? 0.0 : 2.0 * (records + snapshots);
+  return responses + matrices + records + snapshots + hdf5_image;
 }
 
 namespace {

@@ -381,6 +381,20 @@ TEST(IoCaseValidate, HugeElementCountIsRefusedWithAMemoryEstimate) {
   EXPECT_GT(EstimateMemoryBytes(smaller), EstimateMemoryBytes(Case{}));
 }
 
+TEST(IoCaseValidate, TheMemoryEstimateCountsTheInMemoryHdf5File) {
+  // channels.h5 is built in memory (io/channels_hdf5.h): up to twice the recorded numbers more.
+  Case c;
+  c.simulation.duration = 2.0;  // records dominate the estimate
+  const double csv = EstimateMemoryBytes(c);
+  c.output.format = OutputFormat::kHdf5;
+  const double hdf5 = EstimateMemoryBytes(c);
+  c.output.format = OutputFormat::kCsvAndHdf5;
+  EXPECT_EQ(EstimateMemoryBytes(c), hdf5);
+  const double steps = std::ceil(c.simulation.duration / c.simulation.time_step);
+  EXPECT_GT(hdf5 - csv, 2.0 * steps * 8 * 20) << "at least twice 20 channels of 8 bytes a step";
+  EXPECT_LT(hdf5, 3.0 * csv) << "twice the records at most";
+}
+
 TEST(IoCaseValidate, ImpossibleFlatFailsInLoadCaseNotInTheSimulation) {
   // The WheelProfile constructor holds these checks; LoadCase must run them, so that the CLI
   // refuses the case before it makes an output folder.
