@@ -6,5 +6,5 @@ seconds=${1:-60}
 CXX=clang++ cmake -S . -B build-fuzz -DWHEELTRACK_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DWHEELTRACK_BUILD_TESTS=OFF -DWHEELTRACK_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_case_loader fuzz_trace_csv fuzz_spec_loader \
-  fuzz_synth_options fuzz_frf_csv
+  fuzz_synth_options fuzz_frf_csv fuzz_trace_mat fuzz_trace_hdf5
 tests/fuzz/run-fuzzers.sh build-fuzz "$seconds"

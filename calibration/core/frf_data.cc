@@ -6,6 +6,7 @@
 #include "base/errors.h"
 #include "base/format.h"
 #include "io/frf_csv.h"
+#include "io/measured_file.h"
 #include "model/track_at_rest.h"
 
 namespace wt::calib {
@@ -52,7 +53,7 @@ FrfMeasurements::FrfMeasurements(const std::vector<FrfSpec>& entries, const std:
   for (size_t i = 0; i < entries.size(); ++i) {
     const FrfSpec& spec = entries[i];
     const std::string where = "frf[" + std::to_string(i) + "]";
-    const FrfTable table = ReadFrfCsv(spec.file);
+    const FrfTable table = ReadMeasuredFrf(FrfRequestOf(spec));
     const FrfSeries* series = nullptr;
     if (spec.column.empty()) {
       if (table.series.size() != 1)

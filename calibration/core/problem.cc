@@ -66,7 +66,7 @@ void KeepSamplesInReach(const ChannelMap& map, const std::string& file, double d
 CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(spec)) {
   LoadBaseCase();
   AddModelParameters();
-  for (const TraceSpec& t : spec_.traces) traces_.push_back(ReadTraceCsv(t.file));
+  for (const TraceSpec& t : spec_.traces) traces_.push_back(ReadMeasuredTrace(TraceRequestOf(t)));
   for (size_t ti = 0; ti < spec_.traces.size(); ++ti)
     for (const ChannelMap& map : spec_.traces[ti].channels) AddChannel(traces_[ti], map);
   traces_.clear();  // each channel keeps its samples in reach of the window (channels_)

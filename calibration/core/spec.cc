@@ -67,8 +67,18 @@ std::shared_ptr<const Schema<ChannelMap>> ChannelSchema() {
   auto s = std::make_shared<Schema<ChannelMap>>();
   using C = ChannelMap;
   s->Text(
-      "column", "Column name in the CSV header (without the unit).",
+      "column", "Column name in the CSV header (without the unit); the channel's name.",
       [](C & c) -> auto& { return c.column; });
+  s->Text(
+      "variable",
+      ".mat/HDF5: the variable (a struct field as meas.s8) or dataset path (/sensors/s8); "
+      "default: column.",
+      [](C & c) -> auto& { return c.variable; });
+  s->Text(
+      "unit",
+      ".mat/HDF5: the channel's unit (s, m, m/s, m/s^2, g, N, N/m, rad, -); default: the "
+      "dataset's unit attribute; both given must agree.",
+      [](C & c) -> auto& { return c.unit; });
   s->Choice<OutputKind>(
       "output",
       {{"rail_accel", OutputKind::kRailAccel},
@@ -112,11 +122,37 @@ std::shared_ptr<const Schema<ChannelMap>> ChannelSchema() {
   return s;
 }
 
+const std::vector<std::pair<std::string, MeasuredFormat>> kFormats = {
+    {"auto", MeasuredFormat::kAuto},
+    {"csv", MeasuredFormat::kCsv},
+    {"mat", MeasuredFormat::kMat},
+    {"hdf5", MeasuredFormat::kHdf5}};
+
 std::shared_ptr<const Schema<TraceSpec>> TraceSchema() {
   auto s = std::make_shared<Schema<TraceSpec>>();
   s->Text(
-      "file", "CSV file (time column first; header 'name [unit]'), relative to the spec.",
+      "file",
+      "CSV file (time column first; header 'name [unit]'), MATLAB .mat (v5, v7, v7.3) or HDF5 "
+      "file, relative to the spec.",
       [](TraceSpec & t) -> auto& { return t.file; });
+  s->Choice<MeasuredFormat>(
+      "format", kFormats, "File format; auto: by the extension (.csv, .mat, .h5, .hdf5).",
+      [](TraceSpec & t) -> auto& { return t.format; });
+  s->Text(
+      "time",
+      ".mat/HDF5: the time vector's variable or dataset (s); leave out for rate_hz (or a "
+      "rate_hz attribute on the datasets).",
+      [](TraceSpec & t) -> auto& { return t.time; });
+  s->OptionalReal(
+      "rate_hz", "Hz", Range::Positive(),
+      ".mat/HDF5 without time: the sample rate, t_i = start_s + i / rate_hz (default: the "
+      "datasets' rate_hz attribute).",
+      [](TraceSpec & t) -> auto& { return t.rate_hz; });
+  s->OptionalReal(
+      "start_s", "s", Range::Any(),
+      ".mat/HDF5 without time: the first sample's time (default: the datasets' start_s "
+      "attribute, else 0).",
+      [](TraceSpec & t) -> auto& { return t.start_s; });
   s->Tables<ChannelMap>(
       "channel", "Channels of this file and the outputs they measure.", ChannelSchema(),
       [](TraceSpec & t) -> auto& { return t.channels; });
@@ -153,11 +189,28 @@ std::shared_ptr<const Schema<FrfSpec>> FrfSchema() {
   s->Text(
       "file",
       "FRF CSV (\"frequency [Hz]\" first; \"<id>.real/.imag\" or \"<id>.magnitude/.phase\" "
-      "columns in m/N, m/s/N or m/s^2/N), relative to the spec.",
+      "columns in m/N, m/s/N or m/s^2/N), or a .mat or HDF5 file, relative to the spec.",
       [](F & f) -> auto& { return f.file; });
+  s->Choice<MeasuredFormat>(
+      "format", kFormats, "File format; auto: by the extension (.csv, .mat, .h5, .hdf5).",
+      [](F & f) -> auto& { return f.format; });
   s->Text(
-      "column", "The <id> of the FRF in the file (may be left out when the file holds one).",
+      "column",
+      "The <id> of the FRF in the file (CSV: may be left out when the file holds one; "
+      ".mat/HDF5: default the variable).",
       [](F & f) -> auto& { return f.column; });
+  s->Text(
+      "variable",
+      ".mat/HDF5: the complex FRF's variable (struct.field) or dataset path; default: column.",
+      [](F & f) -> auto& { return f.variable; });
+  s->Text(
+      "frequency", ".mat/HDF5: the frequency vector's variable or dataset (Hz; required).",
+      [](F & f) -> auto& { return f.frequency; });
+  s->Text(
+      "unit",
+      ".mat/HDF5: the FRF's unit, m/N, m/s/N or m/s^2/N (default: the dataset's unit "
+      "attribute; both given must agree).",
+      [](F & f) -> auto& { return f.unit; });
   s->Text(
       "excite", "Track point of the force: rail:node=N, rail:x=X, sleeper:S, ballast:S:layer=L.",
       [](F & f) -> auto& { return f.excite; });
@@ -338,6 +391,35 @@ void AddOptimizerKeys(Schema<CalibrationSpec>& s) {
       [](S & c) -> auto& { return c.optimizer.bound_tolerance; });
 }
 
+// The format of a [[trace]] (resolved from the extension) and the keys that belong to it: a CSV
+// names its columns and units in its header, a .mat or HDF5 file needs its time base.
+void CheckTraceFormat(const std::string& path, size_t i, TraceSpec& t) {
+  const std::string where = "trace[" + std::to_string(i) + "]";
+  t.format = ResolveMeasuredFormat(t.format, t.file, path, where + ".format");
+  if (t.format == MeasuredFormat::kCsv) {
+    for (const auto& [key, given] :
+         {std::pair{"time", !t.time.empty()}, std::pair{"rate_hz", t.rate_hz.has_value()},
+          std::pair{"start_s", t.start_s.has_value()}})
+      if (given)
+        throw InputError(path, where + "." + key,
+                         "only for .mat and HDF5 files (a CSV has its time column)");
+    for (const ChannelMap& c : t.channels)
+      if (!c.variable.empty() || !c.unit.empty())
+        throw InputError(path, where + ".channel." + c.column,
+                         std::string(c.unit.empty() ? "variable" : "unit") +
+                             " is only for .mat and HDF5 files (a CSV names its columns and "
+                             "units in its header)");
+    return;
+  }
+  if (!t.time.empty() && (t.rate_hz || t.start_s))
+    throw InputError(path, where + (t.rate_hz ? ".rate_hz" : ".start_s"),
+                     "give either time (a time vector) or rate_hz and start_s, not both");
+  for (const ChannelMap& c : t.channels)
+    if (c.column.empty())
+      throw InputError(path, where + ".channel.column",
+                       "name the channel (column; also its default variable)");
+}
+
 // An [[frf]] entry: its file (made absolute), points, band and noise.
 void CheckFrf(const std::string& path, size_t i, FrfSpec& f,
               const std::function<std::string(const std::string&)>& resolve) {
@@ -351,12 +433,48 @@ void CheckFrf(const std::string& path, size_t i, FrfSpec& f,
   if (f.residual == FrfResidual::kMagnitudePhase && f.noise_sd > 0 && !(f.phase_noise_deg > 0))
     throw InputError(path, where + ".phase_noise_deg",
                      "magnitude_phase with noise_sd needs the phase noise sd too (> 0)");
+  f.format = ResolveMeasuredFormat(f.format, f.file, path, where + ".format");
+  const bool csv = f.format == MeasuredFormat::kCsv;
+  for (const auto& [key, given] :
+       {std::pair{"variable", !f.variable.empty()}, std::pair{"frequency", !f.frequency.empty()},
+        std::pair{"unit", !f.unit.empty()}})
+    if (csv && given)
+      throw InputError(path, where + "." + key,
+                       "only for .mat and HDF5 files (a CSV names its columns and units)");
+  if (!csv && f.frequency.empty())
+    throw InputError(path, where + ".frequency",
+                     "a .mat or HDF5 FRF needs the frequency vector's variable or dataset");
+  if (!csv && f.variable.empty() && f.column.empty())
+    throw InputError(path, where + ".variable", "name the FRF's variable or dataset");
 }
 
 }  // namespace
 
 bool IsLogByDefault(const std::string& key) {
   return key.find("stiffness") != std::string::npos || key.find("damping") != std::string::npos;
+}
+
+MeasuredTraceRequest TraceRequestOf(const TraceSpec& trace) {
+  MeasuredTraceRequest request;
+  request.file = trace.file;
+  request.format = trace.format;
+  request.time = trace.time;
+  request.rate_hz = trace.rate_hz;
+  request.start_s = trace.start_s;
+  for (const ChannelMap& c : trace.channels)
+    request.channels.push_back({c.column, c.variable, c.unit});
+  return request;
+}
+
+MeasuredFrfRequest FrfRequestOf(const FrfSpec& frf) {
+  MeasuredFrfRequest request;
+  request.file = frf.file;
+  request.format = frf.format;
+  request.id = frf.column;
+  request.variable = frf.variable;
+  request.frequency = frf.frequency;
+  request.unit = frf.unit;
+  return request;
 }
 
 const Schema<CalibrationSpec>& CalibrationSpecSchema() {
@@ -381,11 +499,13 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path,
     return std::filesystem::absolute(p.is_absolute() ? p : folder / p).lexically_normal().string();
   };
   spec.base_case = resolve(spec.base_case);
-  for (TraceSpec& t : spec.traces) {
+  for (size_t i = 0; i < spec.traces.size(); ++i) {
+    TraceSpec& t = spec.traces[i];
     if (t.file.empty()) throw InputError(path, "trace.file", "a trace needs a file");
     t.file = resolve(t.file);
     if (t.channels.empty())
       throw InputError(path, "trace.channel", t.file + ": map at least one channel");
+    CheckTraceFormat(path, i, t);
   }
   const std::vector<double>& bands = spec.optimizer.band_stages_hz;
   for (size_t i = 1; i < bands.size(); ++i)

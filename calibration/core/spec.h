@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "base/schema.h"
+#include "io/measured_file.h"
 
 namespace wt::calib {
 
@@ -39,7 +40,9 @@ enum class OutputKind {
 };
 
 struct ChannelMap {
-  std::string column;  // header name in the CSV
+  std::string column;    // header name in the CSV; the channel's name
+  std::string variable;  // .mat variable (struct.field) or HDF5 dataset path; empty: column
+  std::string unit;      // .mat/HDF5: the channel's unit (empty: the file's attribute)
   OutputKind output = OutputKind::kRailAccel;
   int node = 0;             // rail node (1-based), for rail outputs (or position >= 0)
   double position = -1.0;   // m, rail position instead of a node
@@ -53,8 +56,14 @@ struct ChannelMap {
   bool align_offset = true;  // Strategy::kStaged aligns a fitted offset before the fit
 };
 
+// A measured trace file (docs/calibration.md, "Measured data formats").
 struct TraceSpec {
-  std::string file;  // CSV, relative to the spec
+  std::string file;                               // CSV, .mat or HDF5, relative to the spec
+  MeasuredFormat format = MeasuredFormat::kAuto;  // resolved by LoadCalibrationSpec
+  // .mat/HDF5: the time vector's variable or dataset, or a sample rate and a start time.
+  std::string time;
+  std::optional<double> rate_hz;  // Hz
+  std::optional<double> start_s;  // s
   std::vector<ChannelMap> channels;
 };
 
@@ -74,10 +83,14 @@ enum class FrfResidual { kLogMagnitude, kComplex, kMagnitudePhase };
 // A measured frequency response ([[frf]]): column <column> of `file` (io/frf_csv.h), the
 // response at `respond` to a force at `excite` (track points, frequency/track_point.h).
 struct FrfSpec {
-  std::string file;     // CSV, relative to the spec
-  std::string column;   // the <id>; empty: the file's only FRF
-  std::string excite;   // e.g. "rail:node=156"
-  std::string respond;  // e.g. "sleeper:16"
+  std::string file;                               // CSV, .mat or HDF5, relative to the spec
+  MeasuredFormat format = MeasuredFormat::kAuto;  // resolved by LoadCalibrationSpec
+  std::string column;     // the <id>; empty: the file's only FRF (CSV) or the variable
+  std::string variable;   // .mat/HDF5: the complex FRF's variable or dataset; empty: column
+  std::string frequency;  // .mat/HDF5: the frequency vector's variable or dataset (Hz)
+  std::string unit;       // .mat/HDF5: m/N, m/s/N or m/s^2/N (empty: the file's attribute)
+  std::string excite;     // e.g. "rail:node=156"
+  std::string respond;    // e.g. "sleeper:16"
   FrfResidual residual = FrfResidual::kLogMagnitude;
   std::vector<double> band_hz;  // [lo, hi] Hz; empty = every frequency of the file
   // log_magnitude and the magnitude rows of magnitude_phase: the sd of ln|H| (the relative
@@ -173,5 +186,9 @@ std::string CalibrationReference();  // Markdown table of the spec keys
 std::string CalibrationReferenceDocument();
 
 bool IsLogByDefault(const std::string& key);
+
+// What the readers of io/measured_file.h need from a [[trace]] and an [[frf]].
+MeasuredTraceRequest TraceRequestOf(const TraceSpec& trace);
+MeasuredFrfRequest FrfRequestOf(const FrfSpec& frf);
 
 }  // namespace wt::calib
