@@ -151,7 +151,13 @@ Trace ReadMeasuredTrace(const MeasuredTraceRequest& r) {
   std::vector<std::string> names;  // variable or dataset per vector
   for (const MeasuredChannelRequest& c : r.channels) {
     const std::string& variable = c.variable.empty() ? c.name : c.variable;
-    if (trace.Find(c.name)) continue;  // the same column mapped to two outputs
+    if (const TraceChannel* seen = trace.Find(c.name)) {  // one column mapped to two outputs
+      const std::string& first = names[static_cast<size_t>(seen - trace.channels.data())];
+      if (first != variable)
+        throw InputError(r.file, variable,
+                         "the channel '" + c.name + "' is already read from '" + first + "'");
+      continue;
+    }
     vectors.push_back(file.Read(variable, VectorKind::kReal, r.max_samples));
     names.push_back(variable);
     const std::string unit = UnitOf(c.unit, vectors.back(), r.file, variable);

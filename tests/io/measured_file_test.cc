@@ -95,6 +95,20 @@ TEST_F(MeasuredTrace, TimeFromTheRateAndStartAttributes) {
   EXPECT_EQ(rated.time[10], -0.5 + 10 / 1000.0);
 }
 
+TEST_F(MeasuredTrace, OneColumnMappedTwiceIsReadOnceFromOneVariable) {
+  MeasuredTraceRequest r = Request(In("trace.h5"), "/sensors/s8", "/time");
+  r.channels.push_back(r.channels[0]);  // two outputs of one channel, as a spec may map
+  EXPECT_EQ(ReadMeasuredTrace(r).channels.size(), 1u);
+  r.channels[1].variable = "/rated/s8";
+  try {
+    ReadMeasuredTrace(r);
+    ADD_FAILURE() << "one channel read from two datasets";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              r.file + ": /rated/s8: the channel 's8' is already read from '/sensors/s8'");
+  }
+}
+
 TEST_F(MeasuredTrace, CsvGoesToTheCsvReader) {
   MeasuredTraceRequest r = Request(kTwinCsv, "ignored", "");
   const Trace trace = ReadMeasuredTrace(r);
