@@ -12,12 +12,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
 #include <string>
 #include <string_view>
 
 #include "base/errors.h"
 #include "fuzz_support.h"
 #include "io/measured_file.h"
+#include "io/measured_vector.h"
 
 namespace wt::fuzz {
 

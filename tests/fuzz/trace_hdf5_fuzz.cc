@@ -136,7 +136,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   {
     const std::lock_guard<std::mutex> lock(wt::Hdf5Lock());
     wt::SilenceHdf5Errors();
-    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // Built in memory, written to the file once at close (the core driver's backing store):
+    // several times faster than the default driver's many small writes.
+    const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_core(access, 64 * 1024, 1);
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+    H5Pclose(access);
     if (file < 0) return 0;
     const hid_t create_groups = H5Pcreate(H5P_LINK_CREATE);
     H5Pset_create_intermediate_group(create_groups, 1);

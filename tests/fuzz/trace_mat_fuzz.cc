@@ -1,4 +1,4 @@
-// libFuzzer target: bytes -> a well-formed .mat file (v5, v7 compressed or v7.3, written with
+// libFuzzer target: bytes -> a well-formed .mat file (v5 or v7 compressed, written with
 // matio's API) of fuzzed variables -> wt::ReadMeasuredTrace and wt::ReadMeasuredFrf.
 //
 // The bytes choose each variable's name, class (every numeric class, logical, char, struct),
@@ -27,12 +27,13 @@ struct ClassInfo {
   matio_types data_type;
   size_t size;
 };
-const ClassInfo kClasses[] = {{MAT_C_DOUBLE, MAT_T_DOUBLE, 8}, {MAT_C_SINGLE, MAT_T_SINGLE, 4},
-                              {MAT_C_INT8, MAT_T_INT8, 1},     {MAT_C_UINT8, MAT_T_UINT8, 1},
-                              {MAT_C_INT16, MAT_T_INT16, 2},   {MAT_C_UINT16, MAT_T_UINT16, 2},
-                              {MAT_C_INT32, MAT_T_INT32, 4},   {MAT_C_UINT32, MAT_T_UINT32, 4},
-                              {MAT_C_INT64, MAT_T_INT64, 8},   {MAT_C_UINT64, MAT_T_UINT64, 8},
-                              {MAT_C_CHAR, MAT_T_UINT8, 1}};
+const ClassInfo kClasses[] = {
+    {MAT_C_DOUBLE, MAT_T_DOUBLE, 8}, {MAT_C_SINGLE, MAT_T_SINGLE, 4},
+    {MAT_C_INT8, MAT_T_INT8, 1},     {MAT_C_UINT8, MAT_T_UINT8, 1},
+    {MAT_C_INT16, MAT_T_INT16, 2},   {MAT_C_UINT16, MAT_T_UINT16, 2},
+    {MAT_C_INT32, MAT_T_INT32, 4},   {MAT_C_UINT32, MAT_T_UINT32, 4},
+    {MAT_C_INT64, MAT_T_INT64, 8},   {MAT_C_UINT64, MAT_T_UINT64, 8},
+    {MAT_C_CHAR, MAT_T_UINT16, 2}};  // UTF-16 code units: matio writes v7.3 text as 16-bit
 
 template <class T>
 void Ramp(std::vector<uint8_t>& bytes, size_t n, double start, double step) {
@@ -80,7 +81,10 @@ matvar_t* Variable(FuzzedDataProvider& in, const char* name, int depth) {
   if (in.ConsumeBool()) std::swap(dims[0], dims[1]);
   const int rank = in.ConsumeIntegralInRange<int>(0, 8) == 0 ? 3 : 2;
   size_t n = dims[0] * dims[1] * (rank == 3 ? dims[2] : 1);
-  const bool complex = info.class_type != MAT_C_CHAR && in.ConsumeIntegralInRange<int>(0, 3) == 0;
+  // Never complex and empty: matio 1.5.23's Mat_VarCreate then keeps the caller's split
+  // pointer, and Mat_VarFree frees it (a writer-side quirk, not the reader's).
+  const bool complex =
+      n > 0 && info.class_type != MAT_C_CHAR && in.ConsumeIntegralInRange<int>(0, 3) == 0;
   const bool logical = info.class_type == MAT_C_UINT8 && in.ConsumeBool();
   std::vector<uint8_t> re = Elements(in, info, n),
                        im = complex ? Elements(in, info, n) : std::vector<uint8_t>{};
@@ -100,10 +104,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const wt::fuzz::InTarget in_target;
   FuzzedDataProvider in(data, size);
   static const std::string path = wt::fuzz::ScratchFile(".mat");
-  const int version = in.ConsumeIntegralInRange<int>(0, 2);
+  // v5 or v7 (zlib). Not v7.3: matio 1.5.23's v7.3 writer reads past the caller's buffer for
+  // some variables (found by this fuzzer within seconds, in Mat_VarWrite -> H5Dwrite); v7.3
+  // reading is tested on h5py's files (tests/io/measured_file_test.cc), and the reader's checks
+  // after matio are the same for every version.
+  const int version = in.ConsumeIntegralInRange<int>(0, 1);
   {
-    const std::lock_guard<std::mutex> lock(wt::Hdf5Lock());  // v7.3 writes through libhdf5
-    mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, version == 2 ? MAT_FT_MAT73 : MAT_FT_MAT5);
+    mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
     if (!mat) return 0;
     const int count = in.ConsumeIntegralInRange<int>(1, 4);
     for (int v = 0; v < count; ++v) {
