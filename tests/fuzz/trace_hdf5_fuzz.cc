@@ -13,12 +13,18 @@
 
 #include <cstdint>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "measured_fuzz_support.h"
 
 namespace {
+
+// Vector lengths: few, so that a time (or frequency) and its data often match. The first of
+// each list is what an exhausted input gets: a usable value, so that short inputs read.
+constexpr size_t kLengths[] = {40, 2, 5, 1, 0};
+constexpr size_t kShortExtents[] = {1, 2, 3, 0};
 
 const char* const kPaths[] = {"time", "x", "/g/x", "g", "f", "/g/h/y", "y", ""};
 const char* const kUnits[] = {"m/s^2", "g", "s", "Hz", "", "m/N", "furlong"};
@@ -53,24 +59,26 @@ hid_t TypeOf(int choice, bool* owned) {
   return t;
 }
 
-// n elements of `type`: raw bytes, or (doubles and pairs of doubles) a ramp.
-std::vector<uint8_t> Elements(FuzzedDataProvider& in, hid_t type, size_t n) {
-  const size_t size = H5Tget_size(type);
-  std::vector<uint8_t> bytes(n * size);
-  const bool ramp = in.ConsumeBool() && size % sizeof(double) == 0 &&
-                    H5Tget_class(type) != H5T_INTEGER && H5Tget_order(type) != H5T_ORDER_BE;
+// Writes the n elements of `dataset` (of `type`): raw bytes, or a ramp of doubles that HDF5
+// converts to a number type (a pair per element of a two-double compound).
+void WriteElements(FuzzedDataProvider& in, hid_t dataset, hid_t type, size_t n) {
+  if (n == 0) return;
+  const H5T_class_t type_class = H5Tget_class(type);
+  const bool pairs = type_class == H5T_COMPOUND;
+  const bool ramp =
+      in.ConsumeBool() && (type_class == H5T_INTEGER || type_class == H5T_FLOAT || pairs);
   if (!ramp) {
+    std::vector<uint8_t> bytes(n * H5Tget_size(type));
     const std::vector<uint8_t> raw = in.ConsumeBytes<uint8_t>(bytes.size());
     std::copy(raw.begin(), raw.end(), bytes.begin());
-    return bytes;
+    H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    return;
   }
   const double start = in.ConsumeIntegralInRange<int>(-5, 50) / 7.0;
   const double step = in.ConsumeIntegralInRange<int>(0, 3) / 3.0;
-  for (size_t k = 0; k < bytes.size() / sizeof(double); ++k) {
-    const double value = start + step * static_cast<double>(k);
-    std::memcpy(bytes.data() + k * sizeof(double), &value, sizeof(double));
-  }
-  return bytes;
+  std::vector<double> values(pairs ? 2 * n : n);
+  for (size_t k = 0; k < values.size(); ++k) values[k] = start + step * static_cast<double>(k);
+  H5Dwrite(dataset, pairs ? type : H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
 }
 
 void Attribute(FuzzedDataProvider& in, hid_t dataset, const char* name) {
@@ -101,13 +109,13 @@ void Attribute(FuzzedDataProvider& in, hid_t dataset, const char* name) {
   H5Sclose(space);
 }
 
-void Dataset(FuzzedDataProvider& in, hid_t file, hid_t create_groups) {
+// Writes one dataset; its path.
+std::string Dataset(FuzzedDataProvider& in, hid_t file, hid_t create_groups) {
   const char* path = kPaths[in.ConsumeIntegralInRange<size_t>(0, std::size(kPaths) - 2)];
   bool owned = false;
   const hid_t type = TypeOf(in.ConsumeIntegralInRange<int>(0, 16), &owned);
-  const int rank = in.ConsumeIntegralInRange<int>(-1, 3);  // -1: a null dataspace
-  hsize_t dims[3] = {in.ConsumeIntegralInRange<hsize_t>(0, 40),
-                     in.ConsumeIntegralInRange<hsize_t>(0, 3),
+  const int rank = in.PickValueInArray({1, 2, 0, -1, 3});  // -1: a null dataspace
+  hsize_t dims[3] = {in.PickValueInArray(kLengths), in.PickValueInArray(kShortExtents),
                      in.ConsumeIntegralInRange<hsize_t>(1, 2)};
   if (in.ConsumeBool()) std::swap(dims[0], dims[1]);
   const hid_t space = rank < 0    ? H5Screate(H5S_NULL)
@@ -118,13 +126,13 @@ void Dataset(FuzzedDataProvider& in, hid_t file, hid_t create_groups) {
   const hid_t dataset =
       H5Dcreate2(file, path, type, space, create_groups, H5P_DEFAULT, H5P_DEFAULT);
   if (dataset >= 0) {
-    const std::vector<uint8_t> bytes = Elements(in, type, n);
-    if (n > 0) H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    WriteElements(in, dataset, type, n);
     for (const char* name : kAttributes) Attribute(in, dataset, name);
     H5Dclose(dataset);
   }
   H5Sclose(space);
   if (owned) H5Tclose(type);
+  return path;
 }
 
 }  // namespace
@@ -132,7 +140,11 @@ void Dataset(FuzzedDataProvider& in, hid_t file, hid_t create_groups) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const wt::fuzz::InTarget in_target;
   FuzzedDataProvider in(data, size);
+  // The request's choices from their own generator, seeded first: the file's content takes
+  // the bytes that follow, and an exhausted input must not always name the same variables.
+  std::minstd_rand choose(in.ConsumeIntegral<uint32_t>());
   static const std::string path = wt::fuzz::ScratchFile(".h5");
+  std::vector<std::string> written;  // the datasets' paths
   {
     const std::lock_guard<std::mutex> lock(wt::Hdf5Lock());
     wt::SilenceHdf5Errors();
@@ -146,27 +158,29 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const hid_t create_groups = H5Pcreate(H5P_LINK_CREATE);
     H5Pset_create_intermediate_group(create_groups, 1);
     const int count = in.ConsumeIntegralInRange<int>(1, 4);
-    for (int d = 0; d < count; ++d) Dataset(in, file, create_groups);
+    for (int d = 0; d < count; ++d) written.push_back(Dataset(in, file, create_groups));
     H5Pclose(create_groups);
     H5Fclose(file);
   }
-  auto pick = [&](const auto& list) {
-    return std::string(list[in.ConsumeIntegralInRange<size_t>(0, std::size(list) - 1)]);
+  auto pick = [&](const auto& list) { return std::string(list[choose() % std::size(list)]); };
+  // Mostly a written dataset, so that the reads get past "no dataset".
+  auto path_of = [&] {
+    return choose() % 4 > 0 ? written[choose() % written.size()] : pick(kPaths);
   };
   wt::MeasuredTraceRequest trace;
   trace.file = path;
-  trace.time = pick(kPaths);
+  trace.time = choose() % 2 ? path_of() : "";
   if (in.ConsumeBool()) trace.rate_hz = in.ConsumeFloatingPoint<double>();
   if (in.ConsumeBool()) trace.start_s = in.ConsumeFloatingPoint<double>();
-  const int channels = in.ConsumeIntegralInRange<int>(1, 2);
+  const int channels = 1 + static_cast<int>(choose() % 2);
   for (int c = 0; c < channels; ++c)
-    trace.channels.push_back({pick(kPaths), pick(kPaths), pick(kUnits)});
+    trace.channels.push_back({pick(kPaths), path_of(), pick(kUnits)});
   wt::MeasuredFrfRequest frf;
   frf.file = path;
   frf.id = "H";
-  frf.variable = pick(kPaths);
-  frf.frequency = pick(kPaths);
-  frf.unit = pick(kUnits);
+  frf.variable = path_of();
+  frf.frequency = path_of();
+  frf.unit = choose() % 2 ? "m/N" : pick(kUnits);
   wt::fuzz::ReadAndCheck(trace, frf);
   return 0;
 }

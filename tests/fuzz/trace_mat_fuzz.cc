@@ -11,12 +11,18 @@
 
 #include <cstdint>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "measured_fuzz_support.h"
 
 namespace {
+
+// Vector lengths: few, so that a time (or frequency) and its data often match. The first of
+// each list is what an exhausted input gets: a usable value, so that short inputs read.
+constexpr size_t kLengths[] = {40, 2, 5, 1, 0};
+constexpr size_t kShortExtents[] = {1, 2, 3, 0};
 
 const char* const kNames[] = {"time", "x", "y", "meas", "f"};
 const char* const kPaths[] = {"time", "x", "y", "meas", "meas.x", "meas.y", "x.y", "f", ""};
@@ -76,10 +82,9 @@ matvar_t* Variable(FuzzedDataProvider& in, const char* name, int depth) {
     return s;
   }
   const ClassInfo& info = kClasses[in.ConsumeIntegralInRange<size_t>(0, std::size(kClasses) - 1)];
-  size_t dims[3] = {in.ConsumeIntegralInRange<size_t>(0, 3),
-                    in.ConsumeIntegralInRange<size_t>(0, 40), 2};
+  size_t dims[3] = {in.PickValueInArray(kShortExtents), in.PickValueInArray(kLengths), 2};
   if (in.ConsumeBool()) std::swap(dims[0], dims[1]);
-  const int rank = in.ConsumeIntegralInRange<int>(0, 8) == 0 ? 3 : 2;
+  const int rank = in.ConsumeIntegralInRange<int>(0, 8) == 8 ? 3 : 2;
   size_t n = dims[0] * dims[1] * (rank == 3 ? dims[2] : 1);
   // Never complex and empty: matio 1.5.23's Mat_VarCreate then keeps the caller's split
   // pointer, and Mat_VarFree frees it (a writer-side quirk, not the reader's).
@@ -103,6 +108,9 @@ matvar_t* Variable(FuzzedDataProvider& in, const char* name, int depth) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const wt::fuzz::InTarget in_target;
   FuzzedDataProvider in(data, size);
+  // The request's choices from their own generator, seeded first: the file's content takes
+  // the bytes that follow, and an exhausted input must not always name the same variables.
+  std::minstd_rand choose(in.ConsumeIntegral<uint32_t>());
   static const std::string path = wt::fuzz::ScratchFile(".mat");
   // v5 or v7 (zlib). Not v7.3: matio 1.5.23's v7.3 writer reads past the caller's buffer for
   // some variables (found by this fuzzer within seconds, in Mat_VarWrite -> H5Dwrite); v7.3
@@ -122,15 +130,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     Mat_Close(mat);
   }
-  auto pick = [&](const auto& list) {
-    return std::string(list[in.ConsumeIntegralInRange<size_t>(0, std::size(list) - 1)]);
-  };
+  auto pick = [&](const auto& list) { return std::string(list[choose() % std::size(list)]); };
   wt::MeasuredTraceRequest trace;
   trace.file = path;
-  trace.time = pick(kPaths);
+  trace.time = choose() % 2 ? pick(kPaths) : "";
   if (in.ConsumeBool()) trace.rate_hz = in.ConsumeFloatingPoint<double>();
   if (in.ConsumeBool()) trace.start_s = in.ConsumeFloatingPoint<double>();
-  const int channels = in.ConsumeIntegralInRange<int>(1, 2);
+  const int channels = 1 + static_cast<int>(choose() % 2);
   for (int c = 0; c < channels; ++c)
     trace.channels.push_back({pick(kNames), pick(kPaths), pick(kUnits)});
   wt::MeasuredFrfRequest frf;
@@ -138,7 +144,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   frf.id = "H";
   frf.variable = pick(kPaths);
   frf.frequency = pick(kPaths);
-  frf.unit = pick(kUnits);
+  frf.unit = choose() % 2 ? "m/N" : pick(kUnits);
   wt::fuzz::ReadAndCheck(trace, frf);
   return 0;
 }
