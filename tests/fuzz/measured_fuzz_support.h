@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <string>
@@ -23,13 +24,24 @@
 
 namespace wt::fuzz {
 
-// One file per process in /dev/shm (else $TMPDIR, else /tmp), overwritten by each input.
-inline std::string ScratchFile(const std::string& extension) {
-  const char* dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm"
-                    : std::getenv("TMPDIR")       ? std::getenv("TMPDIR")
-                                                  : "/tmp";
-  return std::string(dir) + "/wheeltrack-fuzz-" + std::to_string(getpid()) + extension;
-}
+// One file per process in /dev/shm (else $TMPDIR, else /tmp), overwritten by each input and
+// removed at exit (a static's destructor: libFuzzer ends with exit()).
+class ScratchFile {
+ public:
+  explicit ScratchFile(const std::string& extension) {
+    const char* dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm"
+                      : std::getenv("TMPDIR")       ? std::getenv("TMPDIR")
+                                                    : "/tmp";
+    path_ = std::string(dir) + "/wheeltrack-fuzz-" + std::to_string(getpid()) + extension;
+  }
+  ~ScratchFile() { std::remove(path_.c_str()); }
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 // An error is one line "file: ...", with a non-empty reason.
 inline void CheckMeasuredError(const InputError& e, const std::string& file) {

@@ -143,7 +143,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The request's choices from their own generator, seeded first: the file's content takes
   // the bytes that follow, and an exhausted input must not always name the same variables.
   std::minstd_rand choose(in.ConsumeIntegral<uint32_t>());
-  static const std::string path = wt::fuzz::ScratchFile(".h5");
+  static const wt::fuzz::ScratchFile scratch(".h5");
+  const std::string& path = scratch.path();
   std::vector<std::string> written;  // the datasets' paths
   {
     const std::lock_guard<std::mutex> lock(wt::Hdf5Lock());

@@ -111,7 +111,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The request's choices from their own generator, seeded first: the file's content takes
   // the bytes that follow, and an exhausted input must not always name the same variables.
   std::minstd_rand choose(in.ConsumeIntegral<uint32_t>());
-  static const std::string path = wt::fuzz::ScratchFile(".mat");
+  static const wt::fuzz::ScratchFile scratch(".mat");
+  const std::string& path = scratch.path();
   // v5 or v7 (zlib). Not v7.3: matio 1.5.23's v7.3 writer reads past the caller's buffer for
   // some variables (found by this fuzzer within seconds, in Mat_VarWrite -> H5Dwrite); v7.3
   // reading is tested on h5py's files (tests/io/measured_file_test.cc), and the reader's checks
