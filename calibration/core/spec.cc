@@ -484,7 +484,13 @@ const Schema<CalibrationSpec>& CalibrationSpecSchema() {
 
 CalibrationSpec LoadCalibrationSpec(const std::string& path,
                                     const std::vector<std::string>& overrides) {
-  toml::table doc = ReadTomlFile(path);
+  return CalibrationSpecFromToml(ReadTomlFile(path), path,
+                                 std::filesystem::path(path).parent_path().string(), overrides);
+}
+
+CalibrationSpec CalibrationSpecFromToml(toml::table doc, const std::string& path,
+                                        const std::string& relative_to,
+                                        const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("--set", o, "expected KEY=VALUE");
@@ -493,7 +499,7 @@ CalibrationSpec LoadCalibrationSpec(const std::string& path,
   CalibrationSpec spec;
   CalibrationSpecSchema().Decode(doc, spec, path, {"format_version", "base_case"});
   spec.source = path;
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  const std::filesystem::path folder(relative_to);
   auto resolve = [&](const std::string& file) {
     const std::filesystem::path p(file);
     return std::filesystem::absolute(p.is_absolute() ? p : folder / p).lexically_normal().string();

@@ -3,6 +3,8 @@
 // Every key is declared once in CalibrationSpecSchema() (spec.cc).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -181,6 +183,11 @@ const Schema<CalibrationSpec>& CalibrationSpecSchema();
 // Reads and validates a spec; paths become absolute (relative to the spec's folder).
 CalibrationSpec LoadCalibrationSpec(const std::string& path,
                                     const std::vector<std::string>& overrides = {});
+// The same from a tree (the Python module's dict): `source` names it in messages, relative
+// paths resolve against the folder `relative_to` ("" = the current directory).
+CalibrationSpec CalibrationSpecFromToml(toml::table doc, const std::string& source,
+                                        const std::string& relative_to,
+                                        const std::vector<std::string>& overrides = {});
 std::string CalibrationReference();  // Markdown table of the spec keys
 // docs/calibration-reference.md: a title, an introduction and the table.
 std::string CalibrationReferenceDocument();

@@ -4,7 +4,6 @@
 #include <pybind11/stl.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,10 +55,19 @@ py::tuple Synth(const PyCase& c, const std::vector<std::string>& channels, doubl
 // calibrate's outcome as a dict: "result" (calibration.json's text), "parameter_names",
 // "values" (evaluations x parameters), "cost", "wall_s", "purpose", "status", "exit_code"
 // (0, 4, 5; -1 when interrupted: its folder is complete, as the CLI's), "folder".
-py::dict Calibrate(const std::string& spec_file, const std::vector<std::string>& overrides,
+// `spec`: a spec file, or a dict shaped like one (its relative paths resolve against the current
+// directory).
+py::dict Calibrate(const py::object& spec, const std::vector<std::string>& overrides,
                    const std::string& out, bool overwrite) {
   calib::CalibrateOptions options;
-  options.spec_file = spec_file;
+  toml::table tree;
+  if (py::isinstance<py::dict>(spec)) {
+    tree = TableFromDict(spec.cast<py::dict>(), "<dict>");
+    options.spec_file = "<dict>";
+    options.spec_tree = &tree;
+  } else {
+    options.spec_file = spec.cast<std::string>();
+  }
   options.overrides = overrides;
   options.out = out;
   options.overwrite = overwrite;
@@ -91,26 +99,18 @@ std::string Report(const std::string& folder, const std::string& out) {
   return RunReleased([&] { return report::WriteReport(folder, out).string(); });
 }
 
-void WriteToml(const py::dict& dict, const std::string& path) {
-  const toml::table table = TableFromDict(dict, "<dict>");
-  std::ofstream file(path);
-  file << table << "\n";
-  if (!file) throw InputError(path, "", "cannot write the file");
-}
-
 }  // namespace
 
 void BindCommands(py::module_& m) {
   m.def("_synth", &Synth, py::arg("case"), py::arg("channels"), py::arg("rate_hz"),
         py::arg("noise"), py::arg("noise_fraction"), py::arg("offset_s"), py::arg("seed"),
         py::arg("out"), py::arg("overwrite"));
-  m.def("_calibrate", &Calibrate, py::arg("spec_file"), py::arg("overrides"), py::arg("out"),
+  m.def("_calibrate", &Calibrate, py::arg("spec"), py::arg("overrides"), py::arg("out"),
         py::arg("overwrite"));
   m.def("report", &Report, py::arg("folder"), py::arg("out") = "",
         "Writes the self-contained HTML report of a run, sweep, calibration, receptance or "
         "hammer folder as `wheeltrack report FOLDER` does (default FOLDER/report.html). "
         "Returns the file written.");
-  m.def("_write_toml", &WriteToml, py::arg("d"), py::arg("path"));
 }
 
 }  // namespace wt::python

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -145,17 +144,9 @@ def calibrate(spec: Union[str, os.PathLike, Mapping[str, Any]],
     None keeps none. Raises InputError for a bad spec, KeyboardInterrupt on Ctrl-C.
     """
     overrides = [str(s) for s in (set or [])]
-    spec_file = None
-    try:
-        if isinstance(spec, Mapping):
-            fd, spec_file = tempfile.mkstemp(prefix=".wheeltrack-spec-", suffix=".toml", dir=".")
-            os.close(fd)
-            _core._write_toml(dict(spec), spec_file)
-        outcome = _core._calibrate(spec_file or os.fspath(spec), overrides,
-                                   "" if out is None else os.fspath(out), overwrite)
-        if outcome["exit_code"] < 0:
-            raise KeyboardInterrupt("calibration interrupted by a signal")
-        return Fit(outcome)
-    finally:
-        if spec_file:
-            os.remove(spec_file)
+    source = dict(spec) if isinstance(spec, Mapping) else os.fspath(spec)
+    outcome = _core._calibrate(source, overrides, "" if out is None else os.fspath(out),
+                               bool(overwrite))
+    if outcome["exit_code"] < 0:
+        raise KeyboardInterrupt("calibration interrupted by a signal")
+    return Fit(outcome)

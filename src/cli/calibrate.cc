@@ -347,7 +347,10 @@ std::string ReportLines(const CalibrationSpec& spec, const CalibrationProblem& p
 }  // namespace
 
 CalibrationOutcome Calibrate(const CalibrateOptions& options) {
-  CalibrationSpec spec = LoadCalibrationSpec(options.spec_file, options.overrides);
+  CalibrationSpec spec =
+      options.spec_tree
+          ? CalibrationSpecFromToml(*options.spec_tree, options.spec_file, "", options.overrides)
+          : LoadCalibrationSpec(options.spec_file, options.overrides);
   const fs::path out = options.out.empty() ? fs::path("runs") / spec.name : fs::path(options.out);
   CalibrationProblem problem(spec);
   std::optional<StagedDirectory> staged;

@@ -1,6 +1,8 @@
 // The calibrate and synth commands (cli/calibrate.cc, cli/synth.cc).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,6 +17,9 @@ namespace wt::calib {
 
 struct CalibrateOptions {
   std::string spec_file;
+  // Instead of spec_file: a spec as a tree (the Python module's dict), named spec_file in
+  // messages ("<dict>"), its relative paths resolved against the current directory.
+  const toml::table* spec_tree = nullptr;
   std::vector<std::string> overrides;  // --set on the spec
   std::string out;
   bool overwrite = false;

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import os
 import subprocess
 
 import numpy as np
@@ -77,3 +78,26 @@ def test_calibrate_from_a_dict_and_with_set(tmp_path):
     assert 1e8 < fit.values["track.support.pad_stiffness"] < 2e8
     with pytest.raises(wt.InputError, match="optimizer.nothing: unknown key"):
         wt.calibrate(TWIN_SPEC, set=["optimizer.nothing=1"])
+
+
+def test_a_dict_spec_resolves_relative_paths_against_the_current_directory(tmp_path,
+                                                                           monkeypatch):
+    monkeypatch.chdir(data("calibration"))
+    before = sorted(os.listdir("."))
+    spec = {"format_version": 1, "name": "relative", "base_case": "../cases/twin-short.toml",
+            "parameter": [{"key": "track.support.pad_stiffness", "initial": 1.6e8,
+                           "lower": 5e7, "upper": 4e8}],
+            "trace": [{"file": "twin-rail-accel.csv",
+                       "channel": [{"column": "s8", "output": "rail_accel", "node": 71,
+                                    "noise_sd": 11.6345,
+                                    "offset": {"initial": 0.0008, "fit": False}}]}],
+            "optimizer": {"method": "ceres_lm", "max_iterations": 3, "starts": 1}}
+    fit = wt.calibrate(spec)
+    assert fit.folder is None and fit.evaluations["cost"].size > 0
+    assert sorted(os.listdir(".")) == before  # nothing written beside the spec's files
+    spec["trace"][0]["file"] = "no-such-trace.csv"
+    with pytest.raises(wt.InputError, match="no-such-trace.csv"):
+        wt.calibrate(spec)
+    spec["optimizer"]["method"] = "simplex"
+    with pytest.raises(wt.InputError, match="^<dict>: optimizer.method: "):
+        wt.calibrate(spec)
