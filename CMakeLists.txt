@@ -46,7 +46,9 @@ set(KLU_LIBRARIES ${KLU_LIBRARY} ${SUITESPARSE_AMD_LIBRARY} ${SUITESPARSE_COLAMD
 # library): io/trace_mat.h, io/trace_hdf5.h. Debian's matio has no CMake config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)  # Debian: hdf5-serial
+# hdf5-serial, not the alternatives link hdf5.pc (which an MPI build of HDF5 may take over):
+# matio links the serial library, and both must be the same one.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 
 # The core library: physics and I/O. It never includes Ceres or NLopt.
 file(GLOB_RECURSE WHEELTRACK_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)

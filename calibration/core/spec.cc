@@ -395,8 +395,8 @@ void AddOptimizerKeys(Schema<CalibrationSpec>& s) {
 // names its columns and units in its header, a .mat or HDF5 file needs its time base.
 void CheckTraceFormat(const std::string& path, size_t i, TraceSpec& t) {
   const std::string where = "trace[" + std::to_string(i) + "]";
-  t.format = ResolveMeasuredFormat(t.format, t.file, path, where + ".format");
-  if (t.format == MeasuredFormat::kCsv) {
+  // Resolved for the checks only: the spec keeps "auto" (spec.fitted.toml does not pin it).
+  if (ResolveMeasuredFormat(t.format, t.file) == MeasuredFormat::kCsv) {
     for (const auto& [key, given] :
          {std::pair{"time", !t.time.empty()}, std::pair{"rate_hz", t.rate_hz.has_value()},
           std::pair{"start_s", t.start_s.has_value()}})
@@ -433,8 +433,7 @@ void CheckFrf(const std::string& path, size_t i, FrfSpec& f,
   if (f.residual == FrfResidual::kMagnitudePhase && f.noise_sd > 0 && !(f.phase_noise_deg > 0))
     throw InputError(path, where + ".phase_noise_deg",
                      "magnitude_phase with noise_sd needs the phase noise sd too (> 0)");
-  f.format = ResolveMeasuredFormat(f.format, f.file, path, where + ".format");
-  const bool csv = f.format == MeasuredFormat::kCsv;
+  const bool csv = ResolveMeasuredFormat(f.format, f.file) == MeasuredFormat::kCsv;
   for (const auto& [key, given] :
        {std::pair{"variable", !f.variable.empty()}, std::pair{"frequency", !f.frequency.empty()},
         std::pair{"unit", !f.unit.empty()}})
@@ -457,7 +456,7 @@ bool IsLogByDefault(const std::string& key) {
 MeasuredTraceRequest TraceRequestOf(const TraceSpec& trace) {
   MeasuredTraceRequest request;
   request.file = trace.file;
-  request.format = trace.format;
+  request.format = ResolveMeasuredFormat(trace.format, trace.file);
   request.time = trace.time;
   request.rate_hz = trace.rate_hz;
   request.start_s = trace.start_s;
@@ -469,7 +468,7 @@ MeasuredTraceRequest TraceRequestOf(const TraceSpec& trace) {
 MeasuredFrfRequest FrfRequestOf(const FrfSpec& frf) {
   MeasuredFrfRequest request;
   request.file = frf.file;
-  request.format = frf.format;
+  request.format = ResolveMeasuredFormat(frf.format, frf.file);
   request.id = frf.column;
   request.variable = frf.variable;
   request.frequency = frf.frequency;

@@ -61,7 +61,7 @@ struct ChannelMap {
 // A measured trace file (docs/calibration.md, "Measured data formats").
 struct TraceSpec {
   std::string file;                               // CSV, .mat or HDF5, relative to the spec
-  MeasuredFormat format = MeasuredFormat::kAuto;  // resolved by LoadCalibrationSpec
+  MeasuredFormat format = MeasuredFormat::kAuto;  // kAuto: by the extension (io/measured_file.h)
   // .mat/HDF5: the time vector's variable or dataset, or a sample rate and a start time.
   std::string time;
   std::optional<double> rate_hz;  // Hz
@@ -86,7 +86,7 @@ enum class FrfResidual { kLogMagnitude, kComplex, kMagnitudePhase };
 // response at `respond` to a force at `excite` (track points, frequency/track_point.h).
 struct FrfSpec {
   std::string file;                               // CSV, .mat or HDF5, relative to the spec
-  MeasuredFormat format = MeasuredFormat::kAuto;  // resolved by LoadCalibrationSpec
+  MeasuredFormat format = MeasuredFormat::kAuto;  // kAuto: by the extension (io/measured_file.h)
   std::string column;     // the <id>; empty: the file's only FRF (CSV) or the variable
   std::string variable;   // .mat/HDF5: the complex FRF's variable or dataset; empty: column
   std::string frequency;  // .mat/HDF5: the frequency vector's variable or dataset (Hz)

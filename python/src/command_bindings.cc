@@ -40,9 +40,10 @@ py::tuple Synth(const PyCase& c, const std::vector<std::string>& channels, doubl
   options.seed = seed;
   options.out = out;
   options.overwrite = overwrite;
+  const Case resolved = c.resolved;  // a copy: another thread may set() the case meanwhile
   calib::SynthTrace trace = RunReleased([&] {
     if (!out.empty()) calib::CheckSynthOut(options);
-    calib::SynthTrace t = calib::MakeSynthTrace(options, c.resolved);
+    calib::SynthTrace t = calib::MakeSynthTrace(options, resolved);
     if (!out.empty()) WriteCsvAtomically(std::filesystem::absolute(out), t.time, t.channels);
     return t;
   });

@@ -2,22 +2,11 @@
 #include <string>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "base/interrupt.h"
 #include "bindings.h"
 
-namespace wt::python {
-namespace {
-
-// As the CLI prints a message: one line.
-std::string OneLine(std::string text) {
-  for (char& ch : text)
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text;
-}
-
-}  // namespace
-}  // namespace wt::python
+namespace wt::python {}  // namespace wt::python
 
 PYBIND11_MODULE(_core, m) {
   namespace py = pybind11;
@@ -34,9 +23,9 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const wt::InputError& e) {
-      PyErr_SetString(input_error.ptr(), OneLine(e.what()).c_str());
+      PyErr_SetString(input_error.ptr(), wt::OneLine(e.what()).c_str());
     } catch (const wt::SimulationError& e) {
-      PyErr_SetString(simulation_error.ptr(), OneLine(e.what()).c_str());
+      PyErr_SetString(simulation_error.ptr(), wt::OneLine(e.what()).c_str());
     } catch (const wt::Interrupted& e) {
       PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }

@@ -177,7 +177,8 @@ void BindSimulation(py::module_& m) {
       .def_property_readonly("case_name", [](const PyRun& r) { return r.c.name; })
       .def("save", &Save, py::arg("folder"), py::arg("overwrite") = false,
            "Writes the run folder as `wheeltrack simulate --out folder` does (summary.json, "
-           "case.resolved.toml, the channel CSVs), staged: the folder appears complete or not "
+           "case.resolved.toml, the channel CSVs and/or channels.h5 by output.format), staged: the "
+           "folder appears complete or not "
            "at all. overwrite: replace a run folder wheeltrack wrote. Returns the folder.");
   m.def("_simulate", &Simulate, py::arg("case"), py::arg("channels") = py::none(),
         py::arg("solver") = py::none(),

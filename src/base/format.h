@@ -2,6 +2,7 @@
 // the outputs use (each keeps its callers' text byte for byte), and one CSV field sanitiser.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -31,5 +32,13 @@ double RoundToSignificant(double value, int digits);
 // `text` as one unquoted CSV field: every byte of `replaced` (by default the separator, the
 // line break and the quote) becomes ';'. The readers of our CSVs split on ',' without quoting.
 std::string CsvSafeField(std::string_view text, std::string_view replaced = ",\n\"");
+
+// Levenshtein distance (insertions, deletions, substitutions) between two names, for the
+// "did you mean" hints of unknown keys and variables.
+size_t EditDistance(const std::string& a, const std::string& b);
+
+// `text` on one line, as error messages are printed: line breaks become spaces, trailing
+// spaces go.
+std::string OneLine(std::string text);
 
 }  // namespace wt

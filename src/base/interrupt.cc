@@ -36,6 +36,7 @@ ScopedInterruptHandler::ScopedInterruptHandler() {
   ClearInterrupt();
   struct sigaction action = {};
   action.sa_handler = OnSignal;
+  action.sa_flags = SA_RESTART | SA_ONSTACK;  // as Python's own handler: no EINTR elsewhere
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, &previous_int);
   sigaction(SIGTERM, &action, &previous_term);
@@ -46,6 +47,7 @@ ScopedInterruptHandler::~ScopedInterruptHandler() {
   if (--scope_count > 0) return;
   sigaction(SIGINT, &previous_int, nullptr);
   sigaction(SIGTERM, &previous_term, nullptr);
+  ClearInterrupt();  // the signal has stopped every run that was active: none is kept for later
 }
 
 }  // namespace wt

@@ -23,7 +23,8 @@ void ClearInterrupt();
 // The handler of InstallInterruptHandler for the lifetime of the object, for a library caller
 // that has its own SIGINT/SIGTERM handling (the Python interpreter): the first of concurrent
 // scopes clears the flag and installs the handler, saving the previous actions (sigaction);
-// the last one restores them. Thread-safe (reference-counted under a mutex).
+// the last one restores them and clears the flag. Thread-safe (reference-counted under a
+// mutex).
 class ScopedInterruptHandler {
  public:
   ScopedInterruptHandler();

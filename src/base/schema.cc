@@ -254,24 +254,10 @@ void SetByPath(toml::table& doc, const std::string& path, const std::string& val
 }
 
 std::string ClosestKey(const std::string& key, const std::vector<std::string>& candidates) {
-  auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-      size_t diagonal = row[0];
-      row[0] = i;
-      for (size_t j = 1; j <= b.size(); ++j) {
-        const size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-        diagonal = up;
-      }
-    }
-    return row[b.size()];
-  };
   std::string best;
   size_t best_distance = 4;  // at most 3 edits away
   for (const std::string& c : candidates) {
-    const size_t d = distance(key, c);
+    const size_t d = EditDistance(key, c);
     if (d < best_distance) {
       best_distance = d;
       best = c;

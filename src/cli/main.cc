@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "base/format.h"
 #include "base/interrupt.h"
 #include "cli/calibrate.h"
 #include "cli/commands.h"
@@ -19,15 +20,9 @@
 #include "model/case_io.h"
 #include "report/report.h"
 
-namespace {
+using wt::OneLine;
 
-// Error messages go out on one line, whatever the library put in them.
-std::string OneLine(std::string text) {
-  for (char& ch : text)
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text;
-}
+namespace {
 
 // The folder a command writes when --out is not given, named as the command names it:
 // runs/<name><suffix>, with the name from the file after the --set overrides ("name=...").

@@ -3,9 +3,11 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <mutex>
 #include <utility>
 
 #include "base/errors.h"
+#include "io/measured_vector.h"  // Hdf5Lock
 
 namespace wt {
 namespace fs = std::filesystem;
@@ -192,6 +194,7 @@ void WriteChannelsHdf5(const fs::path& path, const ChannelsHdf5Info& info,
                        std::span<const ChannelsHdf5GroupView> groups) {
   std::string image;
   {
+    const std::lock_guard<std::mutex> lock(Hdf5Lock());  // declared first: released last
     const QuietHdf5Errors quiet;
     // Built in memory (the core driver, no backing store), then written by WriteText: HDF5
     // 1.10 writing to a full disk itself crashes or loops at exit; a failed POSIX write is a
@@ -320,6 +323,7 @@ const ChannelsHdf5Group* ChannelsHdf5Content::Find(const std::string& name) cons
 }
 
 ChannelsHdf5Content ReadChannelsHdf5(const fs::path& path) {
+  const std::lock_guard<std::mutex> lock(Hdf5Lock());  // declared first: released last
   const QuietHdf5Errors quiet;
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);

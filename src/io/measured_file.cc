@@ -125,8 +125,7 @@ std::vector<double> TimeOf(const MeasuredTraceRequest& r, const VectorFile& file
 
 }  // namespace
 
-MeasuredFormat ResolveMeasuredFormat(MeasuredFormat format, const std::string& file,
-                                     const std::string& source, const std::string& where) {
+MeasuredFormat ResolveMeasuredFormat(MeasuredFormat format, const std::string& file) {
   if (format != MeasuredFormat::kAuto) return format;
   std::string extension = std::filesystem::path(file).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -134,14 +133,12 @@ MeasuredFormat ResolveMeasuredFormat(MeasuredFormat format, const std::string& f
   if (extension == ".csv") return MeasuredFormat::kCsv;
   if (extension == ".mat") return MeasuredFormat::kMat;
   if (extension == ".h5" || extension == ".hdf5") return MeasuredFormat::kHdf5;
-  throw InputError(source, where,
-                   "cannot tell the format of " + file +
-                       " from its extension (.csv, .mat, .h5, .hdf5): give format = \"csv\", "
-                       "\"mat\" or \"hdf5\"");
+  // Any other name (run12.txt, meas.dat, no extension) is a CSV: such specs keep loading.
+  return MeasuredFormat::kCsv;
 }
 
 Trace ReadMeasuredTrace(const MeasuredTraceRequest& r) {
-  const MeasuredFormat format = ResolveMeasuredFormat(r.format, r.file, r.file, "");
+  const MeasuredFormat format = ResolveMeasuredFormat(r.format, r.file);
   if (format == MeasuredFormat::kCsv) return ReadTraceCsv(r.file);
   if (r.channels.empty()) throw InputError(r.file, "", "no channel to read");
   const VectorFile file(r.file, format, r.max_file_bytes);
@@ -181,7 +178,7 @@ Trace ReadMeasuredTrace(const MeasuredTraceRequest& r) {
 }
 
 FrfTable ReadMeasuredFrf(const MeasuredFrfRequest& r) {
-  const MeasuredFormat format = ResolveMeasuredFormat(r.format, r.file, r.file, "");
+  const MeasuredFormat format = ResolveMeasuredFormat(r.format, r.file);
   if (format == MeasuredFormat::kCsv) return ReadFrfCsv(r.file);
   const std::string& variable = r.variable.empty() ? r.id : r.variable;
   if (variable.empty()) throw InputError(r.file, "", "no FRF variable named");

@@ -29,10 +29,9 @@ namespace wt {
 
 enum class MeasuredFormat { kAuto, kCsv, kMat, kHdf5 };
 
-// `format`, or for kAuto the format of the extension (.csv, .mat, .h5, .hdf5; any case).
-// Throws InputError(source, where, ...) for kAuto and another extension.
-MeasuredFormat ResolveMeasuredFormat(MeasuredFormat format, const std::string& file,
-                                     const std::string& source, const std::string& where);
+// `format`, or for kAuto the format of the extension (.mat; .h5, .hdf5; any case); any other
+// name is a CSV, as every trace was before the other formats.
+MeasuredFormat ResolveMeasuredFormat(MeasuredFormat format, const std::string& file);
 
 struct MeasuredChannelRequest {
   std::string name;      // the Trace channel's name (the spec's column)

@@ -34,7 +34,7 @@ class Handle {
 std::string Hdf5Reason() {
   std::string message;
   H5Ewalk2(
-      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      H5E_DEFAULT, H5E_WALK_UPWARD,
       [](unsigned n, const H5E_error2_t* error, void* data) -> herr_t {
         if (n == 0 && error->desc) *static_cast<std::string*>(data) = error->desc;
         return 0;

@@ -52,7 +52,7 @@ TEST(MeasuredSpec, FormatFromTheExtensionAndTheRequests) {
            "[[frf]]\nfile = \"h.hdf5\"\nexcite = \"rail:node=10\"\nrespond = \"rail:node=10\"\n"
            "frequency = \"/f\"\nvariable = \"/H\"\nunit = \"m/N\"");
   const TraceSpec& t = spec.traces[0];
-  EXPECT_EQ(t.format, MeasuredFormat::kMat);
+  EXPECT_EQ(t.format, MeasuredFormat::kAuto) << "the spec keeps auto; the request resolves it";
   const MeasuredTraceRequest r = TraceRequestOf(t);
   EXPECT_EQ(r.file, t.file);
   EXPECT_EQ(r.format, MeasuredFormat::kMat);
@@ -69,9 +69,11 @@ TEST(MeasuredSpec, FormatFromTheExtensionAndTheRequests) {
   EXPECT_EQ(f.variable, "/H");
   EXPECT_EQ(f.unit, "m/N");
   EXPECT_EQ(f.id, "");
-  // A CSV spec as before: format csv, nothing else set.
+  // A CSV spec as before: format csv, nothing else set; any other extension is a CSV too.
   const CalibrationSpec csv = Load("file = \"trace.csv\"", "");
-  EXPECT_EQ(csv.traces[0].format, MeasuredFormat::kCsv);
+  EXPECT_EQ(TraceRequestOf(csv.traces[0]).format, MeasuredFormat::kCsv);
+  EXPECT_EQ(TraceRequestOf(Load("file = \"run12.txt\"", "").traces[0]).format,
+            MeasuredFormat::kCsv);
   EXPECT_EQ(Load("file = \"trace.dat\"\nformat = \"hdf5\"\ntime = \"/t\"", "").traces[0].format,
             MeasuredFormat::kHdf5);
 }
@@ -85,8 +87,9 @@ TEST(MeasuredSpec, KeysOfTheOtherFormatAndConflictsAreRefused) {
   EXPECT_EQ(ErrorOf("file = \"t.h5\"\ntime = \"/t\"\nrate_hz = 100", ""),
             "trace[0].rate_hz: give either time (a time vector) or rate_hz and start_s, not both");
   EXPECT_EQ(ErrorOf("file = \"t.h5\"\nrate_hz = 0", ""), "trace[0].rate_hz: must be > 0, got 0");
-  EXPECT_NE(ErrorOf("file = \"t.txt\"", "").find("trace[0].format: cannot tell the format of"),
-            std::string::npos);
+  // Any other extension is a CSV (as before the other formats): its keys are refused for it.
+  EXPECT_EQ(ErrorOf("file = \"t.txt\"\ntime = \"/t\"", ""),
+            "trace[0].time: only for .mat and HDF5 files (a CSV has its time column)");
   const std::string frf =
       "[[frf]]\nfile = \"h.mat\"\nexcite = \"rail:node=10\"\n"
       "respond = \"rail:node=10\"\n";

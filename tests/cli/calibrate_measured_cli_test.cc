@@ -129,9 +129,13 @@ TEST_F(CalibrateMeasured, SpecKeysOfTheOtherFormatAreRefused) {
   ExpectCleanInputError(RunWheeltrack({"calibrate", "spec.toml", "--out", "fit"}, scratch.path()),
                         {"spec.toml: trace[0].time: only for .mat and HDF5 files"}, scratch,
                         before);
-  WriteFile(scratch.path() / "spec.toml", TwinSpec("file = \"trace.txt\"", ""));
+  // Any other extension is read as a CSV, as before the other formats.
+  std::filesystem::copy_file(kTwinCsv, scratch.path() / "trace.txt");
+  WriteFile(scratch.path() / "spec.toml", TwinSpec("file = \"trace.txt\"\ntime = \"time\"", ""));
+  const std::set<std::string> with_txt = scratch.Entries();
   ExpectCleanInputError(RunWheeltrack({"calibrate", "spec.toml", "--out", "fit"}, scratch.path()),
-                        {"trace[0].format: cannot tell the format of"}, scratch, before);
+                        {"spec.toml: trace[0].time: only for .mat and HDF5 files"}, scratch,
+                        with_txt);
 }
 
 }  // namespace

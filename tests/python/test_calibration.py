@@ -72,9 +72,9 @@ def test_calibrate_from_a_dict_and_with_set(tmp_path):
                                     "noise_sd": 11.6345,
                                     "offset": {"initial": 0.0008, "fit": False}}]}],
             "optimizer": {"method": "ceres_lm", "max_iterations": 10}}
-    fit = wt.calibrate(spec, set=["optimizer.max_iterations=8"])
+    fit = wt.calibrate(spec, set=["optimizer.max_iterations=8", "name=dict-spec-set"])
     assert fit.parameter_names == ["track.support.pad_stiffness"]
-    assert fit.summary["name"] == "dict-spec"
+    assert fit.summary["name"] == "dict-spec-set"  # the set= override reached the spec
     assert 1e8 < fit.values["track.support.pad_stiffness"] < 2e8
     with pytest.raises(wt.InputError, match="optimizer.nothing: unknown key"):
         wt.calibrate(TWIN_SPEC, set=["optimizer.nothing=1"])

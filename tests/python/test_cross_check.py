@@ -16,6 +16,9 @@ MAX_DIFFERENCE_IN_COMBINED_SE = 1.0
 COST_RELATIVE_TOLERANCE = 1e-6
 # The SEs of both come from forward-difference Jacobians with the same step at nearby points.
 SE_RELATIVE_TOLERANCE = 0.05
+# The two minima: both optimisers stop on a relative cost change of about 1e-6 per iteration
+# (Ceres' function tolerance, SciPy's ftol), a few iterations from convergence; measured 7.7e-7.
+MINIMUM_COST_RELATIVE_TOLERANCE = 1e-5
 
 
 def load_example():
@@ -36,4 +39,5 @@ def test_scipy_and_ceres_fits_agree_within_their_standard_errors():
     assert report["scipy"]["cost_at_ceres_optimum"] == pytest.approx(
         report["ceres"]["cost"], rel=COST_RELATIVE_TOLERANCE)
     # Neither optimiser stopped far from the other's minimum.
-    assert report["scipy"]["cost"] == pytest.approx(report["ceres"]["cost"], rel=1e-5)
+    assert report["scipy"]["cost"] == pytest.approx(report["ceres"]["cost"],
+                                                   rel=MINIMUM_COST_RELATIVE_TOLERANCE)

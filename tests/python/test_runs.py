@@ -29,7 +29,7 @@ MIN_CORES_GIVEN = 1.6
 # The main thread's longest pause while a run works in another thread, as a fraction of the
 # run: a scheduler's time slices on a busy machine are tens of ms, the run ~300 ms.
 MAX_PAUSE_FRACTION = 0.5
-# Ctrl-C: the run polls the flag every step (microseconds); the bound covers process start-up
+# Ctrl-C: the run polls the flag every 1024 steps (a few ms); the bound covers process start-up
 # noise on a loaded machine.
 MAX_INTERRUPT_SECONDS = 3.0
 
@@ -234,3 +234,46 @@ def test_ctrl_c_raises_keyboard_interrupt_and_leaves_no_file(twin_case_file, tmp
     assert child.stdout.readline().strip() == "python KeyboardInterrupt"
     assert child.wait(timeout=30) == 0
     assert os.listdir(tmp_path) == []  # no trace.csv, no .partial
+
+
+def test_threads_write_and_read_hdf5_together(twin_case_file, tmp_path):
+    """Serial libhdf5 is not thread-safe: wheeltrack's own HDF5 calls (channels.h5 written by
+    save(), read back by report()) hold one lock, so threads doing them at once give the files
+    one thread alone gives (without the lock this crashes or corrupts)."""
+    case = wt.Case.load(twin_case_file)
+    case.set("simulation.duration", 0.01)
+    case.set("output.format", "hdf5")
+    run = wt.simulate(case)
+    h5py = pytest.importorskip("h5py")
+
+    def datasets(folder):
+        found = {}
+        with h5py.File(os.path.join(folder, "channels.h5"), "r") as f:
+            f.visititems(lambda name, item: found.__setitem__(name, item[()])
+                         if isinstance(item, h5py.Dataset) else None)
+        return found
+
+    expected = datasets(run.save(str(tmp_path / "reference")))
+    assert len(expected) > 4
+    errors = []
+
+    def work(k):
+        try:
+            for i in range(6):
+                folder = run.save(str(tmp_path / f"t{k}-{i}"))
+                wt.report(folder)  # reads channels.h5 (the folder has no channel CSVs)
+        except Exception as e:  # noqa: BLE001 - reported below
+            errors.append(repr(e))
+
+    workers = [threading.Thread(target=work, args=(k,)) for k in range(3)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    assert errors == []
+    for k in range(3):
+        for i in range(6):
+            got = datasets(str(tmp_path / f"t{k}-{i}"))  # h5py after the threads: alone
+            assert got.keys() == expected.keys()
+            for name, values in expected.items():
+                np.testing.assert_array_equal(got[name], values, err_msg=name)
