@@ -164,7 +164,7 @@ if(WHEELTRACK_FUZZ)
   target_compile_options(wheeltrack_fuzz_core PUBLIC
       -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
       -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/ubsan_ignorelist.txt
-      -fno-omit-frame-pointer -g)
+      -fno-omit-frame-pointer -gline-tables-only)
   target_include_directories(wheeltrack_fuzz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                                                          ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz)
   target_include_directories(wheeltrack_fuzz_core SYSTEM PUBLIC
