@@ -267,10 +267,10 @@ long CheckSynthOptions(const SynthOptions& options, const Case& c) {
   return static_cast<long>(samples);
 }
 
-SynthTrace MakeSynthTrace(const SynthOptions& options, const Case& c) {
-  SynthOptions checked = options;
-  if (checked.out.empty()) checked.out = "-";  // the trace is returned, not written
-  const long samples = CheckSynthOptions(checked, c);
+namespace {
+
+// The trace of options already checked (CheckSynthOptions gave `samples`).
+SynthTrace MakeCheckedTrace(const SynthOptions& options, const Case& c, long samples) {
   const OutputDimensions dimensions = DimensionsOf(c);
   std::vector<SensorRequest> requests;
   for (const std::string& text : options.channels)
@@ -300,6 +300,14 @@ SynthTrace MakeSynthTrace(const SynthOptions& options, const Case& c) {
   return trace;
 }
 
+}  // namespace
+
+SynthTrace MakeSynthTrace(const SynthOptions& options, const Case& c) {
+  SynthOptions checked = options;
+  if (checked.out.empty()) checked.out = "-";  // the trace is returned, not written
+  return MakeCheckedTrace(options, c, CheckSynthOptions(checked, c));
+}
+
 void CheckSynthOut(const SynthOptions& options) {
   std::error_code ec;
   if (fs::is_directory(options.out, ec))
@@ -312,9 +320,9 @@ void CheckSynthOut(const SynthOptions& options) {
 int RunSynthCommand(const SynthOptions& options) {
   const Case c = LoadCase(options.case_file, options.overrides);
   if (!options.frf_excite.empty()) return RunSynthFrf(options, c);
-  CheckSynthOptions(options, c);
+  const long samples = CheckSynthOptions(options, c);
   CheckSynthOut(options);
-  const SynthTrace trace = MakeSynthTrace(options, c);
+  const SynthTrace trace = MakeCheckedTrace(options, c, samples);
   for (size_t k = 0; k < trace.channels.size(); ++k)
     std::cerr << "synth: " << trace.channels[k].name << ": rms " << trace.rms[k] << " "
               << trace.channels[k].unit << ", noise sd " << trace.noise_sd[k] << "\n";
