@@ -22,6 +22,8 @@ packages=(
   python3-pytest         # its tests, run from ctest (tests/python/)
   python3-scipy python3-h5py  # independent writers of .mat/HDF5 test files; the SciPy cross-check
   python3-matplotlib     # the plots of examples/python/
+  libboost-dev           # Boost.Random's Sobol sequence (study/sampling.h)
+  libopenmpi-dev openmpi-bin  # MPI: studies and calibrations over ranks (mpi/)
 )
 missing=()
 for p in "${packages[@]}"; do
