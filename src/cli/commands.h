@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "study/design.h"
+
 namespace wt {
 
 struct SimulateOptions {
@@ -20,12 +22,21 @@ int RunSimulate(const SimulateOptions& options);
 struct SweepOptions {
   std::string case_file;
   std::vector<std::string> overrides;
-  std::string range;  // KEY=FROM:TO:STEP
+  DesignOptions design;  // --range, --grid, --sample/--samples/--vary/--seed, --points
   std::string out;
   bool overwrite = false;
   bool force_delete = false;
-  int threads = 0;  // 0 = hardware concurrency
+  int threads = 0;                 // per process; 0 = every core (one per rank under MPI)
+  bool resume = false;             // continue the study whose progress is beside --out
+  std::string shard;               // "i/N": only the points p with p % N == i - 1
+  std::vector<std::string> merge;  // shard folders to join into --out (no points run)
+  // Outputs (ScalarOutputs names) whose Sobol indices a saltelli design reports; empty: the
+  // peak force, the impact force ratio, the first impact's time, the contact-loss time and
+  // every mass's acceleration.
+  std::vector<std::string> sensitivity;
 };
+// docs/user-guide.md, "Studies": a sweep over a design, on threads or MPI ranks, with its
+// progress journaled for --resume.
 int RunSweep(const SweepOptions& options);
 
 struct BenchOptions {

@@ -19,6 +19,7 @@
 #include "core/spec.h"  // calibration/
 #include "model/case_io.h"
 #include "report/report.h"
+#include "study/executor.h"
 
 using wt::OneLine;
 
@@ -89,24 +90,50 @@ Command AddSimulateCommand(CLI::App& app) {
 Command AddSweepCommand(CLI::App& app) {
   auto sweep = std::make_shared<wt::SweepOptions>();
   auto report = std::make_shared<bool>(false);
-  CLI::App* sw = app.add_subcommand("sweep", "Run a parameter sweep in parallel threads");
-  sw->add_option("case", sweep->case_file, "Case file (TOML)")->required();
-  sw->add_option("--range", sweep->range, "KEY=FROM:TO:STEP")->required();
+  wt::DesignOptions& design = sweep->design;
+  CLI::App* sw = app.add_subcommand(
+      "sweep", "Run a study: a range, a grid, a sampled design or a table of points");
+  sw->add_option("case", sweep->case_file, "Case file (TOML); not needed with --merge");
+  sw->add_option("--range", design.range, "KEY=FROM:TO:STEP: one key over a range");
+  sw->add_option("--grid", design.grid,
+                 "KEY=a,b,c or KEY=FROM:TO:STEP (repeatable: the full grid of the keys)");
+  sw->add_option("--sample", design.sample,
+                 "lhs | sobol | saltelli: points sampled over the --vary bounds (saltelli: "
+                 "the design of Sobol indices, --samples base rows x (keys + 2) points)");
+  sw->add_option("--samples", design.samples, "Points of --sample (saltelli: base rows)");
+  sw->add_option("--vary", design.vary, "KEY=LO:HI or KEY=LO:HI:log (repeatable; with --sample)");
+  sw->add_option("--seed", design.seed, "Seed of --sample (default 1)");
+  sw->add_option("--points", design.points_file,
+                 "CSV file: a header of case keys, then one row of values per point");
+  sw->add_option("--sensitivity", sweep->sensitivity,
+                 "Outputs whose Sobol indices a saltelli design reports (comma-separated; "
+                 "default: peak force, impact ratio, first impact time, contact loss, "
+                 "accelerations)")
+      ->delimiter(',');
   sw->add_option("--set", sweep->overrides, "Override a setting: key=value (repeatable)");
   sw->add_option("--out", sweep->out, "Sweep folder (default runs/<case name>-sweep)");
-  sw->add_option("--threads", sweep->threads, "Worker threads (default: all cores)")
+  sw->add_option("--threads", sweep->threads,
+                 "Worker threads per process (default: all cores; 1 per rank under MPI)")
       ->check(CLI::Range(0, 4096));
+  sw->add_flag("--resume", sweep->resume,
+               "Continue the study whose progress is in OUT.progress/ (only missing points run)");
+  sw->add_option("--shard", sweep->shard, "i/N: run only every N-th point, from the i-th");
+  sw->add_option("--merge", sweep->merge, "Shard folders to join into --out (no case needed)")
+      ->expected(1, -1);
   sw->add_flag("--overwrite", sweep->overwrite,
                "Replace an existing folder wheeltrack wrote (nothing a user added)");
   sw->add_flag("--force-delete", sweep->force_delete,
                "Replace the --out folder whatever it holds (deletes it whole)");
   sw->add_flag("--report", *report, "Also write the HTML report, DIR/report.html");
   return {sw, [sweep, report] {
+            if (sweep->case_file.empty() && sweep->merge.empty())
+              throw wt::InputError("sweep", "case", "give the case file (TOML)");
             if (*report && sweep->out.empty())
               sweep->out = DefaultFolder(sweep->case_file, sweep->overrides, "case", "-sweep");
             const int status = wt::RunSweep(*sweep);
             // 4: every value failed; the folder is written all the same.
-            if ((status == 0 || status == 4) && *report) Report(sweep->out, "", false);
+            if ((status == 0 || status == 4) && *report && wt::IsCoordinatorProcess())
+              Report(sweep->out, "", false);
             return status;
           }};
 }

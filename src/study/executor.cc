@@ -67,6 +67,7 @@ class ThreadExecutor final : public Executor {
 };
 
 std::atomic<ExecutorFactory> g_factory{nullptr};
+std::atomic<bool> g_coordinator{true};
 
 }  // namespace
 
@@ -82,5 +83,8 @@ std::unique_ptr<Executor> MakeExecutor(TaskHandler handler, int threads) {
 }
 
 bool ExecutorIsDistributed() { return g_factory.load() != nullptr; }
+
+void SetCoordinatorProcess(bool coordinator) { g_coordinator = coordinator; }
+bool IsCoordinatorProcess() { return g_coordinator.load(); }
 
 }  // namespace wt

@@ -55,5 +55,9 @@ std::unique_ptr<Executor> MakeExecutor(TaskHandler handler, int threads);
 // True when an MPI factory is installed (the process is one rank of several, or a single
 // rank started by mpirun): commands then default to one thread per rank.
 bool ExecutorIsDistributed();
+// False on every MPI rank but the coordinator (set by main() under an MPI launcher): such a
+// process prints nothing and writes no file, the coordinator does.
+void SetCoordinatorProcess(bool coordinator);
+bool IsCoordinatorProcess();
 
 }  // namespace wt

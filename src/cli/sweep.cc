@@ -1,0 +1,394 @@
+// `wheeltrack sweep`: a study over a design (study/design.h), its points on threads or MPI
+// ranks (study/executor.h), each finished point journaled (study/journal.h) so that --resume
+// continues a killed study, and one result table in input order (study/study_table.h).
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "base/errors.h"
+#include "base/format.h"
+#include "base/interrupt.h"
+#include "base/json.h"
+#include "cli/commands.h"
+#include "io/run_folder.h"
+#include "io/toml_file.h"
+#include "model/case.h"
+#include "study/executor.h"
+#include "study/journal.h"
+#include "study/sensitivity.h"
+#include "study/study_point.h"
+#include "study/study_table.h"
+
+namespace wt {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Lines = std::vector<std::optional<nlohmann::json>>;
+
+// --shard i/N as (i - 1, N); (0, 1) without it.
+std::pair<size_t, size_t> ParseShard(const std::string& text) {
+  if (text.empty()) return {0, 1};
+  const size_t slash = text.find('/');
+  size_t index = 0, count = 0;
+  try {
+    size_t used = 0;
+    index = std::stoul(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("");
+    count = std::stoul(text.substr(slash + 1), &used);
+    if (used != text.size() - slash - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw InputError("--shard", text, "expected i/N, e.g. 2/8");
+  }
+  if (slash == std::string::npos || count < 1 || index < 1 || index > count)
+    throw InputError("--shard", text, "expected i/N with 1 <= i <= N");
+  return {index - 1, count};
+}
+
+// What the progress folder must match on --resume, and what sweep.json records: the case file
+// as read, the overrides, the design and the shard.
+nlohmann::json Identity(const StudyInputs& inputs, const std::string& shard) {
+  std::ostringstream base;
+  base << inputs.base;
+  std::string values;
+  for (const std::string& v : inputs.design.values) values += v + '\n';
+  return {{"case_file", inputs.case_file},
+          {"case_fingerprint", Fingerprint(base.str())},
+          {"overrides", inputs.overrides},
+          {"design", inputs.design.source},
+          {"keys", inputs.design.keys},
+          {"points", inputs.design.points()},
+          {"design_fingerprint", Fingerprint(values)},
+          {"shard", shard}};
+}
+
+// The default outputs of a sensitivity analysis, those the first ok row has.
+std::vector<std::string> SensitivityOutputs(const SweepOptions& options, const StudyTable& table) {
+  if (!options.sensitivity.empty()) return options.sensitivity;
+  std::vector<std::string> outputs;
+  for (const std::string& o : table.outputs)
+    if (o == "peak.contact_force_N" || o == "peak.impact_force_ratio" || o == "impacts.1.time_s" ||
+        o == "contact_loss.total_s" || o.rfind("accel_g.", 0) == 0)
+      outputs.push_back(o);
+  return outputs;
+}
+
+// sensitivity.csv: the Sobol indices of each output against each key, with their intervals.
+std::string SensitivityCsv(const SweepOptions& options, const StudyDesign& design,
+                           const StudyTable& table, nlohmann::json* json) {
+  std::string csv =
+      "output,parameter,first_order,first_low,first_high,total,total_low,total_high,"
+      "rows_used,rows_dropped\n";
+  const int d = static_cast<int>(design.keys.size());
+  for (const std::string& output : SensitivityOutputs(options, table)) {
+    const std::vector<double> column = table.Column(output);
+    if (column.empty())
+      throw InputError("--sensitivity", output, "no point of the study has this output");
+    SobolIndices s;
+    try {
+      s = EstimateSobolIndices(column, d, SobolIndexOptions{});
+    } catch (const std::invalid_argument& e) {
+      (*json)[output] = {{"error", e.what()}};
+      continue;
+    }
+    nlohmann::json entry = {
+        {"rows_used", s.rows_used}, {"rows_dropped", s.rows_dropped}, {"variance", s.variance}};
+    for (int i = 0; i < d; ++i) {
+      csv += output + "," + design.keys[i];
+      for (double x : {s.first[i], s.first_low[i], s.first_high[i], s.total[i], s.total_low[i],
+                       s.total_high[i]})
+        csv += "," + (std::isfinite(x) ? FormatSignificant(x, 6) : std::string());
+      csv += "," + std::to_string(s.rows_used) + "," + std::to_string(s.rows_dropped) + "\n";
+      entry["parameters"][design.keys[i]] = {{"first_order", s.first[i]},
+                                             {"first_interval", {s.first_low[i], s.first_high[i]}},
+                                             {"total", s.total[i]},
+                                             {"total_interval", {s.total_low[i], s.total_high[i]}}};
+    }
+    (*json)[output] = std::move(entry);
+  }
+  return csv;
+}
+
+// sweep.json: the study, then per point its values, status and summary (or error).
+nlohmann::json StudyJson(const StudyInputs& inputs, const nlohmann::json& identity,
+                         const std::vector<size_t>& points, const Lines& lines, bool interrupted) {
+  nlohmann::json rows = nlohmann::json::array();
+  const StudyDesign& design = inputs.design;
+  for (size_t p : points) {
+    nlohmann::json row = {{"point", p}};
+    for (size_t k = 0; k < design.keys.size(); ++k)
+      row["values"][design.keys[k]] = design.Value(p, k);
+    // The first key's value as a number, as the one-key sweeps had it (the report's x axis).
+    try {
+      row["value"] = std::stod(design.Value(p, 0));
+    } catch (const std::exception&) {
+      row["value"] = design.Value(p, 0);
+    }
+    if (!lines[p]) {
+      row["status"] = "not run";
+      row["error"] = "not run: the study was interrupted";
+    } else {
+      for (const char* member : {"status", "summary", "error", "wall_s"})
+        if (lines[p]->contains(member)) row[member] = lines[p]->at(member);
+    }
+    rows.push_back(std::move(row));
+  }
+  nlohmann::json json = identity;
+  json["key"] = design.keys[0];
+  json["case"] = inputs.case_file;
+  json["kind"] = design.kind;
+  json["interrupted"] = interrupted;
+  json["rows"] = std::move(rows);
+  return json;
+}
+
+struct Progress {
+  size_t total = 0, done = 0, failed = 0, computed = 0;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
+  void Print(bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last < std::chrono::seconds(10)) return;
+    last = now;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    std::cerr << "sweep: " << done << " of " << total << " points, " << failed << " failed, "
+              << FormatSignificant(elapsed, 3) << " s";
+    if (computed > 0 && done < total)
+      std::cerr << " (about " << FormatSignificant(elapsed / computed * (total - done), 2)
+                << " s left)";
+    std::cerr << "\n";
+  }
+};
+
+// Writes the study's folder (sweep.csv, sweep.json and, for a complete saltelli design,
+// sensitivity.csv) from the journal lines of `points`.
+void WriteStudyFolder(const SweepOptions& options, const StudyInputs& inputs,
+                      const nlohmann::json& identity, const std::vector<size_t>& points,
+                      const Lines& lines, bool interrupted, const fs::path& out) {
+  const StudyTable table = BuildStudyTable(inputs.design, points, lines);
+  nlohmann::json json = StudyJson(inputs, identity, points, lines, interrupted);
+  StagedDirectory staged(out, {true, options.force_delete, "sweep"});
+  WriteText(staged.path() / "sweep.csv", StudyTableCsv(table));
+  const bool complete_design = !interrupted && identity.value("shard", "").empty();
+  if (inputs.design.kind == "saltelli" && complete_design) {
+    nlohmann::json sensitivity = nlohmann::json::object();
+    WriteText(staged.path() / "sensitivity.csv",
+              SensitivityCsv(options, inputs.design, table, &sensitivity));
+    json["sensitivity"] = std::move(sensitivity);
+  }
+  WriteText(staged.path() / "sweep.json", ToJson(json));
+  staged.Commit();
+}
+
+// Line i of the journal, parsed; the file and line in the error when it is not one we wrote.
+nlohmann::json ParseJournalLine(const StudyJournal& journal, size_t i) {
+  const std::string where =
+      (journal.folder() / "points.jsonl").string() + ":" + std::to_string(i + 1);
+  try {
+    nlohmann::json line = nlohmann::json::parse(journal.finished()[i]);
+    if (!line.contains("point") || !line.at("point").is_number_unsigned() ||
+        !line.contains("status"))
+      throw InputError(where, "--resume", "a line without its point and status");
+    return line;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where, "--resume", std::string("not a line wheeltrack wrote: ") + e.what());
+  }
+}
+
+// The sweep.json of a shard folder.
+nlohmann::json ReadShard(const fs::path& folder) {
+  std::ifstream in(folder / "sweep.json");
+  if (!in) throw InputError(folder.string(), "--merge", "has no sweep.json (not a sweep folder)");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError((folder / "sweep.json").string(), "--merge",
+                     std::string("unreadable: ") + e.what());
+  }
+}
+
+// The design of merged shards, from their rows' values (every point is in one of them).
+StudyDesign DesignOfRows(const nlohmann::json& first, const Lines& rows_by_point,
+                         const std::vector<nlohmann::json>& values) {
+  StudyDesign design;
+  design.kind = first.value("kind", "grid");
+  design.source = first.value("design", "");
+  design.keys = first.at("keys").get<std::vector<std::string>>();
+  for (size_t p = 0; p < rows_by_point.size(); ++p)
+    for (const std::string& k : design.keys)
+      design.values.push_back(values[p].at(k).get<std::string>());
+  if (design.kind == "saltelli")
+    design.saltelli_rows = static_cast<int>(rows_by_point.size() / (design.keys.size() + 2));
+  return design;
+}
+
+// sweep --merge A B ...: the shards of one study joined into the folder the study would have
+// written in one run.
+int MergeSweeps(const SweepOptions& options) {
+  if (options.out.empty())
+    throw InputError("--merge", "--out", "give the merged folder with --out");
+  std::vector<nlohmann::json> shards;
+  for (const std::string& folder : options.merge) shards.push_back(ReadShard(folder));
+  const nlohmann::json& first = shards[0];
+  auto same_study = [&](const nlohmann::json& a) {
+    for (const char* k :
+         {"case_fingerprint", "overrides", "design", "design_fingerprint", "points"})
+      if (a.value(k, nlohmann::json()) != first.value(k, nlohmann::json())) return false;
+    return true;
+  };
+  const size_t points = first.value("points", size_t{0});
+  Lines lines(points);
+  std::vector<nlohmann::json> values(points);
+  for (size_t s = 0; s < shards.size(); ++s) {
+    const std::string& folder = options.merge[s];
+    if (!same_study(shards[s]))
+      throw InputError(folder, "--merge", "is a shard of another study than " + options.merge[0]);
+    if (shards[s].value("interrupted", false))
+      throw InputError(folder, "--merge", "is an interrupted shard; finish it with --resume first");
+    for (const nlohmann::json& row : shards[s].at("rows")) {
+      const size_t p = row.at("point").get<size_t>();
+      if (p >= points) throw InputError(folder, "--merge", "a point outside the study");
+      if (lines[p])
+        throw InputError(folder, "--merge", "point " + std::to_string(p) + " is in two shards");
+      nlohmann::json line = {{"point", p}};
+      for (const char* member : {"status", "summary", "error", "wall_s"})
+        if (row.contains(member)) line[member] = row.at(member);
+      lines[p] = std::move(line);
+      values[p] = row.at("values");
+    }
+  }
+  for (size_t p = 0; p < points; ++p)
+    if (!lines[p])
+      throw InputError("--merge", options.merge[0],
+                       "point " + std::to_string(p) + " is in no shard given (" +
+                           std::to_string(shards.size()) + " shards given)");
+  StudyInputs inputs;
+  inputs.case_file = first.value("case_file", "");
+  inputs.overrides = first.value("overrides", std::vector<std::string>{});
+  inputs.design = DesignOfRows(first, lines, values);
+  nlohmann::json identity = first;
+  for (const char* k : {"rows", "sensitivity", "interrupted", "key", "case", "kind"})
+    identity.erase(k);
+  identity["shard"] = "";
+  std::vector<size_t> all(points);
+  for (size_t p = 0; p < points; ++p) all[p] = p;
+  if (fs::exists(options.out) && !options.overwrite && !options.force_delete)
+    throw InputError(options.out, "--out",
+                     "the output folder already exists; choose another or pass --overwrite");
+  WriteStudyFolder(options, inputs, identity, all, lines, false, options.out);
+  std::cout << "merged " << shards.size() << " shards, " << points
+            << " points\nresults: " << options.out << "/ (sweep.csv, sweep.json)\n";
+  return 0;
+}
+
+// The case's name (after a --set name=...), for the default folder runs/<name>-sweep.
+std::string CaseName(const StudyInputs& inputs) {
+  std::string name = inputs.base["name"].value<std::string>().value_or("case");
+  for (const std::string& o : inputs.overrides)
+    if (o.rfind("name=", 0) == 0) name = o.substr(5);
+  return name;
+}
+
+StudyInputs ReadInputs(const SweepOptions& options) {
+  StudyInputs inputs;
+  inputs.case_file = options.case_file;
+  inputs.base = ReadTomlFile(options.case_file);
+  inputs.overrides = options.overrides;
+  inputs.design = MakeDesign(options.design);
+  // The first point's case, read up front: a --set or a case file that no point can take
+  // fails the study at once (a design value it refuses is that point's failure).
+  try {
+    StudyPointCase(inputs, 0);
+  } catch (const InputError& e) {
+    const std::string& s = e.source();
+    if (s != "--grid" && s != "--vary" && s != "--range" && s.rfind("--points", 0) != 0) throw;
+  }
+  return inputs;
+}
+
+}  // namespace
+
+int RunSweep(const SweepOptions& options) {
+  if (!options.merge.empty()) return MergeSweeps(options);
+  const StudyInputs inputs = ReadInputs(options);
+  const auto [shard_index, shard_count] = ParseShard(options.shard);
+  if (options.threads < 0)
+    throw InputError("--threads", std::to_string(options.threads), "must be 0 or more");
+  const int threads = options.threads > 0 ? options.threads : ExecutorIsDistributed() ? 1 : 0;
+  std::unique_ptr<Executor> executor = MakeExecutor(
+      [&inputs](const std::string& request) { return RunStudyPoint(inputs, std::stoul(request)); },
+      threads);
+  if (!executor->coordinator()) {
+    executor->Serve();
+    return 0;
+  }
+  const StudyDesign& design = inputs.design;
+  const fs::path out = options.out.empty() ? fs::path("runs") / (CaseName(inputs) + "-sweep")
+                                           : fs::path(options.out);
+  const nlohmann::json identity = Identity(inputs, options.shard);
+  if (fs::exists(out) && !options.overwrite && !options.force_delete && !options.resume)
+    throw InputError(out.string(), "--out",
+                     "the output folder already exists; choose another or pass --overwrite");
+  StudyJournal journal(fs::path(out.string() + ".progress"), identity.dump(), options.resume,
+                       options.overwrite || options.force_delete);
+  std::vector<size_t> points;  // this shard's, in input order
+  for (size_t p = shard_index; p < design.points(); p += shard_count) points.push_back(p);
+  Lines lines(design.points());
+  Progress progress;
+  progress.total = points.size();
+  for (size_t i = 0; i < journal.finished().size(); ++i) {
+    nlohmann::json line = ParseJournalLine(journal, i);
+    const size_t p = line.at("point").get<size_t>();
+    if (p >= design.points() || p % shard_count != shard_index || lines[p]) continue;
+    progress.failed += line.value("status", "") != "ok";
+    lines[p] = std::move(line);
+    ++progress.done;
+  }
+  std::vector<std::string> requests;
+  std::vector<size_t> request_point;
+  for (size_t p : points)
+    if (!lines[p]) {
+      requests.push_back(std::to_string(p));
+      request_point.push_back(p);
+    }
+  const size_t resumed = progress.done;
+  executor->Map(requests, [&](size_t task, std::string&& text) {
+    nlohmann::json line = nlohmann::json::parse(text);
+    if (line.value("status", "") == "not run") return;
+    journal.Append(text);
+    const bool ok = line.value("status", "") == "ok";
+    if (!ok)
+      std::cerr << "sweep: point " << request_point[task]
+                << ": failed: " << OneLine(line.value("error", "")) << "\n";
+    lines[request_point[task]] = std::move(line);
+    ++progress.done;
+    ++progress.computed;
+    progress.failed += !ok;
+    progress.Print(false);
+  });
+  const bool interrupted = progress.done < points.size();
+  WriteStudyFolder(options, inputs, identity, points, lines, interrupted, out);
+  if (!interrupted) journal.Remove();
+  std::cout << "sweep of " << design.points() << " points (" << design.kind << ")"
+            << (shard_count > 1 ? ", shard " + options.shard + ": " + std::to_string(points.size())
+                                : std::string())
+            << ": " << progress.failed << " failed, " << progress.computed << " computed now, "
+            << resumed << " resumed; " << executor->workers() << " workers on "
+            << executor->processes() << " processes\nresults: " << out.string()
+            << "/ (sweep.csv, sweep.json"
+            << (design.kind == "saltelli" && !interrupted && shard_count == 1 ? ", sensitivity.csv"
+                                                                              : "")
+            << ")\n";
+  if (interrupted) {
+    std::cerr << "wheeltrack: interrupted; " << progress.done << " of " << points.size()
+              << " points finished, kept in " << out.string() << "/ (the others are marked "
+              << "'not run') and in " << journal.folder().string()
+              << "/; rerun with --resume to finish\n";
+    return 130;
+  }
+  return progress.failed == points.size() ? 4 : 0;
+}
+
+}  // namespace wt
