@@ -16,6 +16,7 @@
 #include "io/run_folder.h"
 #include "io/toml_file.h"
 #include "model/case.h"
+#include "model/run_output.h"
 #include "study/executor.h"
 #include "study/journal.h"
 #include "study/sensitivity.h"
@@ -112,6 +113,14 @@ std::string SensitivityCsv(const SweepOptions& options, const StudyDesign& desig
   return csv;
 }
 
+// The case's name (after a --set name=...), for the default folder runs/<name>-sweep.
+std::string CaseNameOf(const StudyInputs& inputs) {
+  std::string name = inputs.base["name"].value<std::string>().value_or("case");
+  for (const std::string& o : inputs.overrides)
+    if (o.rfind("name=", 0) == 0) name = o.substr(5);
+  return name;
+}
+
 // sweep.json: the study, then per point its values, status and summary (or error).
 nlohmann::json StudyJson(const StudyInputs& inputs, const nlohmann::json& identity,
                          const std::vector<size_t>& points, const Lines& lines, bool interrupted) {
@@ -166,11 +175,16 @@ struct Progress {
 // sensitivity.csv) from the journal lines of `points`.
 void WriteStudyFolder(const SweepOptions& options, const StudyInputs& inputs,
                       const nlohmann::json& identity, const std::vector<size_t>& points,
-                      const Lines& lines, bool interrupted, const fs::path& out) {
+                      const Lines& lines, bool interrupted, const nlohmann::json& run,
+                      const fs::path& out) {
   const StudyTable table = BuildStudyTable(inputs.design, points, lines);
   nlohmann::json json = StudyJson(inputs, identity, points, lines, interrupted);
+  json.update(run);  // this run's counts: computed, resumed, workers, processes
   StagedDirectory staged(out, {true, options.force_delete, "sweep"});
   WriteText(staged.path() / "sweep.csv", StudyTableCsv(table));
+  const std::vector<Hdf5TableColumn> columns = StudyTableColumns(table);
+  WriteTableHdf5(staged.path() / "sweep.h5", {WHEELTRACK_VERSION, CaseNameOf(inputs), 1}, "sweep",
+                 columns);
   const bool complete_design = !interrupted && identity.value("shard", "").empty();
   if (inputs.design.kind == "saltelli" && complete_design) {
     nlohmann::json sensitivity = nlohmann::json::object();
@@ -277,18 +291,12 @@ int MergeSweeps(const SweepOptions& options) {
   if (fs::exists(options.out) && !options.overwrite && !options.force_delete)
     throw InputError(options.out, "--out",
                      "the output folder already exists; choose another or pass --overwrite");
-  WriteStudyFolder(options, inputs, identity, all, lines, false, options.out);
+  WriteStudyFolder(options, inputs, identity, all, lines, false,
+                   {{"computed", 0}, {"resumed", 0}, {"merged_shards", shards.size()}},
+                   options.out);
   std::cout << "merged " << shards.size() << " shards, " << points
             << " points\nresults: " << options.out << "/ (sweep.csv, sweep.json)\n";
   return 0;
-}
-
-// The case's name (after a --set name=...), for the default folder runs/<name>-sweep.
-std::string CaseName(const StudyInputs& inputs) {
-  std::string name = inputs.base["name"].value<std::string>().value_or("case");
-  for (const std::string& o : inputs.overrides)
-    if (o.rfind("name=", 0) == 0) name = o.substr(5);
-  return name;
 }
 
 StudyInputs ReadInputs(const SweepOptions& options) {
@@ -325,7 +333,7 @@ int RunSweep(const SweepOptions& options) {
     return 0;
   }
   const StudyDesign& design = inputs.design;
-  const fs::path out = options.out.empty() ? fs::path("runs") / (CaseName(inputs) + "-sweep")
+  const fs::path out = options.out.empty() ? fs::path("runs") / (CaseNameOf(inputs) + "-sweep")
                                            : fs::path(options.out);
   const nlohmann::json identity = Identity(inputs, options.shard);
   if (fs::exists(out) && !options.overwrite && !options.force_delete && !options.resume)
@@ -369,7 +377,12 @@ int RunSweep(const SweepOptions& options) {
     progress.Print(false);
   });
   const bool interrupted = progress.done < points.size();
-  WriteStudyFolder(options, inputs, identity, points, lines, interrupted, out);
+  WriteStudyFolder(options, inputs, identity, points, lines, interrupted,
+                   {{"computed", progress.computed},
+                    {"resumed", resumed},
+                    {"workers", executor->workers()},
+                    {"processes", executor->processes()}},
+                   out);
   if (!interrupted) journal.Remove();
   std::cout << "sweep of " << design.points() << " points (" << design.kind << ")"
             << (shard_count > 1 ? ", shard " + options.shard + ": " + std::to_string(points.size())
@@ -377,7 +390,7 @@ int RunSweep(const SweepOptions& options) {
             << ": " << progress.failed << " failed, " << progress.computed << " computed now, "
             << resumed << " resumed; " << executor->workers() << " workers on "
             << executor->processes() << " processes\nresults: " << out.string()
-            << "/ (sweep.csv, sweep.json"
+            << "/ (sweep.csv, sweep.h5, sweep.json"
             << (design.kind == "saltelli" && !interrupted && shard_count == 1 ? ", sensitivity.csv"
                                                                               : "")
             << ")\n";

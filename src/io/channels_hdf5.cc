@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <functional>
 #include <mutex>
 #include <utility>
 
@@ -190,15 +191,34 @@ void WriteGroup(hid_t file, const ChannelsHdf5GroupView& view, const fs::path& p
 
 }  // namespace
 
-void WriteChannelsHdf5(const fs::path& path, const ChannelsHdf5Info& info,
-                       std::span<const ChannelsHdf5GroupView> groups) {
+namespace {
+
+void WriteTextDataset(hid_t group, const Hdf5TableColumn& column, const fs::path& path,
+                      const std::string& where) {
+  const hsize_t rows = column.texts.size();
+  const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose);
+  const Handle type = StringType();
+  Handle dataset = Require(Handle(H5Dcreate2(group, column.name.c_str(), type.get(), space.get(),
+                                             H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                                  H5Dclose),
+                           path, where, "cannot create the dataset");
+  std::vector<const char*> texts;
+  texts.reserve(column.texts.size());
+  for (const std::string& t : column.texts) texts.push_back(t.c_str());
+  RequireOk(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()), path,
+            where, "cannot write the dataset");
+  if (!dataset.Close()) Fail(path, where, "cannot write the dataset");
+}
+
+// The file of `info` built in memory by `content` (the core driver, no backing store), then
+// written by WriteText: HDF5 1.10 writing to a full disk itself crashes or loops at exit; a
+// failed POSIX write is a clean errno ("No space left on device").
+void WriteHdf5Image(const fs::path& path, const ChannelsHdf5Info& info,
+                    const std::function<void(hid_t file)>& content) {
   std::string image;
   {
     const std::lock_guard<std::mutex> lock(Hdf5Lock());  // declared first: released last
     const QuietHdf5Errors quiet;
-    // Built in memory (the core driver, no backing store), then written by WriteText: HDF5
-    // 1.10 writing to a full disk itself crashes or loops at exit; a failed POSIX write is a
-    // clean errno ("No space left on device").
     const Handle creation = OrderedCreation(H5P_FILE_CREATE);
     const Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     RequireOk(H5Pset_fapl_core(access.get(), kCoreIncrementBytes, false), path, "",
@@ -209,7 +229,7 @@ void WriteChannelsHdf5(const fs::path& path, const ChannelsHdf5Info& info,
     WriteStringAttribute(file.get(), "wheeltrack_version", info.wheeltrack_version, path, "/");
     WriteStringAttribute(file.get(), "case_name", info.case_name, path, "/");
     WriteIntAttribute(file.get(), "format_version", info.format_version, path);
-    for (const ChannelsHdf5GroupView& group : groups) WriteGroup(file.get(), group, path);
+    content(file.get());
     RequireOk(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), path, "", "cannot complete the file");
     const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
     if (size < 0) Fail(path, "", "cannot complete the file");
@@ -219,6 +239,39 @@ void WriteChannelsHdf5(const fs::path& path, const ChannelsHdf5Info& info,
     if (!file.Close()) Fail(path, "", "cannot complete the file");
   }
   WriteText(path, image);
+}
+
+}  // namespace
+
+void WriteChannelsHdf5(const fs::path& path, const ChannelsHdf5Info& info,
+                       std::span<const ChannelsHdf5GroupView> groups) {
+  WriteHdf5Image(path, info, [&](hid_t file) {
+    for (const ChannelsHdf5GroupView& group : groups) WriteGroup(file, group, path);
+  });
+}
+
+void WriteTableHdf5(const fs::path& path, const ChannelsHdf5Info& info, const std::string& group,
+                    std::span<const Hdf5TableColumn> columns) {
+  CheckLinkName(group);
+  WriteHdf5Image(path, info, [&](hid_t file) {
+    const Handle creation = OrderedCreation(H5P_GROUP_CREATE);
+    const Handle table = Require(
+        Handle(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, creation.get(), H5P_DEFAULT), H5Gclose),
+        path, "/" + group, "cannot create the group");
+    const size_t rows =
+        columns.empty() ? 0 : std::max(columns[0].numbers.size(), columns[0].texts.size());
+    for (const Hdf5TableColumn& column : columns) {
+      CheckLinkName(column.name);
+      const std::string where = "/" + group + "/" + column.name;
+      const bool text = column.numbers.empty() && !column.texts.empty();
+      WT_CHECK((text ? column.texts.size() : column.numbers.size()) == rows,
+               "column " + column.name + " is not as long as the table");
+      if (text)
+        WriteTextDataset(table.get(), column, path, where);
+      else
+        WriteDataset(table.get(), column.name, column.numbers, column.unit, path, where);
+    }
+  });
 }
 
 // --- Reading ------------------------------------------------------------------------------

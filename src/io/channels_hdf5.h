@@ -40,6 +40,21 @@ struct ChannelsHdf5Info {
 void WriteChannelsHdf5(const std::filesystem::path& path, const ChannelsHdf5Info& info,
                        std::span<const ChannelsHdf5GroupView> groups);
 
+// One column of a table file (a study's sweep.h5): float64 values (NaN where the table is
+// empty) or, for a column of words (status, error, a text key), UTF-8 strings.
+struct Hdf5TableColumn {
+  std::string name;
+  std::vector<double> numbers;     // a numeric column
+  std::vector<std::string> texts;  // a text column (when `numbers` is empty)
+  std::string unit;                // of a numeric column ("" = none)
+};
+
+// Writes `path` with the root attributes of `info` and one group `group` holding a dataset
+// per column, in order (compressed as the channels' are; strings as variable-length UTF-8).
+// Every column must have the same number of rows. Throws InputError as WriteChannelsHdf5.
+void WriteTableHdf5(const std::filesystem::path& path, const ChannelsHdf5Info& info,
+                    const std::string& group, std::span<const Hdf5TableColumn> columns);
+
 // Rows of one chunk: 64 Ki doubles, 512 KiB.
 inline constexpr size_t kChannelsHdf5ChunkRows = 65536;
 // The shortest dataset compressed (8 KiB): below it, the chunk index costs more than it saves.

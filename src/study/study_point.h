@@ -4,9 +4,10 @@
 // its wall time.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <nlohmann/json.hpp>
 #include <string>
-#include <toml++/toml.hpp>
 #include <utility>
 #include <vector>
 

@@ -1,6 +1,7 @@
 #include "study/study_table.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <unordered_map>
 
 #include "base/format.h"
@@ -70,6 +71,42 @@ std::string StudyTableCsv(const StudyTable& table) {
     csv += '\n';
   }
   return csv;
+}
+
+std::vector<Hdf5TableColumn> StudyTableColumns(const StudyTable& table) {
+  std::vector<Hdf5TableColumn> columns;
+  Hdf5TableColumn point{"point", {}, {}, ""};
+  for (const StudyTable::Row& r : table.rows) point.numbers.push_back(static_cast<double>(r.point));
+  columns.push_back(std::move(point));
+  for (size_t k = 0; k < table.keys.size(); ++k) {
+    Hdf5TableColumn column{table.keys[k], {}, {}, ""};
+    bool numeric = true;
+    for (const StudyTable::Row& r : table.rows) {
+      char* end = nullptr;
+      const double x = std::strtod(r.values[k].c_str(), &end);
+      numeric = numeric && end && *end == '\0' && !r.values[k].empty();
+      column.numbers.push_back(x);
+      column.texts.push_back(r.values[k]);
+    }
+    if (numeric)
+      column.texts.clear();
+    else
+      column.numbers.clear();
+    columns.push_back(std::move(column));
+  }
+  Hdf5TableColumn status{"status", {}, {}, ""}, error{"error", {}, {}, ""};
+  for (const StudyTable::Row& r : table.rows) {
+    status.texts.push_back(r.status);
+    error.texts.push_back(r.error);
+  }
+  columns.push_back(std::move(status));
+  for (size_t o = 0; o < table.outputs.size(); ++o) {
+    Hdf5TableColumn column{table.outputs[o], {}, {}, ""};
+    for (const StudyTable::Row& r : table.rows) column.numbers.push_back(r.outputs[o]);
+    columns.push_back(std::move(column));
+  }
+  columns.push_back(std::move(error));
+  return columns;
 }
 
 }  // namespace wt

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/channels_hdf5.h"
 #include "study/design.h"
 
 namespace wt {
@@ -37,5 +38,10 @@ StudyTable BuildStudyTable(const StudyDesign& design, const std::vector<size_t>&
 
 // sweep.csv: point, the keys, status, the outputs (shortest round-trip text), error.
 std::string StudyTableCsv(const StudyTable& table);
+
+// The same columns for sweep.h5 (io/channels_hdf5.h, WriteTableHdf5): point, a key as numbers
+// when every value of it is one (else as text), status and error as text, the outputs as
+// float64 (NaN where the CSV is empty).
+std::vector<Hdf5TableColumn> StudyTableColumns(const StudyTable& table);
 
 }  // namespace wt

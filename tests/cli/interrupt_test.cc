@@ -93,7 +93,7 @@ TEST(CliInterrupt, SweepStopsOnSigintWith130AndKeepsWhatFinished) {
                                    "INT", 1.0);
   EXPECT_EQ(s.status, 130) << s.err;
   EXPECT_LT(s.wall_s, 1.0 + kExitWithinS);
-  EXPECT_NE(s.err.find("wheeltrack: interrupted; 1 of 3 values finished"), std::string::npos)
+  EXPECT_NE(s.err.find("wheeltrack: interrupted; 1 of 3 points finished"), std::string::npos)
       << s.err;
   ASSERT_TRUE(fs::exists(dir.path() / "sweep/sweep.json")) << s.err;
   const Json json = Json::Parse(ReadFile(dir.path() / "sweep/sweep.json"));
@@ -105,6 +105,8 @@ TEST(CliInterrupt, SweepStopsOnSigintWith130AndKeepsWhatFinished) {
   EXPECT_EQ(rows[2]["status"].string, "not run");
   const std::string csv = ReadFile(dir.path() / "sweep/sweep.csv");
   EXPECT_NE(csv.find(",not run,"), std::string::npos) << csv;
+  // The finished point is also in the study's progress, for --resume (study_cli_test.cc).
+  EXPECT_EQ(LineCount(ReadFile(dir.path() / "sweep.progress/points.jsonl")), 1);
   ExpectNoPartialFolder(dir);
 }
 

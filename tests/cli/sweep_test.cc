@@ -1,4 +1,5 @@
-// The sweep command: one row per value, and a value that cannot run is a failed row.
+// The sweep command with one key: one row per value, and a value that cannot run is a failed
+// row (the designs, resume, shards: study_cli_test.cc).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -48,14 +49,16 @@ TEST(CliSweep, OneRowPerSpeed) {
   EXPECT_EQ(scratch.Entries(), (std::set<std::string>{"speeds"}));
   const SweepTable table = ReadSweep(folder);
   ASSERT_EQ(table.rows.size(), 3u);
-  EXPECT_EQ(table.header[0], "vehicle.speed_kmh");
-  const size_t status = table.Column("status"), peak = table.Column("peak_contact_force_N"),
-               load = table.Column("static_wheel_load_N"), car = table.Column("car_body_accel_g");
+  EXPECT_EQ(table.header[0], "point");
+  EXPECT_EQ(table.header[1], "vehicle.speed_kmh");
+  const size_t status = table.Column("status"), peak = table.Column("peak.contact_force_N"),
+               load = table.Column("static.wheel_load_N"), car = table.Column("accel_g.car_body");
   const char* speeds[] = {"40", "60", "80"};
   for (size_t i = 0; i < 3; ++i) {
     const std::vector<std::string>& row = table.rows[i];
     ASSERT_EQ(row.size(), table.header.size()) << "row " << i;
-    EXPECT_EQ(row[0], speeds[i]);
+    EXPECT_EQ(row[0], std::to_string(i));
+    EXPECT_EQ(row[1], speeds[i]);
     EXPECT_EQ(row[status], "ok");
     EXPECT_GT(std::stod(row[peak]), 0.0);
     EXPECT_NEAR(std::stod(row[load]), 10193.0 * 9.81, 1.0);
@@ -79,8 +82,8 @@ TEST(CliSweep, AnInvalidValueIsAFailedRowAndTheOthersRun) {
   const SweepTable table = ReadSweep(folder);
   ASSERT_EQ(table.rows.size(), 3u);
   const size_t status = table.Column("status"), error = table.Column("error"),
-               peak = table.Column("peak_contact_force_N");
-  EXPECT_EQ(table.rows[0][0], "660");
+               peak = table.Column("peak.contact_force_N");
+  EXPECT_EQ(table.rows[0][1], "660");
   EXPECT_EQ(table.rows[0][status], "failed");
   EXPECT_NE(table.rows[0][error].find("leave the modelled rail"), std::string::npos)
       << table.rows[0][error];
@@ -91,8 +94,8 @@ TEST(CliSweep, AnInvalidValueIsAFailedRowAndTheOthersRun) {
     EXPECT_GT(std::stod(table.rows[i][peak]), 0.0);
     EXPECT_TRUE(table.rows[i][error].empty());
   }
-  EXPECT_EQ(table.rows[1][0], "360");
-  EXPECT_EQ(table.rows[2][0], "60");
+  EXPECT_EQ(table.rows[1][1], "360");
+  EXPECT_EQ(table.rows[2][1], "60");
   const Json json = Json::Parse(ReadFile(folder / "sweep.json"));
   EXPECT_EQ(json["rows"].array[0]["status"].string, "failed");
   EXPECT_NE(json["rows"].array[0]["error"].string.find("leave the modelled rail"),
