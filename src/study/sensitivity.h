@@ -33,14 +33,15 @@ struct SobolIndexOptions {
 
 struct SobolIndices {
   int rows_used = 0;      // base rows with every one of their d + 2 outputs finite
-  int rows_dropped = 0;   // base rows with a failed (NaN) output
-  double variance = 0.0;  // of the 2 rows_used outputs at A and B (mean squared deviation)
+  int rows_dropped = 0;   // base rows with a failed (non-finite) output
+  double variance = 0.0;  // of the 2 * rows_used outputs at A and B (mean squared deviation)
   // Per parameter: first order S_i = mean((f_B - mu)(f_ABi - f_A)) / V (Saltelli et al. 2010,
   // Comput. Phys. Commun. 181, Table 2 (b); taken about the mean mu of the f_A and f_B values,
   // which makes it independent of a shift of the output) and total ST_i =
   // mean((f_A - f_ABi)^2) / (2 V) (Jansen 1999, Table 2 (f)). The intervals are percentiles
   // (Hyndman and Fan type 7) of the indices, V included, recomputed on `bootstrap` resamples of
-  // the usable base rows with replacement; NaN when options.bootstrap = 0.
+  // the usable base rows with replacement (a resample whose V is 0 is left out); NaN when
+  // options.bootstrap = 0.
   std::vector<double> first, first_low, first_high;
   std::vector<double> total, total_low, total_high;
 };
