@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -15,16 +16,14 @@ constexpr int kBoostSobolMaxDimension = 3667;
 // Which stratum of width 1/cells the value falls in.
 int Cell(double value, int cells) { return static_cast<int>(std::floor(value * cells)); }
 
-// True if column `column` of the n x d design has exactly one value in each of its n strata.
+// True if column `column` of the n x d design has exactly one value in each of its n strata:
+// its sorted stratum numbers are 0, 1, ..., n - 1.
 bool OneValuePerStratum(const std::vector<double>& points, int n, int d, int column) {
-  std::vector<int> count(n, 0);
+  std::vector<int> cells;
+  for (int k = 0; k < n; ++k) cells.push_back(Cell(points[k * d + column], n));
+  std::sort(cells.begin(), cells.end());
   for (int k = 0; k < n; ++k) {
-    const int cell = Cell(points[k * d + column], n);
-    if (cell < 0 || cell >= n) return false;
-    ++count[cell];
-  }
-  for (const int c : count) {
-    if (c != 1) return false;
+    if (cells[k] != k) return false;
   }
   return true;
 }
