@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "base/errors.h"
@@ -29,6 +30,9 @@ namespace fs = std::filesystem;
 namespace {
 
 using Lines = std::vector<std::optional<nlohmann::json>>;
+
+// The points whose cases a study reads before it starts, looking for one that is valid.
+constexpr size_t kPointsCheckedUpFront = 1000;
 
 // --shard i/N as (i - 1, N); (0, 1) without it.
 std::pair<size_t, size_t> ParseShard(const std::string& text) {
@@ -142,6 +146,9 @@ nlohmann::json StudyJson(const StudyInputs& inputs, const nlohmann::json& identi
     } else {
       for (const char* member : {"status", "summary", "error", "wall_s"})
         if (lines[p]->contains(member)) row[member] = lines[p]->at(member);
+      // The summary as summary.json has it (the journal keeps the wall time apart).
+      if (row.contains("summary") && row.contains("wall_s"))
+        row["summary"]["wall_time_s"] = row["wall_s"];
     }
     rows.push_back(std::move(row));
   }
@@ -230,6 +237,7 @@ StudyDesign DesignOfRows(const nlohmann::json& first, const Lines& rows_by_point
   design.kind = first.value("kind", "grid");
   design.source = first.value("design", "");
   design.keys = first.at("keys").get<std::vector<std::string>>();
+  design.key_options.assign(design.keys.size(), "--merge");
   for (size_t p = 0; p < rows_by_point.size(); ++p)
     for (const std::string& k : design.keys)
       design.values.push_back(values[p].at(k).get<std::string>());
@@ -305,14 +313,19 @@ StudyInputs ReadInputs(const SweepOptions& options) {
   inputs.base = ReadTomlFile(options.case_file);
   inputs.overrides = options.overrides;
   inputs.design = MakeDesign(options.design);
-  // The first point's case, read up front: a --set or a case file that no point can take
-  // fails the study at once (a design value it refuses is that point's failure).
-  try {
-    StudyPointCase(inputs, 0);
-  } catch (const InputError& e) {
-    const std::string& s = e.source();
-    if (s != "--grid" && s != "--vary" && s != "--range" && s.rfind("--points", 0) != 0) throw;
+  // The points' cases, read up front until one is valid (each takes about a millisecond): a
+  // --set or a case file that no point can take fails the study at once, a point the case
+  // refuses is that point's failure.
+  std::optional<InputError> first_error;
+  for (size_t p = 0; p < std::min(inputs.design.points(), kPointsCheckedUpFront); ++p) {
+    try {
+      StudyPointCase(inputs, p);
+      return inputs;
+    } catch (const InputError& e) {
+      if (!first_error) first_error = e;
+    }
   }
+  if (inputs.design.points() <= kPointsCheckedUpFront) throw *first_error;
   return inputs;
 }
 
@@ -336,9 +349,10 @@ int RunSweep(const SweepOptions& options) {
   const fs::path out = options.out.empty() ? fs::path("runs") / (CaseNameOf(inputs) + "-sweep")
                                            : fs::path(options.out);
   const nlohmann::json identity = Identity(inputs, options.shard);
-  if (fs::exists(out) && !options.overwrite && !options.force_delete && !options.resume)
-    throw InputError(out.string(), "--out",
-                     "the output folder already exists; choose another or pass --overwrite");
+  // The folder's checks of StagedDirectory, before any point runs (--resume may replace the
+  // folder an interrupted run of the study wrote).
+  CheckStagingTarget(out, {options.overwrite || options.resume, options.force_delete, "sweep"},
+                     out.string());
   StudyJournal journal(fs::path(out.string() + ".progress"), identity.dump(), options.resume,
                        options.overwrite || options.force_delete);
   std::vector<size_t> points;  // this shard's, in input order

@@ -272,25 +272,26 @@ std::vector<std::pair<fs::path, std::string>> StaleStagingFolders(const fs::path
   return stale;
 }
 
-void StagedDirectory::CheckExistingTarget(const std::string& shown) const {
+void CheckStagingTarget(const fs::path& folder, const StagingOptions& options,
+                        const std::string& shown) {
   std::error_code ec;
-  const fs::file_status status = fs::symlink_status(target_, ec);
+  const fs::file_status status = fs::symlink_status(folder, ec);
   if (!fs::exists(status)) return;
-  if (!options_.overwrite && !options_.force_delete)
+  if (!options.overwrite && !options.force_delete)
     throw InputError(shown, "--out",
                      "the output folder already exists; choose another or pass --overwrite");
   if (!fs::is_directory(status))
     throw InputError(shown, "--out", "exists and is not a folder; it is left untouched");
   // Compared as canonical paths (symbolic links resolved), component by component.
   const fs::path cwd = fs::weakly_canonical(fs::current_path(ec), ec);
-  const fs::path target = fs::weakly_canonical(fs::absolute(target_, ec), ec);
+  const fs::path target = fs::weakly_canonical(fs::absolute(folder, ec), ec);
   const fs::path relation = cwd.lexically_relative(target);
   if (!ec && !relation.empty() && (relation == "." || *relation.begin() != ".."))
     throw InputError(shown, "--out",
                      "is the current folder or holds it; it is never replaced, not even with "
                      "--force-delete");
-  if (options_.force_delete) return;
-  const std::string why = WhyNotReplaceable(target_);
+  if (options.force_delete) return;
+  const std::string why = WhyNotReplaceable(folder);
   if (!why.empty())
     throw InputError(shown, "--out",
                      "--overwrite only replaces a wheeltrack run folder, and " + why +
@@ -331,7 +332,7 @@ StagedDirectory::StagedDirectory(const fs::path& target, const StagingOptions& o
   const std::string name = target_.filename().string();
   if (name.empty() || name == "." || name == "..")
     throw InputError(shown, "--out", "name a folder to create, not '" + shown + "'");
-  CheckExistingTarget(shown);
+  CheckStagingTarget(target_, options_, shown);
   const fs::path parent = target_.parent_path();
   CreateParents();
   for (const auto& [folder, reason] : StaleStagingFolders(parent))
@@ -387,7 +388,7 @@ void StagedDirectory::Commit() {
       throw InputError(target_.string(), "--out",
                        "the output folder appeared during the run; the results are discarded");
     // Checked again: a file may have been added to it during the run.
-    CheckExistingTarget(target_.string());
+    CheckStagingTarget(target_, options_, target_.string());
     if (options_.force_delete) deleted_files = FilesBelow(target_).size();
     // Next to the staging folder, under a name no user folder has.
     old = staging_.string() + ".old";

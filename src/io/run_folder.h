@@ -62,6 +62,12 @@ struct StagingOptions {
   std::string command;        // recorded in the marker; "" = guessed from the files at Commit
 };
 
+// The checks StagedDirectory makes of an existing `target` (shown as `shown` in the error):
+// throws InputError unless `target` is absent or `options` allow replacing it. For a command
+// that stages its folder only at its end (a long study), before it starts.
+void CheckStagingTarget(const std::filesystem::path& target, const StagingOptions& options,
+                        const std::string& shown);
+
 // A folder that appears at `target` only when Commit() succeeds; otherwise it is removed (and
 // the parent folders it created with it), by the destructor, or by InternalError
 // (base/exit_cleanup.h) if the process stops on a failed WT_CHECK. Staging warns (stderr, one
@@ -83,7 +89,6 @@ class StagedDirectory {
   void Commit();
 
  private:
-  void CheckExistingTarget(const std::string& shown) const;
   void CreateParents();
   void RemoveCreatedParents() noexcept;
 

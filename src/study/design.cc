@@ -76,6 +76,7 @@ StudyDesign GridDesign(const DesignOptions& options) {
     for (const std::string& k : design.keys)
       if (k == key) throw InputError(option, text, "the key '" + key + "' is varied twice");
     design.keys.push_back(key);
+    design.key_options.push_back(option);
     design.source += (design.source.empty() ? "" : " ") + option + " " + text;
   };
   if (!options.range.empty()) add(options.range, "--range");
@@ -135,6 +136,7 @@ StudyDesign SampledDesign(const DesignOptions& options) {
       if (design.keys[k] == design.varied.back().key)
         throw InputError("--vary", text, "the key is varied twice");
     design.keys.push_back(design.varied.back().key);
+    design.key_options.push_back("--vary");
   }
   const int d = static_cast<int>(design.keys.size());
   const double points =
@@ -185,6 +187,7 @@ StudyDesign TableDesign(const std::string& file) {
         for (const std::string& k : design.keys)
           if (k == key) throw InputError(where, key, "the column appears twice");
         design.keys.push_back(key);
+        design.key_options.push_back(file);
       }
       continue;
     }

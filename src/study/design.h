@@ -31,6 +31,9 @@ struct StudyDesign {
   // "grid", "lhs", "sobol", "saltelli" or "table".
   std::string kind;
   std::vector<std::string> keys;
+  // Per key, the option that varies it, for messages: "--range", "--grid", "--vary", or
+  // "FILE" of --points.
+  std::vector<std::string> key_options;
   // Row-major, points x keys: the text each point gives its keys, as --set would (numbers as
   // the shortest text that reads back to the same double).
   std::vector<std::string> values;

@@ -12,12 +12,6 @@
 namespace wt {
 namespace {
 
-std::string DesignOption(const StudyDesign& design) {
-  if (design.kind == "table") return design.source;  // "--points FILE"
-  if (design.kind == "grid") return "--grid";
-  return "--vary";
-}
-
 void Flatten(const nlohmann::json& value, const std::string& name,
              std::vector<std::pair<std::string, double>>* out) {
   if (value.is_number()) {
@@ -46,11 +40,12 @@ Case StudyPointCase(const StudyInputs& inputs, size_t point) {
     return CaseFromToml(inputs.base, inputs.case_file, overrides);
   } catch (const InputError& e) {
     // A problem with a design value is the design's, not a --set's.
-    for (const std::string& key : design.keys) {
+    for (size_t k = 0; k < design.keys.size(); ++k) {
+      const std::string& key = design.keys[k];
       const bool designed = e.where() == key || e.where().rfind(key + "[", 0) == 0 ||
                             e.where().rfind(key + ".", 0) == 0;
       if (e.source() == "--set" && designed)
-        throw InputError(DesignOption(design), e.where(), e.reason());
+        throw InputError(design.key_options[k], e.where(), e.reason());
     }
     throw;
   }

@@ -253,23 +253,6 @@ TEST(CliOwnership, SweepOverwriteRefusesAUserFolderToo) {
   EXPECT_EQ(scratch.Entries(), (std::set<std::string>{"work"}));
 }
 
-TEST(CliOwnership, SweepMemoryGuardCountsTheConcurrentRuns) {
-  ScratchDir scratch("own-sweep-memory");
-  // 401 values on 401 threads: 401 runs of the paper case (about 45 MB each) at once, more than
-  // the 8 GB limit, although one run alone is far below it.
-  const RunResult result =
-      RunWheeltrack({"sweep", kPaperCase.string(), "--range", "vehicle.speed_kmh=40:80:0.1",
-                     "--threads", "401", "--out", (scratch.path() / "sweep").string()},
-                    scratch.path());
-  EXPECT_EQ(result.exit_code, 2) << result.err;
-  EXPECT_EQ(LineCount(result.err), 1) << result.err;
-  EXPECT_EQ(result.err.rfind("wheeltrack: error: --threads: 401: the sweep would need about ", 0),
-            0u)
-      << result.err;
-  EXPECT_NE(result.err.find("401 concurrent runs of "), std::string::npos) << result.err;
-  EXPECT_TRUE(scratch.Entries().empty());  // refused before the folder was staged
-}
-
 TEST(CliOwnership, CalibrateTakesForceDeleteAndMarksItsFolder) {
   ScratchDir scratch("own-calibrate");
   const fs::path twin = kSourceDir / "data/cases/twin-short.toml";

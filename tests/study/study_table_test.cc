@@ -35,8 +35,8 @@ TEST(StudyScalarOutputs, FlattensNestedObjectsAndListsWithoutTextOrWallTime) {
   EXPECT_EQ(OutputOf(outputs, "impacts.count"), 2.0);
   EXPECT_DOUBLE_EQ(OutputOf(outputs, "impacts.2.time_s"), 0.2);
   EXPECT_EQ(OutputOf(outputs, "contact_loss.count"), 2.0);
-  // 0.025 + 0.0125, exact in binary.
-  EXPECT_EQ(OutputOf(outputs, "contact_loss.total_s"), 0.0375);
+  // (0.125 - 0.1) + (0.3125 - 0.3), to the round-off of the differences.
+  EXPECT_DOUBLE_EQ(OutputOf(outputs, "contact_loss.total_s"), 0.0375);
   EXPECT_TRUE(std::isnan(OutputOf(outputs, "wall_time_s")));
   EXPECT_TRUE(std::isnan(OutputOf(outputs, "case")));
 }
