@@ -79,7 +79,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--max-file', type=int, default=600)
     ap.add_argument('--max-function', type=int, default=100)
-    ap.add_argument('paths', nargs='*', default=['src', 'calibration', 'report'])
+    ap.add_argument('paths', nargs='*', default=['src', 'calibration', 'report', 'mpi'])
     a = ap.parse_args()
     bad = 0
     for root in a.paths:

@@ -7,6 +7,8 @@ With --check it exits 1 when a rule is broken:
   * base/ includes nothing of the project; io/ includes only base/;
   * no physics folder includes model/, cli/, report/ or calibration/;
   * calibration/core includes neither Ceres nor NLopt;
+  * MPI stays in mpi/: nothing of src/ but src/cli/main.cc includes mpi/, calibration/ does
+    not, and only mpi/ includes <mpi.h>;
   * no cycle between folders.
 """
 import collections, os, re, sys
@@ -19,6 +21,8 @@ def folder_of(rel):
     parts = rel.split('/')
     if parts[0] == 'src':
         return parts[1]
+    if parts[0] == 'mpi':
+        return 'mpi'
     return 'calibration/' + (parts[1] if len(parts) > 2 else '.')
 
 
@@ -32,6 +36,8 @@ def target_of(inc, here, including_dir):
         return None
     if os.path.exists(os.path.join(ROOT, 'src', inc)):
         return head
+    if head == 'mpi' and os.path.exists(os.path.join(ROOT, inc)):
+        return 'mpi'
     if os.path.exists(os.path.join(ROOT, 'calibration', inc)):
         return 'calibration/' + head
     return None
@@ -40,7 +46,8 @@ def target_of(inc, here, including_dir):
 def graph():
     edges = collections.Counter()
     externals = collections.defaultdict(set)
-    for base in ('src', 'calibration'):
+    includers = collections.defaultdict(set)  # folder -> files including it, for the mpi rules
+    for base in ('src', 'calibration', 'mpi'):
         for dp, _, fs in os.walk(os.path.join(ROOT, base)):
             for f in fs:
                 if not f.endswith(('.h', '.cc')):
@@ -54,10 +61,13 @@ def graph():
                     inc = m.group(1)
                     if inc.startswith(('ceres/', 'nlopt')) and '"' not in line:
                         externals[here].add(inc.split('/')[0].split('.')[0])
+                    if inc == 'mpi.h' and here != 'mpi':
+                        externals[here].add('mpi')
                     dst = target_of(inc, here, dp) if '"' in line else None
                     if dst and dst != here:
                         edges[(here, dst)] += 1
-    return edges, externals
+                        includers[dst].add(rel)
+    return edges, externals, includers
 
 
 def cycles(edges):
@@ -82,7 +92,7 @@ def cycles(edges):
 
 
 def main():
-    edges, externals = graph()
+    edges, externals, includers = graph()
     if '--dot' in sys.argv:
         print('digraph includes {')
         for (a, b), n in sorted(edges.items()):
@@ -101,6 +111,12 @@ def main():
             broken.append(f'physics folder {a}/ includes {b}/')
     if externals.get('calibration/core'):
         broken.append('calibration/core includes ' + ', '.join(sorted(externals['calibration/core'])))
+    for rel in sorted(includers['mpi']):
+        if rel != 'src/cli/main.cc':
+            broken.append(f'{rel} includes mpi/ (only src/cli/main.cc may)')
+    for here, libs in sorted(externals.items()):
+        if 'mpi' in libs:
+            broken.append(f'{here}/ includes <mpi.h> (only mpi/ may)')
     for c in cycles(edges):
         broken.append('cycle: ' + ' -> '.join(c))
     for b in broken:

@@ -19,6 +19,9 @@
 #include "core/spec.h"  // calibration/
 #include "model/case_io.h"
 #include "report/report.h"
+#ifdef WHEELTRACK_HAVE_MPI
+#include "mpi/mpi_executor.h"
+#endif
 
 using wt::OneLine;
 
@@ -351,7 +354,7 @@ int RunCommand(const std::vector<Command>& commands) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int RunMain(int argc, char** argv) {
   CLI::App app{"wheeltrack: vehicle-track vertical dynamics with a wheel flat", "wheeltrack"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("wheeltrack ") + WHEELTRACK_VERSION);
@@ -374,4 +377,17 @@ int main(int argc, char** argv) {
   }
   wt::InstallInterruptHandler();
   return RunCommand(commands);
+}
+
+// Started by mpirun: one rank of the job (mpi/mpi_executor.h). Rank 0 prints; the same error on
+// every rank is printed once, one only a rank > 0 saw is printed "rank N: ..." (RunRank).
+int main(int argc, char** argv) {
+#ifdef WHEELTRACK_HAVE_MPI
+  if (wt::StartedByMpiLauncher()) {
+    wt::MpiSession session(&argc, &argv);
+    wt::SetExecutorFactory(&wt::MakeMpiExecutor);
+    return session.RunRank([&] { return RunMain(argc, argv); });
+  }
+#endif
+  return RunMain(argc, argv);
 }
