@@ -2,28 +2,33 @@
 // by an MPI launcher. Only mpi/ and src/cli/main.cc include MPI; the core and the Python module
 // never do.
 //
-// Running: `mpirun -n 4 wheeltrack sweep ...`. main() sees the launcher (StartedByMpiLauncher),
+// Running: `mpirun -n 4 wheeltrack sweep ...` (OpenMPI also prints a banner when a rank exits
+// non-zero). main() sees the launcher (StartedByMpiLauncher),
 // opens an MpiSession and installs MakeMpiExecutor as the executor factory. The same binary
 // started without a launcher never calls MPI_Init (a singleton init would exec orted and probe
 // the network) and runs on threads.
 //
 // Work sharing. Rank 0 is the coordinator: its calling thread talks MPI and feeds the sink, and
-// it computes too, on its own worker threads. Every other rank's calling thread sits in Serve,
-// receives tasks and sends results; its worker threads compute. Each free worker thread of any
+// it computes too, on its own worker threads, which take the next task themselves when they
+// finish one (no hop through the MPI thread). Every other rank's calling thread sits in Serve,
+// receives tasks and sends results; with one thread per rank it runs the handler itself, with
+// more its worker threads do and hand results back through a queue. Each free worker of any
 // rank gets the next task (chunk 1), so tasks of 10x differing cost balance; results arrive in
-// completion order. Only the thread that opened the MpiSession calls MPI (MPI_THREAD_FUNNELED);
-// worker threads hand results to it through a queue. Messages (MPI_BYTE, on a duplicate of
-// MPI_COMM_WORLD): a task is its request bytes followed by a 16-byte trailer (Map's epoch, task
-// index), a result its bytes and the same trailer; sizes come from the matched probe, so
-// results of MBs travel (< 2 GiB each). A result of an earlier Map (one left by a sink that threw)
-// is recognised by its epoch and dropped.
+// completion order. Only the thread that opened the MpiSession calls MPI (MPI_THREAD_FUNNELED).
+// Messages (MPI_BYTE, on a duplicate of MPI_COMM_WORLD): a task is its request bytes followed
+// by a 16-byte trailer (Map's epoch, task index), a result its bytes and the same trailer; sizes
+// come from the matched probe (MPI_Improbe, MPI_Mrecv), so results of MBs travel (< 2 GiB
+// each); sends are non-blocking, so two large messages crossing cannot deadlock. A result of an
+// earlier Map (left running by a sink that threw) is recognised by its epoch and dropped.
 //
 // Waiting without eating a core: OpenMPI's blocking receives spin, so both sides poll
 // (MPI_Improbe, MPI_Test) between short sleeps on the local result queue: the coordinator every
-// kCoordinatorPoll while remote tasks run; a worker rank, idle, at an interval growing from
-// 20 us to 2 ms with the time since its last task (its next task usually comes within the
-// coordinator's poll), and every 10 ms while all its threads compute. Local results wake the
-// calling thread at once.
+// 250 us while remote tasks run (a result waits 125 us on average); a worker rank, idle, at an
+// interval growing from 20 us to 2 ms with the time since its last task, and every 10 ms while
+// all its threads compute. Local results wake the calling thread at once. Measured (2 cores
+// under a load of 6, tests/mpi/mpi_executor_check.cc --bench): rank 0 uses ~6% of a core while
+// remote tasks run, a worker rank ~1-3%; 20 ms tasks over 3 ranks lose ~5% to 1.2-2.5% on
+// threads of one process, mostly the scheduler's wake-up latency of the loaded machine.
 //
 // Threads per rank: `threads` > 0 as given; 0 = the cores this rank may run on (its CPU
 // affinity), shared among the ranks of the node when the rank is not bound. The commands pass 1
@@ -87,10 +92,10 @@ class MpiSession {
 };
 
 // The executor over the ranks of the open MpiSession (an ExecutorFactory: install it with
-// SetExecutorFactory). Every rank must create its executors in the same order (the commands do,
-// running the same code on the same input). Map only on the coordinator, Serve on the others.
-// The coordinator's destructor waits for every rank to reach this executor and for the
-// results still running, then sends stop; Serve returns then.
+// SetExecutorFactory). Every rank must create its executors in the same order, one at a time
+// (the commands do, running the same code on the same input); a mismatch aborts the job. Map only
+// on the coordinator, Serve on the others. The coordinator's destructor waits for every rank to
+// reach this executor and for the results still running, then sends stop; Serve returns then.
 std::unique_ptr<Executor> MakeMpiExecutor(TaskHandler handler, int threads);
 
 }  // namespace wt

@@ -8,6 +8,7 @@
 //   --exit-rank2     only rank 2 fails, before its executor, while rank 0 maps
 //   --exit-rank2-alone  only rank 2 fails, no executor
 //   --throw          the handler throws on rank 1
+//   --interrupt-demo 200 tasks of 0.3 s (3 s on rank 0): signal mpirun, see what returns
 #include <mpi.h>
 #include <sys/resource.h>
 
@@ -332,6 +333,21 @@ int main(int argc, char** argv) {
                     [](size_t, std::string&&) {});
       return 0;
     });
+  if (mode == "--interrupt-demo") {  // signal mpirun by hand: what do the ranks see?
+    wt::InstallInterruptHandler();
+    auto executor = wt::MakeMpiExecutor(Handler, 1);
+    if (!executor->coordinator()) {
+      executor->Serve();
+      std::fprintf(stderr, "rank %d: Serve returned\n", g_rank);
+      return 0;
+    }
+    const auto start = Clock::now();
+    const size_t n = executor->Map(Prefixed(1, std::vector<std::string>(200, U64(300))),
+                                   [](size_t, std::string&&) {});
+    std::fprintf(stderr, "rank 0: Map returned %zu of 200 after %.2f s, interrupted %d\n", n,
+                 Seconds(start), wt::InterruptRequested());
+    return 130;
+  }
   if (mode == "--exit-rank2-alone")  // no executor: every rank reaches the end of its command
     return session.RunRank([] {
       if (g_rank != 2) return 0;
