@@ -114,6 +114,7 @@ if(WHEELTRACK_MPI)
 endif()
 set(WHEELTRACK_MPI_TESTS Mpi.ExecutorThreeRanks Mpi.ExecutorOneRank Mpi.NoLauncherNoInit
                          Mpi.RankErrors)
+set(WHEELTRACK_MPI_SKIPPED "WHEELTRACK_MPI=OFF")
 if(WHEELTRACK_MPI AND MPI_CXX_FOUND)
   file(GLOB WHEELTRACK_MPI_SOURCES CONFIGURE_DEPENDS mpi/*.cc)
   add_library(wheeltrack_mpi STATIC ${WHEELTRACK_MPI_SOURCES})
@@ -121,29 +122,33 @@ if(WHEELTRACK_MPI AND MPI_CXX_FOUND)
   target_link_libraries(wheeltrack_mpi PUBLIC wheeltrack_core MPI::MPI_CXX)
   target_link_libraries(wheeltrack PRIVATE wheeltrack_mpi)
   target_compile_definitions(wheeltrack PRIVATE WHEELTRACK_HAVE_MPI)
-  if(WHEELTRACK_BUILD_TESTS)
-    enable_testing()
-    add_executable(wheeltrack_mpi_check tests/mpi/mpi_executor_check.cc)
-    target_link_libraries(wheeltrack_mpi_check PRIVATE wheeltrack_mpi)
-    set(WHEELTRACK_MPIRUN ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                          ${MPIEXEC_NUMPROC_FLAG})
-    add_test(NAME Mpi.ExecutorThreeRanks
-             COMMAND ${WHEELTRACK_MPIRUN} 3 $<TARGET_FILE:wheeltrack_mpi_check>)
-    add_test(NAME Mpi.ExecutorOneRank
-             COMMAND ${WHEELTRACK_MPIRUN} 1 $<TARGET_FILE:wheeltrack_mpi_check>)
-    add_test(NAME Mpi.NoLauncherNoInit
-             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/no_launcher_check.sh
-                     $<TARGET_FILE:wheeltrack> $<TARGET_FILE:wheeltrack_mpi_check>)
-    add_test(NAME Mpi.RankErrors
-             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/rank_errors_check.sh
-                     ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack>
-                     $<TARGET_FILE:wheeltrack_mpi_check>)
-    set_tests_properties(${WHEELTRACK_MPI_TESTS} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
-  endif()
+  set(WHEELTRACK_MPI_SKIPPED "no mpiexec found")
+elseif(WHEELTRACK_MPI)
+  set(WHEELTRACK_MPI_SKIPPED "MPI 3 (C bindings) not found")
+endif()
+if(WHEELTRACK_BUILD_TESTS AND TARGET wheeltrack_mpi AND MPIEXEC_EXECUTABLE)
+  enable_testing()
+  add_executable(wheeltrack_mpi_check tests/mpi/mpi_executor_check.cc)
+  target_link_libraries(wheeltrack_mpi_check PRIVATE wheeltrack_mpi)
+  set(WHEELTRACK_MPIRUN ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                        ${MPIEXEC_NUMPROC_FLAG})
+  add_test(NAME Mpi.ExecutorThreeRanks
+           COMMAND ${WHEELTRACK_MPIRUN} 3 $<TARGET_FILE:wheeltrack_mpi_check>)
+  add_test(NAME Mpi.ExecutorOneRank
+           COMMAND ${WHEELTRACK_MPIRUN} 1 $<TARGET_FILE:wheeltrack_mpi_check>)
+  add_test(NAME Mpi.NoLauncherNoInit
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/no_launcher_check.sh
+                   $<TARGET_FILE:wheeltrack> $<TARGET_FILE:wheeltrack_mpi_check>)
+  add_test(NAME Mpi.RankErrors
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/rank_errors_check.sh
+                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack>
+                   $<TARGET_FILE:wheeltrack_mpi_check>)
+  set_tests_properties(${WHEELTRACK_MPI_TESTS} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 elseif(WHEELTRACK_BUILD_TESTS)
   enable_testing()
   foreach(mpi_test ${WHEELTRACK_MPI_TESTS})
-    add_test(NAME ${mpi_test} COMMAND sh -c "echo 'skipped: MPI 3 not found or WHEELTRACK_MPI=OFF'; exit 77")
+    add_test(NAME ${mpi_test}
+             COMMAND sh -c "echo 'skipped: ${WHEELTRACK_MPI_SKIPPED}'; exit 77")
     set_tests_properties(${mpi_test} PROPERTIES SKIP_RETURN_CODE 77)
   endforeach()
 endif()
