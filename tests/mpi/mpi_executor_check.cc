@@ -277,6 +277,11 @@ int RunBenchCpu() {
   executor->Map(requests, [](size_t, std::string&&) {});
   std::fprintf(stderr, "40 compute tasks of %.1f ms over %d ranks: %.3f s\n", 1e3 * task_s,
                executor->processes(), Seconds(start));
+  const auto threads = Clock::now();  // the reference: as many threads of this process
+  wt::MakeThreadExecutor(SpinHandler, executor->processes())
+      ->Map(requests, [](size_t, std::string&&) {});
+  std::fprintf(stderr, "the same on %d threads of one process: %.3f s\n", executor->processes(),
+               Seconds(threads));
   return 0;
 }
 
