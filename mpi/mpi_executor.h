@@ -57,9 +57,6 @@ namespace wt {
 // MPI (MPI_LOCALNRANKS). SLURM_PROCID alone is not one: a batch script also has it.
 bool StartedByMpiLauncher();
 
-// True on rank 0 and in a process without MPI.
-bool IsCoordinatorProcess();
-
 // MPI for the lifetime of the object: MPI_Init_thread(FUNNELED) in the constructor (throws
 // std::runtime_error when the library provides less), MPI_Finalize in the destructor. At most
 // one per process, opened on the main thread; every MPI call of mpi/ happens on that thread.

@@ -155,7 +155,6 @@ bool StartedByMpiLauncher() {
   return false;
 }
 
-bool IsCoordinatorProcess() { return mpi_detail::g_rank == 0; }
 
 MpiSession::MpiSession(int* argc, char*** argv) {
   using namespace mpi_detail;

@@ -413,6 +413,7 @@ int main(int argc, char** argv) {
   if (wt::StartedByMpiLauncher()) {
     wt::MpiSession session(&argc, &argv);
     wt::SetExecutorFactory(&wt::MakeMpiExecutor);
+    wt::SetCoordinatorProcess(session.rank() == 0);  // study/executor.h
     return session.RunRank([&] { return RunMain(argc, argv); });
   }
 #endif
