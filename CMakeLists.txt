@@ -113,7 +113,7 @@ if(WHEELTRACK_MPI)
   find_package(MPI 3 COMPONENTS CXX)
 endif()
 set(WHEELTRACK_MPI_TESTS Mpi.ExecutorThreeRanks Mpi.ExecutorOneRank Mpi.NoLauncherNoInit
-                         Mpi.RankErrors)
+                         Mpi.RankErrors Mpi.SweepThreeRanksEqualsSerial)
 set(WHEELTRACK_MPI_SKIPPED "WHEELTRACK_MPI=OFF")
 if(WHEELTRACK_MPI AND MPI_CXX_FOUND)
   file(GLOB WHEELTRACK_MPI_SOURCES CONFIGURE_DEPENDS mpi/*.cc)
@@ -143,6 +143,10 @@ if(WHEELTRACK_BUILD_TESTS AND TARGET wheeltrack_mpi AND MPIEXEC_EXECUTABLE)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/rank_errors_check.sh
                    ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack>
                    $<TARGET_FILE:wheeltrack_mpi_check>)
+  add_test(NAME Mpi.SweepThreeRanksEqualsSerial
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/sweep_ranks_check.sh
+                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/cases/paper-60kmh.toml)
   set_tests_properties(${WHEELTRACK_MPI_TESTS} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 elseif(WHEELTRACK_BUILD_TESTS)
   enable_testing()

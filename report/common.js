@@ -280,7 +280,8 @@ function chart(container, spec) {
       points: s.points ? { show: true, size: 7, fill: s.color || PALETTE[i % PALETTE.length] } : { show: false },
     };
     if (s.dash) entry.dash = s.dash;
-    if (spec.bars) {
+    if (s.scatter) entry.paths = () => null;  // dots only
+    if (spec.bars && !s.scatter) {
       entry.paths = uPlot.paths.bars({ size: [0.6, 90] });
       entry.fill = (s.color || PALETTE[i % PALETTE.length]) + "cc";
       entry.points = { show: false };

@@ -137,6 +137,7 @@ void WriteIntAttribute(hid_t object, const char* name, int value, const fs::path
 Handle OrderedCreation(hid_t property_class) {
   Handle properties(H5Pcreate(property_class), H5Pclose);
   H5Pset_link_creation_order(properties.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  if (property_class == H5P_GROUP_CREATE) H5Pset_obj_track_times(properties.get(), false);
   return properties;
 }
 
@@ -145,6 +146,7 @@ void WriteDataset(hid_t group, const std::string& name, std::span<const double> 
   const hsize_t rows = values.size();
   const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose);
   const Handle creation(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_obj_track_times(creation.get(), false);  // the same data give the same bytes
   if (values.size() >= kChannelsHdf5CompressedRows) {
     const hsize_t chunk = std::min<hsize_t>(rows, kChannelsHdf5ChunkRows);
     H5Pset_chunk(creation.get(), 1, &chunk);
@@ -198,8 +200,10 @@ void WriteTextDataset(hid_t group, const Hdf5TableColumn& column, const fs::path
   const hsize_t rows = column.texts.size();
   const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose);
   const Handle type = StringType();
+  const Handle creation(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_obj_track_times(creation.get(), false);
   Handle dataset = Require(Handle(H5Dcreate2(group, column.name.c_str(), type.get(), space.get(),
-                                             H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                                             H5P_DEFAULT, creation.get(), H5P_DEFAULT),
                                   H5Dclose),
                            path, where, "cannot create the dataset");
   std::vector<const char*> texts;

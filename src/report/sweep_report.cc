@@ -2,6 +2,7 @@
 // value.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 
 #include "report/folder_data.h"
@@ -109,6 +110,39 @@ Json MetricColumns(const std::vector<Metric>& metrics, const Json& rows) {
   return list;
 }
 
+// The design of a study (sweep.json of a study: keys, kind) and its Sobol indices: per key its
+// unit and its value at each row (a number, or the text of a word value such as a solver).
+void StudyDesignData(const Json& sweep, const Json& rows, Json* data) {
+  Json keys = JsonMember(sweep, "keys");
+  if (!keys.is_array() || keys.empty()) keys = Json::array({JsonMember(sweep, "key")});
+  Json key_values = Json::array(), key_units = Json::array();
+  for (const Json& key : keys) {
+    const std::string name = JsonStringOr(key, "");
+    key_units.push_back(KeyUnit(name).first);
+    Json column = Json::array();
+    for (const Json& row : JsonItems(rows)) {
+      const Json& text = JsonMember(JsonMember(row, "values"), name);
+      if (!text.is_string()) {
+        column.push_back(JsonMember(row, "value"));  // a one-key sweep.json of version 0.1
+        continue;
+      }
+      char* end = nullptr;
+      const std::string& t = text.get_ref<const std::string&>();
+      const double x = std::strtod(t.c_str(), &end);
+      if (end && *end == '\0' && !t.empty())
+        column.push_back(x);
+      else
+        column.push_back(t);
+    }
+    key_values.push_back(std::move(column));
+  }
+  (*data)["keys"] = std::move(keys);
+  (*data)["key_units"] = std::move(key_units);
+  (*data)["key_values"] = std::move(key_values);
+  (*data)["kind"] = JsonStringOr(JsonMember(sweep, "kind"), "grid");
+  (*data)["sensitivity"] = JsonMember(sweep, "sensitivity");
+}
+
 }  // namespace
 
 Json SweepData(const fs::path& folder, const ReportOptions& options) {
@@ -146,6 +180,7 @@ Json SweepData(const fs::path& folder, const ReportOptions& options) {
   data["errors"] = std::move(errors);
   data["metrics"] = MetricColumns(metrics, rows);
   data["masses"] = masses;
+  StudyDesignData(sweep, rows, &data);
   return data;
 }
 

@@ -182,7 +182,26 @@ TEST(ReportBrowser, SweepReportDrawsEveryChartWithoutError) {
   const RunResult run = SweepWithAFailure(scratch.path(), folder);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string dom = CheckPage(chromium, folder / "report.html", 14, "sweep", 1800);
-  EXPECT_NE(dom.find("Failed values"), std::string::npos);
+  EXPECT_NE(dom.find("Failed points"), std::string::npos);
+}
+
+// A saltelli study of two keys: the Sobol-index table and one bar chart per output besides the
+// figures (as dots against the first key).
+TEST(ReportBrowser, StudyReportDrawsTheSobolIndices) {
+  REQUIRE_CHROMIUM();
+  ScratchDir scratch("report-browser-study");
+  const fs::path folder = scratch.path() / "study";
+  const RunResult run = RunWheeltrack(
+      {"sweep", kPaperCase.string(), "--set", "simulation.duration=0.002", "--sample", "saltelli",
+       "--samples", "8", "--vary", "wheel.defect.depth=0.0005:0.002", "--vary",
+       "vehicle.speed_kmh=40:120", "--sensitivity", "peak.contact_force_N,accel_g.wheelset",
+       "--report", "--out", folder.string()},
+      scratch.path());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string dom = CheckPage(chromium, folder / "report.html", 14 + 2, "sweep", 1800);
+  for (const char* text : {"Study of wheel.defect.depth, vehicle.speed_kmh",
+                           "Global sensitivity (Sobol indices)", "x axis:"})
+    EXPECT_NE(dom.find(text), std::string::npos) << text;
 }
 
 TEST(ReportBrowser, ReceptanceReportDrawsEveryChartWithoutError) {
