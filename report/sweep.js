@@ -111,30 +111,36 @@ function buildSensitivity() {
   const s = D.sensitivity;
   if (!s || typeof s !== "object" || !Object.keys(s).length) return;
   const card = section("Global sensitivity (Sobol indices)",
-    "First-order (Saltelli 2010) and total (Jansen 1999) indices of each output against each key, with 95 % bootstrap intervals (sensitivity.csv). " +
+    "First-order (Saltelli 2010) and total (Jansen 1999) indices of each output against each key for a saltelli design; first-order indices from given data " +
+    "(Plischke et al. 2013, no totals) for any other sampled design; 95 % bootstrap intervals (sensitivity.csv). " +
     "The first-order index is the share of the output's variance a key explains alone; the total index adds its interactions.");
   const rows = [];
   const outputs = Object.keys(s);
+  const f = (v) => (v === null || v === undefined ? "\u2013" : fmt(v, 3));
+  const interval = (iv) => (iv && iv[0] !== null && iv[0] !== undefined ? "[" + f(iv[0]) + ", " + f(iv[1]) + "]" : "\u2013");
   outputs.forEach((o) => {
     const p = s[o].parameters || {};
     Object.keys(p).forEach((k) => {
       const e = p[k];
-      rows.push({ cells: [o, k, fmt(e.first_order, 3), "[" + fmt(e.first_interval[0], 3) + ", " + fmt(e.first_interval[1], 3) + "]",
-        fmt(e.total, 3), "[" + fmt(e.total_interval[0], 3) + ", " + fmt(e.total_interval[1], 3) + "]", String(s[o].rows_used)] });
+      rows.push({ cells: [o, k, f(e.first_order), interval(e.first_interval), f(e.total), interval(e.total_interval),
+        String(s[o].rows_used), s[o].method || ""] });
     });
-    if (s[o].error) rows.push({ className: "failed", cells: [o, "", "", "", "", "", s[o].error] });
+    if (s[o].error) rows.push({ className: "failed", cells: [o, "", "", "", "", "", "", s[o].error] });
   });
-  card.appendChild(table(["output", "key", "first order", "95 % interval", "total", "95 % interval", "rows used"], rows,
-    { numeric: [false, false, true, false, true, false, true] }));
+  card.appendChild(table(["output", "key", "first order", "95 % interval", "total", "95 % interval", "rows used", "method"], rows,
+    { numeric: [false, false, true, false, true, false, true, false] }));
   const g = grid(card, 2);
   outputs.forEach((o) => {
     const p = s[o].parameters;
     if (!p) return;
     const keys = Object.keys(p);
+    const totals = keys.some((k) => p[k].total !== null && p[k].total !== undefined);
+    const series = totals
+      ? [{ label: "total", values: keys.map((k) => p[k].total), color: PALETTE[0] },
+        { label: "first order", values: keys.map((k) => p[k].first_order), color: PALETTE[1], points: true, scatter: true }]
+      : [{ label: "first order", values: keys.map((k) => p[k].first_order), color: PALETTE[1] }];
     chart(g, { title: o, categories: keys, x: keys.map((_, i) => i), xLabel: "key", yLabel: "Sobol index", bars: true,
-      series: [{ label: "total", values: keys.map((k) => p[k].total), color: PALETTE[0] },
-        { label: "first order", values: keys.map((k) => p[k].first_order), color: PALETTE[1], points: true, scatter: true }],
-      height: 240 });
+      series: series, height: 240 });
   });
 }
 

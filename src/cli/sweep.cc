@@ -19,6 +19,7 @@
 #include "model/case.h"
 #include "model/run_output.h"
 #include "study/executor.h"
+#include "study/given_data.h"
 #include "study/journal.h"
 #include "study/sensitivity.h"
 #include "study/study_point.h"
@@ -82,31 +83,64 @@ std::vector<std::string> SensitivityOutputs(const SweepOptions& options, const S
 }
 
 // sensitivity.csv: the Sobol indices of each output against each key, with their intervals.
+// The design's keys as numbers (row-major, points x keys), for the given-data estimator; false
+// if a key has a value that is not a number.
+bool NumericInputs(const StudyDesign& design, const StudyTable& table, std::vector<double>* x) {
+  x->clear();
+  for (const StudyTable::Row& r : table.rows)
+    for (const std::string& v : r.values) {
+      char* end = nullptr;
+      x->push_back(std::strtod(v.c_str(), &end));
+      if (v.empty() || *end != '\0') return false;
+    }
+  return x->size() == table.rows.size() * design.keys.size();
+}
+
+// sensitivity.csv: per output and key the first-order and total Sobol indices with their
+// intervals: a saltelli design by its own estimators (study/sensitivity.h), any other sampled
+// design or table of points by the given-data estimator (first order only, study/given_data.h).
 std::string SensitivityCsv(const SweepOptions& options, const StudyDesign& design,
                            const StudyTable& table, nlohmann::json* json) {
   std::string csv =
       "output,parameter,first_order,first_low,first_high,total,total_low,total_high,"
-      "rows_used,rows_dropped\n";
+      "rows_used,rows_dropped,method\n";
   const int d = static_cast<int>(design.keys.size());
+  const bool saltelli = design.kind == "saltelli";
+  const char* method = saltelli ? "saltelli" : "given data";
+  std::vector<double> x;
+  if (!saltelli && !NumericInputs(design, table, &x)) return "";
+  auto number = [](double v) { return std::isfinite(v) ? FormatSignificant(v, 6) : std::string(); };
   for (const std::string& output : SensitivityOutputs(options, table)) {
     const std::vector<double> column = table.Column(output);
     if (column.empty())
       throw InputError("--sensitivity", output, "no point of the study has this output");
     SobolIndices s;
     try {
-      s = EstimateSobolIndices(column, d, SobolIndexOptions{});
+      if (saltelli) {
+        s = EstimateSobolIndices(column, d, SobolIndexOptions{});
+      } else {
+        const GivenDataIndices g =
+            EstimateFirstOrderFromGivenData(x, d, column, 0, SobolIndexOptions{});
+        s.rows_used = g.rows_used;
+        s.rows_dropped = g.rows_dropped;
+        s.first = g.first;
+        s.first_low = g.first_low;
+        s.first_high = g.first_high;
+        s.total = s.total_low = s.total_high = std::vector<double>(d, NAN);
+      }
     } catch (const std::invalid_argument& e) {
-      (*json)[output] = {{"error", e.what()}};
+      (*json)[output] = {{"error", e.what()}, {"method", method}};
       continue;
     }
     nlohmann::json entry = {
-        {"rows_used", s.rows_used}, {"rows_dropped", s.rows_dropped}, {"variance", s.variance}};
+        {"rows_used", s.rows_used}, {"rows_dropped", s.rows_dropped}, {"method", method}};
     for (int i = 0; i < d; ++i) {
       csv += output + "," + design.keys[i];
-      for (double x : {s.first[i], s.first_low[i], s.first_high[i], s.total[i], s.total_low[i],
+      for (double v : {s.first[i], s.first_low[i], s.first_high[i], s.total[i], s.total_low[i],
                        s.total_high[i]})
-        csv += "," + (std::isfinite(x) ? FormatSignificant(x, 6) : std::string());
-      csv += "," + std::to_string(s.rows_used) + "," + std::to_string(s.rows_dropped) + "\n";
+        csv += "," + number(v);
+      csv += "," + std::to_string(s.rows_used) + "," + std::to_string(s.rows_dropped) + "," +
+             method + "\n";
       entry["parameters"][design.keys[i]] = {{"first_order", s.first[i]},
                                              {"first_interval", {s.first_low[i], s.first_high[i]}},
                                              {"total", s.total[i]},
@@ -193,11 +227,13 @@ void WriteStudyFolder(const SweepOptions& options, const StudyInputs& inputs,
   WriteTableHdf5(staged.path() / "sweep.h5", {WHEELTRACK_VERSION, CaseNameOf(inputs), 1}, "sweep",
                  columns);
   const bool complete_design = !interrupted && identity.value("shard", "").empty();
-  if (inputs.design.kind == "saltelli" && complete_design) {
+  if (inputs.design.kind != "grid" && complete_design) {
     nlohmann::json sensitivity = nlohmann::json::object();
-    WriteText(staged.path() / "sensitivity.csv",
-              SensitivityCsv(options, inputs.design, table, &sensitivity));
-    json["sensitivity"] = std::move(sensitivity);
+    const std::string csv = SensitivityCsv(options, inputs.design, table, &sensitivity);
+    if (!csv.empty()) {
+      WriteText(staged.path() / "sensitivity.csv", csv);
+      json["sensitivity"] = std::move(sensitivity);
+    }
   }
   WriteText(staged.path() / "sweep.json", ToJson(json));
   staged.Commit();
@@ -405,8 +441,8 @@ int RunSweep(const SweepOptions& options) {
             << resumed << " resumed; " << executor->workers() << " workers on "
             << executor->processes() << " processes\nresults: " << out.string()
             << "/ (sweep.csv, sweep.h5, sweep.json"
-            << (design.kind == "saltelli" && !interrupted && shard_count == 1 ? ", sensitivity.csv"
-                                                                              : "")
+            << (design.kind != "grid" && !interrupted && shard_count == 1 ? ", sensitivity.csv"
+                                                                          : "")
             << ")\n";
   if (interrupted) {
     std::cerr << "wheeltrack: interrupted; " << progress.done << " of " << points.size()

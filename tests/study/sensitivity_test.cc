@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "study/given_data.h"
 #include "study/sampling.h"
 
 namespace wt {
@@ -239,6 +240,71 @@ TEST(SobolIndexEstimator, BadInputsThrow) {
   std::string error;
   EXPECT_TRUE(SobolIndexOptions().IsValid(&error));
   EXPECT_NO_THROW(EstimateSobolIndices(fine, 1, options));
+}
+
+}  // namespace
+}  // namespace wt
+
+namespace wt {
+namespace {
+
+// The first-order indices from given data (study/given_data.h) on a Latin hypercube of the
+// Ishigami function: the binning estimator carries a resolution error of a few thousandths at
+// 2^13 rows and 50 classes (sin x1 over a class of width 2 pi / 50), and its sampling error is
+// about 0.01, so 0.03 holds with margin; 0.02 is the Saltelli estimator's target above.
+constexpr double kGivenDataTolerance = 0.03;
+
+double Ishigami(double x1, double x2, double x3) {
+  constexpr double a = 7.0, b = 0.1;
+  return std::sin(x1) + a * std::sin(x2) * std::sin(x2) + b * std::pow(x3, 4) * std::sin(x1);
+}
+
+TEST(SobolGivenData, IshigamiFirstOrderFromALatinHypercube) {
+  constexpr int n = 1 << 13;
+  const std::vector<double> unit = LatinHypercube(n, 3, 5);
+  std::vector<double> x(unit.size()), y(n);
+  for (size_t k = 0; k < unit.size(); ++k) x[k] = M_PI * (2.0 * unit[k] - 1.0);
+  for (int r = 0; r < n; ++r) y[r] = Ishigami(x[3 * r], x[3 * r + 1], x[3 * r + 2]);
+  SobolIndexOptions options;
+  options.bootstrap = 200;
+  const GivenDataIndices s = EstimateFirstOrderFromGivenData(x, 3, y, 0, options);
+  EXPECT_EQ(s.bins, 50);  // sqrt(n) = 91, capped
+  const double pi4 = std::pow(M_PI, 4), pi8 = pi4 * pi4;
+  const double v = 49.0 / 8 + 0.1 * pi4 / 5 + 0.01 * pi8 / 18 + 0.5;
+  const double expected[3] = {0.5 * std::pow(1 + 0.1 * pi4 / 5, 2) / v, 49.0 / 8 / v, 0.0};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(s.first[i], expected[i], kGivenDataTolerance) << "x" << i + 1;
+    // Resampling with replacement repeats rows within a class, which biases the bootstrap of
+    // this estimator upwards by about (classes / rows): the intervals are approximate, but they
+    // lie within the tolerance of the analytic index.
+    EXPECT_GT(s.first_high[i], expected[i] - kGivenDataTolerance) << "x" << i + 1;
+    EXPECT_LT(s.first_low[i], expected[i] + kGivenDataTolerance) << "x" << i + 1;
+    EXPECT_LT(s.first_high[i] - s.first_low[i], 0.1) << "x" << i + 1;
+  }
+}
+
+// A linear function's class means miss only its variation within a class (1/64 of the range at
+// 64 classes, 1/4096 of the variance) and the Latin hypercube's sampling error is below 0.01.
+constexpr double kLinearGivenDataTolerance = 0.02;
+
+TEST(SobolGivenData, LinearModelAndFailedRows) {
+  // Y = x1 + 2 x2 + 3 x3 on the unit cube: S_i = a_i^2 / 14.
+  constexpr int n = 4096;
+  const std::vector<double> x = LatinHypercube(n, 3, 9);
+  std::vector<double> y(n);
+  for (int r = 0; r < n; ++r) y[r] = x[3 * r] + 2 * x[3 * r + 1] + 3 * x[3 * r + 2];
+  y[7] = NAN;
+  SobolIndexOptions options;
+  options.bootstrap = 0;
+  const GivenDataIndices s = EstimateFirstOrderFromGivenData(x, 3, y, 0, options);
+  EXPECT_EQ(s.rows_dropped, 1);
+  EXPECT_EQ(s.rows_used, n - 1);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(s.first[i], (i + 1) * (i + 1) / 14.0, kLinearGivenDataTolerance);
+  EXPECT_TRUE(std::isnan(s.first_low[0]));
+  EXPECT_THROW(EstimateFirstOrderFromGivenData(x, 3, std::vector<double>(n, 1.0), 0, options),
+               std::invalid_argument);
+  EXPECT_THROW(EstimateFirstOrderFromGivenData(x, 2, y, 0, options), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,98 @@
+#include "study/given_data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+namespace wt {
+namespace {
+
+// Kelley's epsilon squared of `y` classed by the order `order` (row indices sorted by the
+// parameter) into `bins` classes.
+double EpsilonSquared(const std::vector<double>& y, const std::vector<int>& order, int bins) {
+  const int n = static_cast<int>(order.size());
+  double mean = 0.0;
+  for (int r : order) mean += y[r];
+  mean /= n;
+  double sst = 0.0, ssb = 0.0;
+  for (int b = 0; b < bins; ++b) {
+    const int from = static_cast<int>(static_cast<long>(n) * b / bins);
+    const int to = static_cast<int>(static_cast<long>(n) * (b + 1) / bins);
+    double class_mean = 0.0;
+    for (int k = from; k < to; ++k) class_mean += y[order[k]];
+    class_mean /= (to - from);
+    ssb += (to - from) * (class_mean - mean) * (class_mean - mean);
+  }
+  for (int r : order) sst += (y[r] - mean) * (y[r] - mean);
+  if (sst <= 0.0) return NAN;
+  const double ssw = sst - ssb;
+  return (ssb - (bins - 1) * ssw / (n - bins)) / sst;
+}
+
+}  // namespace
+
+GivenDataIndices EstimateFirstOrderFromGivenData(const std::vector<double>& inputs, int d,
+                                                 const std::vector<double>& outputs, int bins,
+                                                 const SobolIndexOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  if (d < 1 || inputs.size() != outputs.size() * static_cast<size_t>(d))
+    throw std::invalid_argument("the inputs are not n x d for n outputs");
+  std::vector<int> rows;
+  for (size_t r = 0; r < outputs.size(); ++r)
+    if (std::isfinite(outputs[r])) rows.push_back(static_cast<int>(r));
+  GivenDataIndices result;
+  result.rows_used = static_cast<int>(rows.size());
+  result.rows_dropped = static_cast<int>(outputs.size() - rows.size());
+  const int n = result.rows_used;
+  result.bins = bins > 0 ? bins : std::clamp(static_cast<int>(std::lround(std::sqrt(n))), 2, 50);
+  if (n < 2 * result.bins || result.bins < 2)
+    throw std::invalid_argument("too few usable rows for " + std::to_string(result.bins) +
+                                " classes of at least 2");
+  auto indices = [&](const std::vector<int>& sample, std::vector<double>* first) {
+    std::vector<int> order = sample;
+    for (int i = 0; i < d; ++i) {
+      std::sort(order.begin(), order.end(), [&](int a, int b) {
+        const double xa = inputs[static_cast<size_t>(a) * d + i];
+        const double xb = inputs[static_cast<size_t>(b) * d + i];
+        return xa < xb || (xa == xb && a < b);
+      });
+      (*first)[i] = EpsilonSquared(outputs, order, result.bins);
+    }
+  };
+  result.first.assign(d, NAN);
+  indices(rows, &result.first);
+  if (std::isnan(result.first[0])) throw std::invalid_argument("the outputs do not vary");
+  result.first_low.assign(d, NAN);
+  result.first_high.assign(d, NAN);
+  if (options.bootstrap == 0) return result;
+  std::mt19937_64 rng(options.seed);
+  std::vector<int> sample(n);
+  std::vector<double> first(d);
+  std::vector<std::vector<double>> draws(d);
+  for (int b = 0; b < options.bootstrap; ++b) {
+    for (int k = 0; k < n; ++k) sample[k] = rows[rng() % static_cast<uint64_t>(n)];
+    indices(sample, &first);
+    for (int i = 0; i < d; ++i)
+      if (std::isfinite(first[i])) draws[i].push_back(first[i]);
+  }
+  const double tail = (1.0 - options.confidence) / 2.0;
+  for (int i = 0; i < d; ++i) {
+    std::vector<double>& v = draws[i];
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    auto quantile = [&](double q) {  // Hyndman and Fan type 7
+      const double h = q * (v.size() - 1);
+      const size_t lo = static_cast<size_t>(std::floor(h));
+      const size_t hi = std::min(lo + 1, v.size() - 1);
+      return v[lo] + (h - lo) * (v[hi] - v[lo]);
+    };
+    result.first_low[i] = quantile(tail);
+    result.first_high[i] = quantile(1.0 - tail);
+  }
+  return result;
+}
+
+}  // namespace wt
