@@ -220,13 +220,14 @@ function annotate(spec) {
 // spec: title, sub, x, xLabel, yLabel, y2Label, series [{label, values, color, width, dash,
 // show, scale, points}], bands, bandFill (their colour, default LOSS_FILL), marks, zeroLine, xRange (initial zoom), xLog, yLog, bars,
 // categories, height, sync, legendNote.
+const CHART_FONT = "12px system-ui, -apple-system, 'Segoe UI', Roboto, Arial, 'DejaVu Sans', sans-serif";
+
 function chart(container, spec) {
   const caption = el("figcaption", {}, spec.title, spec.sub ? el("span", { class: "sub", text: spec.sub }) : null);
   const plot = el("div", { class: "plot" });
   const figure = el("figure", { class: "chart" }, caption, plot);
   container.appendChild(figure);
-  const font = "12px system-ui, -apple-system, 'Segoe UI', Roboto, Arial, 'DejaVu Sans', sans-serif";
-  const labelFont = "bold 12px system-ui, -apple-system, 'Segoe UI', Roboto, Arial, 'DejaVu Sans', sans-serif";
+  const font = CHART_FONT, labelFont = "bold " + CHART_FONT;
   const axisCommon = { font: font, labelFont: labelFont, labelSize: 18, stroke: "#333",
     grid: { stroke: "rgba(0,0,0,0.08)", width: 1 }, ticks: { stroke: "rgba(0,0,0,0.25)", width: 1, size: 5 } };
   const categories = spec.categories;
@@ -280,8 +281,9 @@ function chart(container, spec) {
       points: s.points ? { show: true, size: 7, fill: s.color || PALETTE[i % PALETTE.length] } : { show: false },
     };
     if (s.dash) entry.dash = s.dash;
-    if (s.scatter) entry.paths = () => null;  // dots only
-    if (spec.bars && !s.scatter) {
+    if (s.scatter) {
+      entry.paths = () => null;  // dots only
+    } else if (spec.bars) {
       entry.paths = uPlot.paths.bars({ size: [0.6, 90] });
       entry.fill = (s.color || PALETTE[i % PALETTE.length]) + "cc";
       entry.points = { show: false };

@@ -365,12 +365,126 @@ StudyInputs ReadInputs(const SweepOptions& options) {
   return inputs;
 }
 
+// The study's folder, checked as StagedDirectory will check it, before any point runs
+// (--resume may replace the folder an interrupted run of the study wrote).
+fs::path CheckedOutFolder(const SweepOptions& options, const StudyInputs& inputs) {
+  const fs::path out = options.out.empty() ? fs::path("runs") / (CaseNameOf(inputs) + "-sweep")
+                                           : fs::path(options.out);
+  CheckStagingTarget(out, {options.overwrite || options.resume, options.force_delete, "sweep"},
+                     out.string());
+  return out;
+}
+
+// One run of a study on the coordinator: the journal, the finished points and the progress.
+class StudyRun {
+ public:
+  StudyRun(const SweepOptions& options, const StudyInputs& inputs)
+      : options_(options),
+        inputs_(inputs),
+        out_(CheckedOutFolder(options, inputs)),
+        identity_(Identity(inputs, options.shard)),
+        shard_(ParseShard(options.shard)),
+        journal_(fs::path(out_.string() + ".progress"), identity_.dump(), options.resume,
+                 options.overwrite || options.force_delete),
+        lines_(inputs.design.points()) {
+    for (size_t p = shard_.first; p < inputs.design.points(); p += shard_.second)
+      points_.push_back(p);
+    progress_.total = points_.size();
+    for (size_t i = 0; i < journal_.finished().size(); ++i) {
+      nlohmann::json line = ParseJournalLine(journal_, i);
+      const size_t p = line.at("point").get<size_t>();
+      if (p >= lines_.size() || p % shard_.second != shard_.first || lines_[p]) continue;
+      progress_.failed += line.value("status", "") != "ok";
+      lines_[p] = std::move(line);
+      ++progress_.done;
+    }
+    resumed_ = progress_.done;
+    for (size_t p : points_)
+      if (!lines_[p]) {
+        requests_.push_back(std::to_string(p));
+        request_point_.push_back(p);
+      }
+  }
+
+  const std::vector<std::string>& requests() const { return requests_; }
+
+  // A result of the executor: journaled (fsynced) unless the point was not run.
+  void Take(size_t task, const std::string& text) {
+    const auto start = std::chrono::steady_clock::now();
+    nlohmann::json line = nlohmann::json::parse(text);
+    if (line.value("status", "") != "not run") {
+      journal_.Append(text);
+      const bool ok = line.value("status", "") == "ok";
+      if (!ok)
+        std::cerr << "sweep: point " << request_point_[task]
+                  << ": failed: " << OneLine(line.value("error", "")) << "\n";
+      lines_[request_point_[task]] = std::move(line);
+      ++progress_.done;
+      ++progress_.computed;
+      progress_.failed += !ok;
+      progress_.Print(false);
+    }
+    sink_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  // Writes the folder; returns the exit status.
+  int Finish(const Executor& executor) {
+    const bool interrupted = progress_.done < points_.size();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - progress_.start).count();
+    WriteStudyFolder(options_, inputs_, identity_, points_, lines_, interrupted,
+                     {{"computed", progress_.computed},
+                      {"resumed", resumed_},
+                      {"workers", executor.workers()},
+                      {"processes", executor.processes()},
+                      {"wall_s", wall},
+                      {"coordinator_s", sink_s_}},
+                     out_);
+    if (!interrupted) journal_.Remove();
+    const StudyDesign& design = inputs_.design;
+    std::cout << "sweep of " << design.points() << " points (" << design.kind << ")"
+              << (shard_.second > 1
+                      ? ", shard " + options_.shard + ": " + std::to_string(points_.size())
+                      : std::string())
+              << ": " << progress_.failed << " failed, " << progress_.computed << " computed now, "
+              << resumed_ << " resumed; " << executor.workers() << " workers on "
+              << executor.processes() << " processes\nresults: " << out_.string()
+              << "/ (sweep.csv, sweep.h5, sweep.json"
+              << (design.kind != "grid" && !interrupted && shard_.second == 1 ? ", sensitivity.csv"
+                                                                              : "")
+              << ")\n";
+    if (interrupted) {
+      std::cerr << "wheeltrack: interrupted; " << progress_.done << " of " << points_.size()
+                << " points finished, kept in " << out_.string() << "/ (the others are marked "
+                << "'not run') and in " << journal_.folder().string()
+                << "/; rerun with --resume to finish\n";
+      return 130;
+    }
+    return progress_.failed == points_.size() ? 4 : 0;
+  }
+
+ private:
+  const SweepOptions& options_;
+  const StudyInputs& inputs_;
+  const fs::path out_;
+  const nlohmann::json identity_;
+  const std::pair<size_t, size_t> shard_;  // (i - 1, N)
+  StudyJournal journal_;
+  Lines lines_;
+  std::vector<size_t> points_;  // this shard's, in input order
+  std::vector<std::string> requests_;
+  std::vector<size_t> request_point_;
+  Progress progress_;
+  size_t resumed_ = 0;
+  double sink_s_ = 0.0;  // the coordinator's time on the results: parse, journal, fsync
+};
+
 }  // namespace
 
 int RunSweep(const SweepOptions& options) {
   if (!options.merge.empty()) return MergeSweeps(options);
   const StudyInputs inputs = ReadInputs(options);
-  const auto [shard_index, shard_count] = ParseShard(options.shard);
+  ParseShard(options.shard);  // checked on every process
   if (options.threads < 0)
     throw InputError("--threads", std::to_string(options.threads), "must be 0 or more");
   const int threads = options.threads > 0 ? options.threads : ExecutorIsDistributed() ? 1 : 0;
@@ -381,77 +495,9 @@ int RunSweep(const SweepOptions& options) {
     executor->Serve();
     return 0;
   }
-  const StudyDesign& design = inputs.design;
-  const fs::path out = options.out.empty() ? fs::path("runs") / (CaseNameOf(inputs) + "-sweep")
-                                           : fs::path(options.out);
-  const nlohmann::json identity = Identity(inputs, options.shard);
-  // The folder's checks of StagedDirectory, before any point runs (--resume may replace the
-  // folder an interrupted run of the study wrote).
-  CheckStagingTarget(out, {options.overwrite || options.resume, options.force_delete, "sweep"},
-                     out.string());
-  StudyJournal journal(fs::path(out.string() + ".progress"), identity.dump(), options.resume,
-                       options.overwrite || options.force_delete);
-  std::vector<size_t> points;  // this shard's, in input order
-  for (size_t p = shard_index; p < design.points(); p += shard_count) points.push_back(p);
-  Lines lines(design.points());
-  Progress progress;
-  progress.total = points.size();
-  for (size_t i = 0; i < journal.finished().size(); ++i) {
-    nlohmann::json line = ParseJournalLine(journal, i);
-    const size_t p = line.at("point").get<size_t>();
-    if (p >= design.points() || p % shard_count != shard_index || lines[p]) continue;
-    progress.failed += line.value("status", "") != "ok";
-    lines[p] = std::move(line);
-    ++progress.done;
-  }
-  std::vector<std::string> requests;
-  std::vector<size_t> request_point;
-  for (size_t p : points)
-    if (!lines[p]) {
-      requests.push_back(std::to_string(p));
-      request_point.push_back(p);
-    }
-  const size_t resumed = progress.done;
-  executor->Map(requests, [&](size_t task, std::string&& text) {
-    nlohmann::json line = nlohmann::json::parse(text);
-    if (line.value("status", "") == "not run") return;
-    journal.Append(text);
-    const bool ok = line.value("status", "") == "ok";
-    if (!ok)
-      std::cerr << "sweep: point " << request_point[task]
-                << ": failed: " << OneLine(line.value("error", "")) << "\n";
-    lines[request_point[task]] = std::move(line);
-    ++progress.done;
-    ++progress.computed;
-    progress.failed += !ok;
-    progress.Print(false);
-  });
-  const bool interrupted = progress.done < points.size();
-  WriteStudyFolder(options, inputs, identity, points, lines, interrupted,
-                   {{"computed", progress.computed},
-                    {"resumed", resumed},
-                    {"workers", executor->workers()},
-                    {"processes", executor->processes()}},
-                   out);
-  if (!interrupted) journal.Remove();
-  std::cout << "sweep of " << design.points() << " points (" << design.kind << ")"
-            << (shard_count > 1 ? ", shard " + options.shard + ": " + std::to_string(points.size())
-                                : std::string())
-            << ": " << progress.failed << " failed, " << progress.computed << " computed now, "
-            << resumed << " resumed; " << executor->workers() << " workers on "
-            << executor->processes() << " processes\nresults: " << out.string()
-            << "/ (sweep.csv, sweep.h5, sweep.json"
-            << (design.kind != "grid" && !interrupted && shard_count == 1 ? ", sensitivity.csv"
-                                                                          : "")
-            << ")\n";
-  if (interrupted) {
-    std::cerr << "wheeltrack: interrupted; " << progress.done << " of " << points.size()
-              << " points finished, kept in " << out.string() << "/ (the others are marked "
-              << "'not run') and in " << journal.folder().string()
-              << "/; rerun with --resume to finish\n";
-    return 130;
-  }
-  return progress.failed == points.size() ? 4 : 0;
+  StudyRun run(options, inputs);
+  executor->Map(run.requests(), [&run](size_t task, std::string&& text) { run.Take(task, text); });
+  return run.Finish(*executor);
 }
 
 }  // namespace wt
