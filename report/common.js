@@ -250,14 +250,8 @@ function chart(container, spec) {
     return out;
   };
   const decadeLabels = (u, splits) => splits.map((v) => (v === null || v === undefined ? "" : fmt(v, 3)));
-  if (spec.yLog) {
-    yAxis.values = decadeLabels;
-    yAxis.splits = decades;
-  }
-  if (spec.xLog) {
-    xAxis.values = decadeLabels;
-    xAxis.splits = decades;
-  }
+  if (spec.yLog) Object.assign(yAxis, { values: decadeLabels, splits: decades });
+  if (spec.xLog) Object.assign(xAxis, { values: decadeLabels, splits: decades });
   const axes = [xAxis, yAxis];
   const scales = { x: { time: false }, y: { auto: true } };
   if (spec.yLog) scales.y = { distr: 3, log: 10 };
