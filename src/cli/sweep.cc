@@ -430,6 +430,7 @@ class StudyRun {
   // Writes the folder; returns the exit status.
   int Finish(const Executor& executor) {
     const bool interrupted = progress_.done < points_.size();
+    if (interrupted) journal_.Sync();  // the progress on disk before the folder is written
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - progress_.start).count();
     WriteStudyFolder(options_, inputs_, identity_, points_, lines_, interrupted,

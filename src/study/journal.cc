@@ -76,13 +76,63 @@ StudyJournal::StudyJournal(const fs::path& folder, const std::string& identity, 
   fd_ = ::open(points.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw InputError(points.string(), "--out", std::string("cannot open: ") + std::strerror(errno));
+  sync_thread_ = std::thread([this] { SyncLoop(); });
 }
 
 StudyJournal::~StudyJournal() {
-  if (fd_ >= 0) ::close(fd_);
+  StopSyncThread();
+  if (fd_ >= 0) {
+    ::fsync(fd_);
+    ::close(fd_);
+  }
+}
+
+void StudyJournal::SyncLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return dirty_ || stop_; });
+    if (stop_) return;
+    // Lines appended within the interval share this fsync.
+    wake_.wait_for(lock, kJournalSyncInterval, [this] { return stop_; });
+    dirty_ = false;
+    lock.unlock();
+    const bool ok = ::fsync(fd_) == 0 || errno == EINVAL;
+    const int error = errno;
+    lock.lock();
+    if (!ok && sync_error_.empty())
+      sync_error_ = std::string("cannot sync: ") + std::strerror(error);
+    wake_.notify_all();
+  }
+}
+
+void StudyJournal::StopSyncThread() {
+  if (!sync_thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  sync_thread_.join();
+}
+
+void StudyJournal::Sync() {
+  StopSyncThread();
+  if (fd_ >= 0 && ::fsync(fd_) != 0 && errno != EINVAL)
+    throw InputError((folder_ / kPointsFile).string(), "--out",
+                     std::string("cannot sync: ") + std::strerror(errno));
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!sync_error_.empty())
+    throw InputError((folder_ / kPointsFile).string(), "--out", sync_error_);
+  stop_ = false;
+  if (fd_ >= 0) sync_thread_ = std::thread([this] { SyncLoop(); });
 }
 
 void StudyJournal::Append(const std::string& line) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!sync_error_.empty())
+      throw InputError((folder_ / kPointsFile).string(), "--out", sync_error_);
+  }
   const std::string text = line + "\n";
   size_t written = 0;
   while (written < text.size()) {
@@ -93,12 +143,13 @@ void StudyJournal::Append(const std::string& line) {
                        std::string("cannot write: ") + std::strerror(errno));
     written += static_cast<size_t>(n);
   }
-  if (::fsync(fd_) != 0 && errno != EINVAL)
-    throw InputError((folder_ / kPointsFile).string(), "--out",
-                     std::string("cannot sync: ") + std::strerror(errno));
+  std::lock_guard<std::mutex> lock(mutex_);
+  dirty_ = true;
+  wake_.notify_all();
 }
 
 void StudyJournal::Remove() {
+  StopSyncThread();
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   std::error_code ec;

@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 class StudyJournalTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("journal-" + std::to_string(getpid()) + "-" +
-                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    folder_ = fs::temp_directory_path() /
+              ("journal-" + std::to_string(getpid()) + "-" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(folder_);
   }
   void TearDown() override { fs::remove_all(folder_); }
@@ -83,6 +84,31 @@ TEST(StudyFingerprint, IsFnv1a64) {
   // FNV-1a 64 reference values (Fowler, Noll, Vo; the empty string is the offset basis).
   EXPECT_EQ(Fingerprint(""), "cbf29ce484222325");
   EXPECT_EQ(Fingerprint("a"), "af63dc4c8601ec8c");
+}
+
+}  // namespace
+}  // namespace wt
+
+namespace wt {
+namespace {
+
+// Group commit: a line is in the file (the kernel's) as soon as Append returns, whatever the
+// sync thread has done; Sync() returns once it is on disk.
+TEST(StudyJournalSync, ALineIsInTheFileAtOnceAndSyncWaits) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("journal-sync-" + std::to_string(getpid()));
+  std::filesystem::remove_all(folder);
+  StudyJournal journal(folder, "{}", false, false);
+  for (int i = 0; i < 100; ++i) journal.Append("{\"point\":" + std::to_string(i) + "}");
+  std::ifstream in(folder / "points.jsonl");
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) ++lines;
+  EXPECT_EQ(lines, 100);
+  journal.Sync();
+  journal.Append("{\"point\":100}");  // the sync thread runs again after Sync
+  journal.Remove();
+  EXPECT_FALSE(std::filesystem::exists(folder));
 }
 
 }  // namespace
