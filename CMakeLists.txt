@@ -17,6 +17,51 @@ option(WHEELTRACK_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(WHEELTRACK_PYTHON "Build the Python module wheeltrack (python/; pybind11, NumPy)" ON)
 
 add_compile_options(-Wall -Wextra)
+
+# Unity build (scripts/sanitize.sh, scripts/fuzz.sh; off in the normal build, whose incremental
+# rebuilds it would slow): the .cc files of one folder are compiled in buckets of up to
+# WHEELTRACK_UNITY_GROUP_SIZE per translation unit, so the heavy headers (Eigen, nlohmann/json,
+# toml++, gtest) are parsed and instantiated once per bucket. Only the folders listed below are
+# bucketed; a folder not listed (a new one) compiles file by file as before. In a bucket the
+# files share one anonymous namespace, so helpers there need names unique in their folder
+# (QuoteFrfField, not Quote). On a clash ("redefinition of ... {anonymous}::X"): rename the
+# helper; where that is wrong, mark the file
+#   set_source_files_properties(path/file.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# To add a folder, list it and check that all of it compiles as one bucket:
+#   cmake -S . -B build-unity -DWHEELTRACK_UNITY_BUILD=ON -DWHEELTRACK_UNITY_GROUP_SIZE=1000
+option(WHEELTRACK_UNITY_BUILD "Compile the sources of each folder in buckets (unity build)" OFF)
+set(WHEELTRACK_UNITY_GROUP_SIZE 8 CACHE STRING "Sources per unity-build bucket")
+set(WHEELTRACK_UNITY_FOLDERS
+    src/base src/contact src/frequency src/integration src/io src/model src/post src/report
+    src/track src/vehicle src/wheel src/cli calibration calibration/core calibration/ceres
+    calibration/nlopt tests/base tests/calibration tests/cli tests/contact tests/frequency
+    tests/integration tests/io tests/model tests/post tests/regression tests/report tests/track
+    tests/verification tests/wheel)
+if(WHEELTRACK_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  foreach(folder ${WHEELTRACK_UNITY_FOLDERS})
+    file(GLOB folder_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
+    list(SORT folder_sources)
+    set(index 0)
+    foreach(source ${folder_sources})
+      math(EXPR bucket "${index} / ${WHEELTRACK_UNITY_GROUP_SIZE}")
+      set_source_files_properties(${source} PROPERTIES UNITY_GROUP "${folder}/${bucket}")
+      math(EXPR index "${index} + 1")
+    endforeach()
+  endforeach()
+  # Sources without a UNITY_GROUP (other folders, generated files) compile one by one.
+  function(wheeltrack_unity_group_mode directory)
+    get_directory_property(targets DIRECTORY ${directory} BUILDSYSTEM_TARGETS)
+    if(targets)
+      set_target_properties(${targets} PROPERTIES UNITY_BUILD_MODE GROUP)
+    endif()
+    get_directory_property(subdirectories DIRECTORY ${directory} SUBDIRECTORIES)
+    foreach(subdirectory ${subdirectories})
+      wheeltrack_unity_group_mode(${subdirectory})
+    endforeach()
+  endfunction()
+  cmake_language(DEFER CALL wheeltrack_unity_group_mode ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
 if(WHEELTRACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -57,7 +102,8 @@ add_library(wheeltrack_core STATIC ${WHEELTRACK_CORE_SOURCES})
 # The modal solver's per-mode loops: vectorised reductions (omp simd, no OpenMP runtime).
 # Clang at the sanitizer builds' -O1 declines some of them and says so (-Wpass-failed).
 set_source_files_properties(src/integration/modal_kernels.cc PROPERTIES COMPILE_OPTIONS
-                            "-fopenmp-simd;$<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>")
+                            "-fopenmp-simd;$<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>"
+                            SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(wheeltrack_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wheeltrack_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
                                              nlohmann_json::nlohmann_json Threads::Threads

@@ -6,8 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # -O1 without debug info: the instrumented build compiles about twice as fast as -O2 -g.
+# Unity build (CMakeLists.txt, WHEELTRACK_UNITY_BUILD): the sources of a folder in buckets of 8.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1" -DWHEELTRACK_SANITIZE=ON \
-  -DWHEELTRACK_BUILD_BENCHMARKS=OFF >/dev/null
+  -DWHEELTRACK_BUILD_BENCHMARKS=OFF -DWHEELTRACK_UNITY_BUILD=ON >/dev/null
 cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -9,7 +9,7 @@
 namespace wt::calib {
 namespace {
 
-std::string Exact(double x) { return FormatShortest(x); }
+std::string ExactCheckNumber(double x) { return FormatShortest(x); }
 
 }  // namespace
 
@@ -40,8 +40,9 @@ void CalibrationProblem::CheckMapping(const ChannelMap& map) const {
                          " is beyond the rail, which has nodes 1 to " + std::to_string(rail_nodes));
   if (map.node == 0 && map.position > rail_length)
     throw InputError(spec_.source, "trace.channel.position",
-                     map.column + ": position " + Exact(map.position) +
-                         " m is beyond the rail, which spans 0 to " + Exact(rail_length) + " m");
+                     map.column + ": position " + ExactCheckNumber(map.position) +
+                         " m is beyond the rail, which spans 0 to " +
+                         ExactCheckNumber(rail_length) + " m");
 }
 
 void CalibrationProblem::CheckWindow(const Trace& trace, const ChannelMap& map) const {
@@ -58,20 +59,21 @@ void CalibrationProblem::CheckWindow(const Trace& trace, const ChannelMap& map) 
   double best = 0.0;
   for (double offset : {lo, hi, std::clamp(-first, lo, hi), std::clamp(duration - last, lo, hi)})
     best = std::max(best, covered(offset));
-  const std::string times = "the trace's times " + Exact(first) + " to " + Exact(last) +
-                            " s with the offset in [" + Exact(lo) + ", " + Exact(hi) + "] s";
+  const std::string times = "the trace's times " + ExactCheckNumber(first) + " to " +
+                            ExactCheckNumber(last) + " s with the offset in [" +
+                            ExactCheckNumber(lo) + ", " + ExactCheckNumber(hi) + "] s";
   const std::string advice =
       " (model time = measured time + offset): set the channel's offset to about " +
-      Exact(0.0 - first) + " s, or shift the time column to start at 0";
+      ExactCheckNumber(0.0 - first) + " s, or shift the time column to start at 0";
   if (last + hi < 0.0 || first + lo > duration || best <= 0.0)
     throw InputError(trace.file, map.column,
-                     times + " lie entirely outside the simulated window [0, " + Exact(duration) +
-                         "] s" + advice);
+                     times + " lie entirely outside the simulated window [0, " +
+                         ExactCheckNumber(duration) + "] s" + advice);
   const double fraction = best / duration;
   if (fraction < spec_.min_window_coverage)
     throw InputError(trace.file, map.column,
                      times + " cover at most " + FormatSignificant(100 * fraction, 3) +
-                         " % of the simulated window [0, " + Exact(duration) +
+                         " % of the simulated window [0, " + ExactCheckNumber(duration) +
                          "] s, below min_window_coverage = " +
                          FormatSignificant(100 * spec_.min_window_coverage, 3) + " %" + advice);
 }

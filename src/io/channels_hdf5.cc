@@ -67,15 +67,16 @@ std::string FailureText() {
 
 // An HDF5 identifier closed by `close` when the object goes (RAII); Close() reports the
 // failure of the close itself (a file's, where the cached data reach the disk).
-class Handle {
+class Hdf5WriteHandle {
  public:
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~Handle() {
+  Hdf5WriteHandle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Hdf5WriteHandle() {
     if (id_ >= 0) close_(id_);
   }
-  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, -1)), close_(other.close_) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
+  Hdf5WriteHandle(Hdf5WriteHandle&& other) noexcept
+      : id_(std::exchange(other.id_, -1)), close_(other.close_) {}
+  Hdf5WriteHandle(const Hdf5WriteHandle&) = delete;
+  Hdf5WriteHandle& operator=(const Hdf5WriteHandle&) = delete;
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
   bool Close() { return close_(std::exchange(id_, -1)) >= 0; }
@@ -90,8 +91,8 @@ class Handle {
   throw InputError(path.string(), where, what + " (" + FailureText() + ")");
 }
 
-Handle Require(Handle handle, const fs::path& path, const std::string& where,
-               const std::string& what) {
+Hdf5WriteHandle Require(Hdf5WriteHandle handle, const fs::path& path, const std::string& where,
+                        const std::string& what) {
   if (!handle.ok()) Fail(path, where, what);
   return handle;
 }
@@ -102,8 +103,8 @@ void RequireOk(herr_t status, const fs::path& path, const std::string& where,
 }
 
 // A variable-length UTF-8 string type (h5py reads it as str).
-Handle StringType() {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+Hdf5WriteHandle StringType() {
+  Hdf5WriteHandle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   return type;
@@ -111,10 +112,11 @@ Handle StringType() {
 
 void WriteStringAttribute(hid_t object, const char* name, const std::string& value,
                           const fs::path& path, const std::string& where) {
-  const Handle type = StringType();
-  const Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  const Handle attribute = Require(
-      Handle(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose),
+  const Hdf5WriteHandle type = StringType();
+  const Hdf5WriteHandle space(H5Screate(H5S_SCALAR), H5Sclose);
+  const Hdf5WriteHandle attribute = Require(
+      Hdf5WriteHandle(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                      H5Aclose),
       path, where, std::string("cannot create the attribute ") + name);
   const char* text = value.c_str();
   RequireOk(H5Awrite(attribute.get(), type.get(), &text), path, where,
@@ -122,19 +124,19 @@ void WriteStringAttribute(hid_t object, const char* name, const std::string& val
 }
 
 void WriteIntAttribute(hid_t object, const char* name, int value, const fs::path& path) {
-  const Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  const Handle attribute =
-      Require(Handle(H5Acreate2(object, name, H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                     H5Aclose),
-              path, "/", std::string("cannot create the attribute ") + name);
+  const Hdf5WriteHandle space(H5Screate(H5S_SCALAR), H5Sclose);
+  const Hdf5WriteHandle attribute = Require(
+      Hdf5WriteHandle(
+          H5Acreate2(object, name, H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose),
+      path, "/", std::string("cannot create the attribute ") + name);
   RequireOk(H5Awrite(attribute.get(), H5T_NATIVE_INT, &value), path, "/",
             std::string("cannot write the attribute ") + name);
 }
 
 // Group and file creation properties that keep the creation order of the links, so that a
 // reader lists the channels in the CSV's column order.
-Handle OrderedCreation(hid_t property_class) {
-  Handle properties(H5Pcreate(property_class), H5Pclose);
+Hdf5WriteHandle OrderedCreation(hid_t property_class) {
+  Hdf5WriteHandle properties(H5Pcreate(property_class), H5Pclose);
   H5Pset_link_creation_order(properties.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
   return properties;
 }
@@ -142,18 +144,19 @@ Handle OrderedCreation(hid_t property_class) {
 void WriteDataset(hid_t group, const std::string& name, std::span<const double> values,
                   const std::string& unit, const fs::path& path, const std::string& where) {
   const hsize_t rows = values.size();
-  const Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose);
-  const Handle creation(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  const Hdf5WriteHandle space(H5Screate_simple(1, &rows, nullptr), H5Sclose);
+  const Hdf5WriteHandle creation(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (values.size() >= kChannelsHdf5CompressedRows) {
     const hsize_t chunk = std::min<hsize_t>(rows, kChannelsHdf5ChunkRows);
     H5Pset_chunk(creation.get(), 1, &chunk);
     H5Pset_shuffle(creation.get());  // bytes of equal significance together: deflates better
     H5Pset_deflate(creation.get(), kChannelsHdf5DeflateLevel);
   }
-  Handle dataset = Require(Handle(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space.get(),
-                                             H5P_DEFAULT, creation.get(), H5P_DEFAULT),
-                                  H5Dclose),
-                           path, where, "cannot create the dataset");
+  Hdf5WriteHandle dataset =
+      Require(Hdf5WriteHandle(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space.get(),
+                                         H5P_DEFAULT, creation.get(), H5P_DEFAULT),
+                              H5Dclose),
+              path, where, "cannot create the dataset");
   RequireOk(
       H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
       path, where, "cannot write the dataset");
@@ -172,11 +175,11 @@ void CheckLinkName(const std::string& name) {
 void WriteGroup(hid_t file, const ChannelsHdf5GroupView& view, const fs::path& path) {
   CheckLinkName(view.name);
   const std::string where = "/" + view.name;
-  const Handle creation = OrderedCreation(H5P_GROUP_CREATE);
-  const Handle group =
-      Require(Handle(H5Gcreate2(file, view.name.c_str(), H5P_DEFAULT, creation.get(), H5P_DEFAULT),
-                     H5Gclose),
-              path, where, "cannot create the group");
+  const Hdf5WriteHandle creation = OrderedCreation(H5P_GROUP_CREATE);
+  const Hdf5WriteHandle group = Require(
+      Hdf5WriteHandle(H5Gcreate2(file, view.name.c_str(), H5P_DEFAULT, creation.get(), H5P_DEFAULT),
+                      H5Gclose),
+      path, where, "cannot create the group");
   WriteDataset(group.get(), "time", view.time, "s", path, where + "/time");
   for (const Channel& channel : view.channels) {
     CheckLinkName(channel.name);
@@ -199,13 +202,14 @@ void WriteChannelsHdf5(const fs::path& path, const ChannelsHdf5Info& info,
     // Built in memory (the core driver, no backing store), then written by WriteText: HDF5
     // 1.10 writing to a full disk itself crashes or loops at exit; a failed POSIX write is a
     // clean errno ("No space left on device").
-    const Handle creation = OrderedCreation(H5P_FILE_CREATE);
-    const Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    const Hdf5WriteHandle creation = OrderedCreation(H5P_FILE_CREATE);
+    const Hdf5WriteHandle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     RequireOk(H5Pset_fapl_core(access.get(), kCoreIncrementBytes, false), path, "",
               "cannot set up the file in memory");
-    Handle file = Require(
-        Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), access.get()), H5Fclose),
-        path, "", "cannot create the file");
+    Hdf5WriteHandle file =
+        Require(Hdf5WriteHandle(
+                    H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), access.get()), H5Fclose),
+                path, "", "cannot create the file");
     WriteStringAttribute(file.get(), "wheeltrack_version", info.wheeltrack_version, path, "/");
     WriteStringAttribute(file.get(), "case_name", info.case_name, path, "/");
     WriteIntAttribute(file.get(), "format_version", info.format_version, path);
@@ -227,14 +231,15 @@ namespace {
 
 std::string ReadStringAttribute(hid_t object, const char* name, const fs::path& path,
                                 const std::string& where) {
-  const Handle attribute = Require(Handle(H5Aopen(object, name, H5P_DEFAULT), H5Aclose), path,
-                                   where, std::string("no attribute ") + name);
-  const Handle stored(H5Aget_type(attribute.get()), H5Tclose);
+  const Hdf5WriteHandle attribute =
+      Require(Hdf5WriteHandle(H5Aopen(object, name, H5P_DEFAULT), H5Aclose), path, where,
+              std::string("no attribute ") + name);
+  const Hdf5WriteHandle stored(H5Aget_type(attribute.get()), H5Tclose);
   if (H5Tget_class(stored.get()) != H5T_STRING)
     throw InputError(path.string(), where,
                      std::string("the attribute ") + name + " is not a string");
   if (H5Tis_variable_str(stored.get()) > 0) {
-    const Handle type = StringType();
+    const Hdf5WriteHandle type = StringType();
     char* text = nullptr;
     RequireOk(H5Aread(attribute.get(), type.get(), &text), path, where,
               std::string("cannot read the attribute ") + name);
@@ -276,10 +281,11 @@ std::vector<std::string> LinkNames(hid_t group, const fs::path& path, const std:
 // A 1-D floating-point dataset as doubles, with its unit attribute.
 std::vector<double> ReadDataset(hid_t group, const std::string& name, std::string* unit,
                                 const fs::path& path, const std::string& where) {
-  const Handle dataset = Require(Handle(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose), path,
-                                 where, "cannot open the dataset");
-  const Handle type(H5Dget_type(dataset.get()), H5Tclose);
-  const Handle space(H5Dget_space(dataset.get()), H5Sclose);
+  const Hdf5WriteHandle dataset =
+      Require(Hdf5WriteHandle(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose), path, where,
+              "cannot open the dataset");
+  const Hdf5WriteHandle type(H5Dget_type(dataset.get()), H5Tclose);
+  const Hdf5WriteHandle space(H5Dget_space(dataset.get()), H5Sclose);
   if (H5Tget_class(type.get()) != H5T_FLOAT || H5Sget_simple_extent_ndims(space.get()) != 1)
     throw InputError(path.string(), where, "not a 1-D floating-point dataset");
   hsize_t rows = 0;
@@ -295,8 +301,9 @@ std::vector<double> ReadDataset(hid_t group, const std::string& name, std::strin
 
 ChannelsHdf5Group ReadGroup(hid_t file, const std::string& name, const fs::path& path) {
   const std::string where = "/" + name;
-  const Handle group = Require(Handle(H5Gopen2(file, name.c_str(), H5P_DEFAULT), H5Gclose), path,
-                               where, "not a group");
+  const Hdf5WriteHandle group =
+      Require(Hdf5WriteHandle(H5Gopen2(file, name.c_str(), H5P_DEFAULT), H5Gclose), path, where,
+              "not a group");
   ChannelsHdf5Group out;
   out.name = name;
   out.time = ReadDataset(group.get(), "time", &out.time_unit, path, where + "/time");
@@ -329,15 +336,16 @@ ChannelsHdf5Content ReadChannelsHdf5(const fs::path& path) {
     H5Eclear2(H5E_DEFAULT);
     throw InputError(path.string(), "", "not an HDF5 file (or it cannot be read)");
   }
-  const Handle file = Require(Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose),
-                              path, "", "cannot open the file");
+  const Hdf5WriteHandle file =
+      Require(Hdf5WriteHandle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose), path,
+              "", "cannot open the file");
   ChannelsHdf5Content content;
   content.info.wheeltrack_version =
       ReadStringAttribute(file.get(), "wheeltrack_version", path, "/");
   content.info.case_name = ReadStringAttribute(file.get(), "case_name", path, "/");
-  const Handle version =
-      Require(Handle(H5Aopen(file.get(), "format_version", H5P_DEFAULT), H5Aclose), path, "/",
-              "no attribute format_version");
+  const Hdf5WriteHandle version =
+      Require(Hdf5WriteHandle(H5Aopen(file.get(), "format_version", H5P_DEFAULT), H5Aclose), path,
+              "/", "no attribute format_version");
   RequireOk(H5Aread(version.get(), H5T_NATIVE_INT, &content.info.format_version), path, "/",
             "cannot read the attribute format_version");
   if (content.info.format_version != kChannelsHdf5FormatVersion)

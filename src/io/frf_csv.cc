@@ -26,7 +26,7 @@ namespace {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
-std::string Quote(std::string_view text) {
+std::string QuoteFrfField(std::string_view text) {
   std::string out = "\"";
   for (const char c : text.substr(0, 40)) {
     const auto byte = static_cast<unsigned char>(c);
@@ -42,11 +42,11 @@ std::string UnitList() {
 }
 
 // The role of a column "<id>.<part>".
-enum class Part { kExtra, kReal, kImag, kMagnitude, kPhase };
+enum class FrfPart { kExtra, kReal, kImag, kMagnitude, kPhase };
 
-struct Column {
+struct FrfColumn {
   std::string name, unit, id;
-  Part part = Part::kExtra;
+  FrfPart part = FrfPart::kExtra;
   size_t series = 0;  // index into the table's series (FRF columns)
 };
 
@@ -56,9 +56,10 @@ struct SeriesColumns {
   std::optional<size_t> real, imag, magnitude, phase;  // column indices
 };
 
-class Parser {
+class FrfCsvParser {
  public:
-  Parser(const std::string& file, const FrfCsvOptions& options) : file_(file), options_(options) {}
+  FrfCsvParser(const std::string& file, const FrfCsvOptions& options)
+      : file_(file), options_(options) {}
 
   FrfTable Parse(std::string_view text) {
     table_.file = file_;
@@ -134,29 +135,30 @@ class Parser {
     // As the trace reader: a control character (a lone CR, say) would break the one-line error.
     for (const char c : field)
       if (const auto byte = static_cast<unsigned char>(c); byte < 0x20 || byte == 0x7f)
-        Fail("header", "column " + std::to_string(number) + " " + Quote(field) +
+        Fail("header", "column " + std::to_string(number) + " " + QuoteFrfField(field) +
                            " contains a control character");
     if (name.empty())
-      Fail("header", "column " + std::to_string(number) + " has no name: " + Quote(field));
+      Fail("header", "column " + std::to_string(number) + " has no name: " + QuoteFrfField(field));
     if (open == std::string_view::npos || close == std::string_view::npos || close < open ||
         !TrimBlanks(field.substr(close + 1)).empty())
-      Fail(name, "expected \"name [unit]\", got " + Quote(field));
-    Column column{
+      Fail(name, "expected \"name [unit]\", got " + QuoteFrfField(field));
+    FrfColumn column{
         name, std::string(TrimBlanks(field.substr(open + 1, close - open - 1))), "", {}, 0};
     if (column.unit.empty()) Fail(name, "empty unit \"[]\"");
-    for (const Column& c : columns_)
+    for (const FrfColumn& c : columns_)
       if (c.name == name) Fail(name, "duplicate column name");
     if (columns_.empty()) {
       if (name != "frequency" || column.unit != "Hz")
-        Fail("header", "the first column must be \"frequency [Hz]\", not " + Quote(field));
+        Fail("header", "the first column must be \"frequency [Hz]\", not " + QuoteFrfField(field));
       columns_.push_back(std::move(column));
       return;
     }
     const size_t dot = name.rfind('.');
-    static const std::map<std::string, Part, std::less<>> kParts = {{"real", Part::kReal},
-                                                                    {"imag", Part::kImag},
-                                                                    {"magnitude", Part::kMagnitude},
-                                                                    {"phase", Part::kPhase}};
+    static const std::map<std::string, FrfPart, std::less<>> kParts = {
+        {"real", FrfPart::kReal},
+        {"imag", FrfPart::kImag},
+        {"magnitude", FrfPart::kMagnitude},
+        {"phase", FrfPart::kPhase}};
     const auto part = dot == std::string::npos ? kParts.end() : kParts.find(name.substr(dot + 1));
     if (part != kParts.end() && dot > 0) {
       column.part = part->second;
@@ -166,7 +168,7 @@ class Parser {
     columns_.push_back(std::move(column));
   }
 
-  void AddToSeries(Column& column, size_t index) {
+  void AddToSeries(FrfColumn& column, size_t index) {
     auto group = std::find_if(groups_.begin(), groups_.end(),
                               [&](const SeriesColumns& g) { return g.id == column.id; });
     if (group == groups_.end()) {
@@ -175,22 +177,22 @@ class Parser {
       group = groups_.insert(groups_.end(), std::move(added));
     }
     column.series = static_cast<size_t>(group - groups_.begin());
-    if (column.part == Part::kPhase) {
+    if (column.part == FrfPart::kPhase) {
       if (column.unit != "deg")
-        Fail(column.name, "the unit of a phase must be deg, not " + Quote(column.unit));
+        Fail(column.name, "the unit of a phase must be deg, not " + QuoteFrfField(column.unit));
       group->phase = index;
       return;
     }
     if (std::find(std::begin(kFrfUnits), std::end(kFrfUnits), column.unit) == std::end(kFrfUnits))
-      Fail(column.name, "unit " + Quote(column.unit) + " is not an FRF unit; one of " + UnitList() +
-                            " (receptance, mobility, accelerance)");
+      Fail(column.name, "unit " + QuoteFrfField(column.unit) + " is not an FRF unit; one of " +
+                            UnitList() + " (receptance, mobility, accelerance)");
     if (!group->unit.empty() && group->unit != column.unit)
-      Fail(column.name, "mixed units in the FRF " + column.id + ": " + Quote(column.unit) +
-                            " here, " + Quote(group->unit) + " in another of its columns");
+      Fail(column.name, "mixed units in the FRF " + column.id + ": " + QuoteFrfField(column.unit) +
+                            " here, " + QuoteFrfField(group->unit) + " in another of its columns");
     group->unit = column.unit;
-    (column.part == Part::kReal   ? group->real
-     : column.part == Part::kImag ? group->imag
-                                  : group->magnitude) = index;
+    (column.part == FrfPart::kReal   ? group->real
+     : column.part == FrfPart::kImag ? group->imag
+                                     : group->magnitude) = index;
   }
 
   void ReadRow(std::string_view line) {
@@ -222,7 +224,7 @@ class Parser {
     table_.frequency_hz.push_back(f);
   }
 
-  double Number(std::string_view field, const Column& column) const {
+  double Number(std::string_view field, const FrfColumn& column) const {
     std::string_view text = TrimBlanks(field);
     if (text.empty()) Fail(column.name, "empty value");
     if (text.front() == '+' && text.size() > 1 && text[1] != '-') text.remove_prefix(1);
@@ -236,9 +238,9 @@ class Parser {
     }();
     if ((error == std::errc() && whole && !std::isfinite(value)) ||
         lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
-      Fail(column.name, "NaN and infinite values are not allowed: " + Quote(text));
-    if (error != std::errc() || !whole) Fail(column.name, "not a number: " + Quote(text));
-    if (column.part == Part::kMagnitude && !(value > 0))
+      Fail(column.name, "NaN and infinite values are not allowed: " + QuoteFrfField(text));
+    if (error != std::errc() || !whole) Fail(column.name, "not a number: " + QuoteFrfField(text));
+    if (column.part == FrfPart::kMagnitude && !(value > 0))
       Fail(column.name, "magnitude " + FormatShortest(value) + ": must be > 0");
     return value;
   }
@@ -259,7 +261,7 @@ class Parser {
   const std::string& file_;
   const FrfCsvOptions& options_;
   FrfTable table_;
-  std::vector<Column> columns_;
+  std::vector<FrfColumn> columns_;
   std::vector<SeriesColumns> groups_;
   std::vector<std::vector<double>> rows_;  // per column
   size_t line_ = 0;
@@ -288,7 +290,8 @@ class DecayParser {
       if (line_ == 1) {
         columns = fields.size();
         if (TrimBlanks(fields[0]) != "band_centre [Hz]")
-          Fail("header", "the first column must be \"band_centre [Hz]\", not " + Quote(fields[0]));
+          Fail("header",
+               "the first column must be \"band_centre [Hz]\", not " + QuoteFrfField(fields[0]));
         for (size_t k = 1; k < fields.size(); ++k)
           if (TrimBlanks(fields[k]) == "decay_rate [dB/m]") decay_column = k;
         if (decay_column == 0) Fail("header", "no column \"decay_rate [dB/m]\"");
@@ -350,9 +353,9 @@ class DecayParser {
     double value = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (error != std::errc() || end != text.data() + text.size() || text.empty())
-      Fail(column, "not a number: " + Quote(TrimBlanks(field)));
+      Fail(column, "not a number: " + QuoteFrfField(TrimBlanks(field)));
     if (!std::isfinite(value))
-      Fail(column, "NaN and infinite values are not allowed: " + Quote(TrimBlanks(field)));
+      Fail(column, "NaN and infinite values are not allowed: " + QuoteFrfField(TrimBlanks(field)));
     return value;
   }
 
@@ -390,7 +393,7 @@ DecayRateTable ReadDecayRateCsv(const std::string& path, const FrfCsvOptions& op
 }
 
 FrfTable ParseFrfCsv(std::string_view text, const std::string& name, const FrfCsvOptions& options) {
-  return Parser(name, options).Parse(text);
+  return FrfCsvParser(name, options).Parse(text);
 }
 
 FrfTable ReadFrfCsv(const std::string& path, const FrfCsvOptions& options) {

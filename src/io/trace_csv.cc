@@ -105,7 +105,7 @@ class FileLines {
 
 // `text` in double quotes for a one-line message: at most kQuoteBytes bytes, other bytes than
 // printable ASCII as \xNN.
-std::string Quote(std::string_view text) {
+std::string QuoteCsvField(std::string_view text) {
   std::string out = "\"";
   const std::string_view shown = text.substr(0, kQuoteBytes);
   for (const char c : shown) {
@@ -124,19 +124,19 @@ std::string Quote(std::string_view text) {
 }
 
 // The shortest text that reads back to `value`.
-std::string Format(double value) { return FormatShortest(value); }
+std::string FormatTraceNumber(double value) { return FormatShortest(value); }
 
 std::string Plural(size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
 }
 
-struct Column {
+struct TraceColumn {
   std::string name, unit;
 };
 
-class Parser {
+class TraceCsvParser {
  public:
-  Parser(const std::string& file, const TraceCsvOptions& options)
+  TraceCsvParser(const std::string& file, const TraceCsvOptions& options)
       : file_(file), options_(options) {}
 
   template <class Lines>
@@ -238,7 +238,7 @@ class Parser {
     if (line.find('\r') != std::string_view::npos)
       Fail("header", "carriage return inside the header line: line ends must be LF or CRLF");
     if (line.find(',') == std::string_view::npos && line.find(';') != std::string_view::npos)
-      Fail("header", "the header " + Quote(line) +
+      Fail("header", "the header " + QuoteCsvField(line) +
                          " looks semicolon-separated: separate the fields with commas (and write "
                          "numbers with a decimal point)");
     size_t pos = 0;
@@ -259,32 +259,32 @@ class Parser {
     for (const char c : field) {
       const auto byte = static_cast<unsigned char>(c);
       if (byte < 0x20 || byte == 0x7f)
-        Fail("header", "column " + std::to_string(number) + " " + Quote(field) +
+        Fail("header", "column " + std::to_string(number) + " " + QuoteCsvField(field) +
                            " contains a control character");
       if (c == '"')
-        Fail("header", "column " + std::to_string(number) + " " + Quote(field) +
+        Fail("header", "column " + std::to_string(number) + " " + QuoteCsvField(field) +
                            ": quoted names are not supported");
     }
     const size_t open = field.find('[');
     const std::string_view name = TrimBlanks(field.substr(0, open));
     if (name.empty()) {
       Fail("header", "column " + std::to_string(number) + " has no name" +
-                         (field.empty() ? std::string() : " (" + Quote(field) + ")") +
+                         (field.empty() ? std::string() : " (" + QuoteCsvField(field) + ")") +
                          "; the header is \"name [unit]\" for each column");
     }
-    Column column{std::string(name), ""};
+    TraceColumn column{std::string(name), ""};
     if (name.find(']') != std::string_view::npos)
       Fail(column.name, "']' without '[' in the header");
     bool has_unit = false;
     if (open != std::string_view::npos) {
       const size_t close = field.find(']', open);
       if (close == std::string_view::npos)
-        Fail(column.name, "the unit is not closed by ']' in the header: " + Quote(field));
+        Fail(column.name, "the unit is not closed by ']' in the header: " + QuoteCsvField(field));
       const std::string_view unit = TrimBlanks(field.substr(open + 1, close - open - 1));
       if (unit.find('[') != std::string_view::npos)
-        Fail(column.name, "unit with '[' in the header: " + Quote(field));
+        Fail(column.name, "unit with '[' in the header: " + QuoteCsvField(field));
       if (!TrimBlanks(field.substr(close + 1)).empty())
-        Fail(column.name, "text after the unit in the header: " + Quote(field));
+        Fail(column.name, "text after the unit in the header: " + QuoteCsvField(field));
       if (unit.empty())
         Fail(column.name, "empty unit \"[]\"; use [-] for a dimensionless channel; one of " +
                               std::string(kUnitList));
@@ -294,9 +294,10 @@ class Parser {
 
     if (columns_.empty()) {
       if (column.name != "time")
-        Fail("header", "the first column must be the time, \"time [s]\", not " + Quote(field));
+        Fail("header",
+             "the first column must be the time, \"time [s]\", not " + QuoteCsvField(field));
       if (has_unit && column.unit != "s")
-        Fail("time", "the unit of the time column must be s, not " + Quote(column.unit));
+        Fail("time", "the unit of the time column must be s, not " + QuoteCsvField(column.unit));
       column.unit = "s";
     } else {
       if (!has_unit)
@@ -306,7 +307,7 @@ class Parser {
                 std::string(kUnitList));
       if (std::find(kUnits.begin(), kUnits.end(), column.unit) == kUnits.end())
         Fail(column.name,
-             "unknown unit " + Quote(column.unit) + "; allowed: " + std::string(kUnitList));
+             "unknown unit " + QuoteCsvField(column.unit) + "; allowed: " + std::string(kUnitList));
     }
     for (size_t i = 0; i < columns_.size(); ++i) {
       if (columns_[i].name == column.name)
@@ -337,12 +338,12 @@ class Parser {
       if (col == 0) {
         if (rows_ > 0 && !(value > trace_.time.back())) {
           const std::string previous =
-              Format(trace_.time.back()) + " of line " + std::to_string(last_row_line_);
+              FormatTraceNumber(trace_.time.back()) + " of line " + std::to_string(last_row_line_);
           Fail("time", value == trace_.time.back()
-                           ? "time " + Format(value) + " repeats the time " + previous +
+                           ? "time " + FormatTraceNumber(value) + " repeats the time " + previous +
                                  "; times must be strictly increasing"
-                           : "time " + Format(value) + " is before the time " + previous +
-                                 "; times must be strictly increasing");
+                           : "time " + FormatTraceNumber(value) + " is before the time " +
+                                 previous + "; times must be strictly increasing");
         }
         trace_.time.push_back(value);
       } else {
@@ -368,18 +369,18 @@ class Parser {
     const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value,
                                               std::chars_format::general);
     if (error == std::errc::result_out_of_range && end == digits.data() + digits.size())
-      Fail(column, "number out of the range of a double: " + Quote(text));
+      Fail(column, "number out of the range of a double: " + QuoteCsvField(text));
     if (error != std::errc() || end != digits.data() + digits.size())
-      Fail(column, "not a number: " + Quote(text));
+      Fail(column, "not a number: " + QuoteCsvField(text));
     if (!std::isfinite(value))
-      Fail(column, "NaN and infinite values are not allowed: " + Quote(text));
+      Fail(column, "NaN and infinite values are not allowed: " + QuoteCsvField(text));
     return value;
   }
 
   const std::string& file_;
   const TraceCsvOptions& options_;
   Trace trace_;
-  std::vector<Column> columns_;
+  std::vector<TraceColumn> columns_;
   size_t line_ = 0;           // 1-based number of the current line
   size_t rows_ = 0;           // data rows read
   size_t last_row_line_ = 0;  // line of the last data row
@@ -390,7 +391,7 @@ class Parser {
 Trace ParseTraceCsv(std::string_view text, const std::string& name,
                     const TraceCsvOptions& options) {
   BufferLines lines(text);
-  return Parser(name, options).Parse(lines);
+  return TraceCsvParser(name, options).Parse(lines);
 }
 
 Trace ReadTraceCsv(const std::string& path, const TraceCsvOptions& options) {
@@ -405,7 +406,7 @@ Trace ReadTraceCsv(const std::string& path, const TraceCsvOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the file");
   FileLines lines(in, path);
-  return Parser(path, options).Parse(lines);
+  return TraceCsvParser(path, options).Parse(lines);
 }
 
 }  // namespace wt

@@ -14,14 +14,14 @@ constexpr size_t kMaxNamesForHint = 10'000;  // datasets listed for "did you mea
 constexpr size_t kMaxTextAttributeBytes = 4096;
 
 // Closes an HDF5 identifier when it goes out of scope.
-class Handle {
+class Hdf5ReadHandle {
  public:
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~Handle() {
+  Hdf5ReadHandle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Hdf5ReadHandle() {
     if (id_ >= 0) close_(id_);
   }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
+  Hdf5ReadHandle(const Hdf5ReadHandle&) = delete;
+  Hdf5ReadHandle& operator=(const Hdf5ReadHandle&) = delete;
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
 
@@ -50,7 +50,7 @@ std::vector<std::string> DatasetNames(hid_t file) {
       file, H5_INDEX_NAME, H5_ITER_NATIVE,
       [](hid_t group, const char* name, const H5L_info_t*, void* data) -> herr_t {
         auto* out = static_cast<std::vector<std::string>*>(data);
-        const Handle object(H5Oopen(group, name, H5P_DEFAULT), H5Oclose);
+        const Hdf5ReadHandle object(H5Oopen(group, name, H5P_DEFAULT), H5Oclose);
         if (object.ok() && H5Iget_type(object.get()) == H5I_DATASET)
           out->push_back(std::string("/") + name);
         return out->size() < kMaxNamesForHint ? 0 : 1;
@@ -110,8 +110,8 @@ class AttributeReader {
 
   std::optional<std::string> Text(const char* name) const {
     if (H5Aexists(dataset_, name) <= 0) return std::nullopt;
-    const Handle attribute(H5Aopen(dataset_, name, H5P_DEFAULT), H5Aclose);
-    const Handle type(H5Aget_type(attribute.get()), H5Tclose);
+    const Hdf5ReadHandle attribute(H5Aopen(dataset_, name, H5P_DEFAULT), H5Aclose);
+    const Hdf5ReadHandle type(H5Aget_type(attribute.get()), H5Tclose);
     if (!type.ok() || H5Tget_class(type.get()) != H5T_STRING) Fail(name, "expected text");
     RequireOneValue(attribute.get(), name);
     std::string text;
@@ -133,8 +133,8 @@ class AttributeReader {
 
   std::optional<double> Number(const char* name) const {
     if (H5Aexists(dataset_, name) <= 0) return std::nullopt;
-    const Handle attribute(H5Aopen(dataset_, name, H5P_DEFAULT), H5Aclose);
-    const Handle type(H5Aget_type(attribute.get()), H5Tclose);
+    const Hdf5ReadHandle attribute(H5Aopen(dataset_, name, H5P_DEFAULT), H5Aclose);
+    const Hdf5ReadHandle type(H5Aget_type(attribute.get()), H5Tclose);
     if (!type.ok() || !IsNumberClass(H5Tget_class(type.get()))) Fail(name, "expected a number");
     RequireOneValue(attribute.get(), name);
     double value = 0;
@@ -144,7 +144,7 @@ class AttributeReader {
 
  private:
   void RequireOneValue(hid_t attribute, const char* name) const {
-    const Handle space(H5Aget_space(attribute), H5Sclose);
+    const Hdf5ReadHandle space(H5Aget_space(attribute), H5Sclose);
     if (!space.ok() || H5Sget_simple_extent_npoints(space.get()) != 1)
       Fail(name, "expected one value");
   }
@@ -191,13 +191,13 @@ MeasuredVector Hdf5File::Read(const std::string& path, VectorKind kind, size_t m
     }
     if (end == std::string::npos) break;
   }
-  const Handle object(H5Oopen(id_, path.c_str(), H5P_DEFAULT), H5Oclose);
+  const Hdf5ReadHandle object(H5Oopen(id_, path.c_str(), H5P_DEFAULT), H5Oclose);
   if (!object.ok()) throw InputError(file_, path, "HDF5 cannot open it: " + Hdf5Reason());
   if (H5Iget_type(object.get()) != H5I_DATASET)
     throw InputError(file_, path, "a group (or a named type), not a dataset");
   const hid_t dataset = object.get();
-  const Handle space(H5Dget_space(dataset), H5Sclose);
-  const Handle type(H5Dget_type(dataset), H5Tclose);
+  const Hdf5ReadHandle space(H5Dget_space(dataset), H5Sclose);
+  const Hdf5ReadHandle type(H5Dget_type(dataset), H5Tclose);
   if (!space.ok() || !type.ok()) throw InputError(file_, path, Hdf5Reason());
   const H5S_class_t extent = H5Sget_simple_extent_type(space.get());
   if (extent == H5S_NULL) throw InputError(file_, path, "empty (a null dataspace)");
@@ -224,7 +224,7 @@ MeasuredVector Hdf5File::Read(const std::string& path, VectorKind kind, size_t m
     if (H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.real.data()) < 0)
       throw InputError(file_, path, "HDF5 cannot read the data: " + Hdf5Reason());
   } else {
-    const Handle memory(H5Tcreate(H5T_COMPOUND, 2 * sizeof(double)), H5Tclose);
+    const Hdf5ReadHandle memory(H5Tcreate(H5T_COMPOUND, 2 * sizeof(double)), H5Tclose);
     H5Tinsert(memory.get(), members->first.c_str(), 0, H5T_NATIVE_DOUBLE);
     H5Tinsert(memory.get(), members->second.c_str(), sizeof(double), H5T_NATIVE_DOUBLE);
     std::vector<double> pairs(2 * n);

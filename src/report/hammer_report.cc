@@ -17,7 +17,8 @@ constexpr double kPulseWindowInPulses = 4.0;
 constexpr double kMinPulseWindow = 5e-3;  // s
 
 // The column `<id>.<part>` of frf.csv.
-const CsvColumn& Part(const CsvTable& table, const std::string& id, const std::string& part) {
+const CsvColumn& HammerFrfColumn(const CsvTable& table, const std::string& id,
+                                 const std::string& part) {
   const CsvColumn* column = table.Find(id + "." + part);
   if (!column)
     throw InputError(table.file.string(), id + "." + part,
@@ -64,12 +65,12 @@ Json HammerData(const fs::path& folder, const ReportOptions& options) {
   Json responses = Json::array();
   for (const Json& id : JsonItems(JsonMember(JsonMember(summary, "inputs"), "respond"))) {
     const std::string name = JsonStringOr(id, "");
-    const CsvColumn& magnitude = Part(frf, name, "magnitude");
+    const CsvColumn& magnitude = HammerFrfColumn(frf, name, "magnitude");
     Json response = Json::object();
     response["id"] = name;
     response["unit"] = magnitude.unit;
     response["magnitude"] = NumberArray(magnitude.values, kValueDigits);
-    response["phase_deg"] = NumberArray(Part(frf, name, "phase").values, kValueDigits);
+    response["phase_deg"] = NumberArray(HammerFrfColumn(frf, name, "phase").values, kValueDigits);
     responses.push_back(std::move(response));
   }
   data["frequency_hz"] = NumberArray(frf.columns[0].values, kValueDigits);

@@ -11,7 +11,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // The column `<id>.<part>` of receptance.csv.
-const CsvColumn& Part(const CsvTable& table, const std::string& id, const std::string& part) {
+const CsvColumn& ReceptanceFrfColumn(const CsvTable& table, const std::string& id,
+                                     const std::string& part) {
   const CsvColumn* column = table.Find(id + "." + part);
   if (!column)
     throw InputError(table.file.string(), id + "." + part,
@@ -37,12 +38,13 @@ Json ReceptanceData(const fs::path& folder, const ReportOptions& options) {
   Json responses = Json::array();
   for (const Json& id : JsonItems(JsonMember(summary, "responses"))) {
     const std::string name = JsonStringOr(id, "");
-    const CsvColumn& magnitude = Part(frf, name, "magnitude");
+    const CsvColumn& magnitude = ReceptanceFrfColumn(frf, name, "magnitude");
     Json response = Json::object();
     response["id"] = name;
     response["unit"] = magnitude.unit;
     response["magnitude"] = NumberArray(magnitude.values, kValueDigits);
-    response["phase_deg"] = NumberArray(Part(frf, name, "phase").values, kValueDigits);
+    response["phase_deg"] =
+        NumberArray(ReceptanceFrfColumn(frf, name, "phase").values, kValueDigits);
     responses.push_back(std::move(response));
   }
   data["frequency_hz"] = NumberArray(frf.columns[0].values, kValueDigits);

@@ -13,11 +13,12 @@ namespace wt {
 namespace {
 
 // As a stream prints it (%g, 6 digits).
-std::string Format(double value) { return FormatSignificant(value, 6); }
+std::string FormatIrregularityNumber(double value) { return FormatSignificant(value, 6); }
 
 void RequireFinite(double value, const char* key) {
   if (!std::isfinite(value)) {
-    throw InputError("case", key, "must be a finite number, got " + Format(value));
+    throw InputError("case", key,
+                     "must be a finite number, got " + FormatIrregularityNumber(value));
   }
 }
 
@@ -31,9 +32,9 @@ RailIrregularity::RailIrregularity(const IrregularityParams& params) : type_(par
       RequireFinite(params.amplitude, "irregularity.amplitude");
       RequireFinite(params.phase, "irregularity.phase");
       if (!(std::isfinite(params.wavelength) && params.wavelength > 0.0)) {
-        throw InputError(
-            "case", "irregularity.wavelength",
-            "wavelength must be positive and finite, got " + Format(params.wavelength) + " m");
+        throw InputError("case", "irregularity.wavelength",
+                         "wavelength must be positive and finite, got " +
+                             FormatIrregularityNumber(params.wavelength) + " m");
       }
       amplitude_ = params.amplitude;
       wavenumber_ = 2.0 * std::numbers::pi / params.wavelength;
@@ -58,7 +59,8 @@ RailIrregularity::RailIrregularity(const IrregularityParams& params) : type_(par
         if (i > 0 && !(x[i] > x[i - 1])) {
           throw InputError("case", "irregularity.table_x",
                            "positions must be strictly increasing, but x[" + std::to_string(i) +
-                               "] = " + Format(x[i]) + " m follows " + Format(x[i - 1]) + " m");
+                               "] = " + FormatIrregularityNumber(x[i]) + " m follows " +
+                               FormatIrregularityNumber(x[i - 1]) + " m");
         }
       }
       x_ = x;

@@ -37,7 +37,7 @@ constexpr int kPhaseReseedInterval = 128;
 using Complex = std::complex<double>;
 
 // As a stream prints it (%g, 6 digits).
-std::string Format(double value) { return FormatSignificant(value, 6); }
+std::string FormatProfileNumber(double value) { return FormatSignificant(value, 6); }
 
 // theta reduced to [-pi, pi).
 double WrapAngle(double theta) {
@@ -184,8 +184,8 @@ WheelProfile::WheelProfile(double nominal_radius, const WheelDefect& defect, int
 double WheelProfile::ChordDepth(double radius, double length) {
   if (!(radius > 0.0 && length >= 0.0 && length <= 2.0 * radius)) {
     throw InputError("case", "wheel.defect.length",
-                     "chord length " + Format(length) + " m must lie in [0, " +
-                         Format(2.0 * radius) + "] m (the wheel diameter)");
+                     "chord length " + FormatProfileNumber(length) + " m must lie in [0, " +
+                         FormatProfileNumber(2.0 * radius) + "] m (the wheel diameter)");
   }
   // R - sqrt(R^2 - L^2/4), written without cancellation.
   const double half = 0.5 * length;
@@ -198,18 +198,19 @@ void CheckChordFlat(double radius, const WheelDefect& defect) {
   const double length = defect.length;
   if (!(std::isfinite(length) && length > 0.0)) {
     throw InputError("case", "wheel.defect.length",
-                     "flat length must be positive, got " + Format(length) + " m");
+                     "flat length must be positive, got " + FormatProfileNumber(length) + " m");
   }
   if (length >= 2.0 * radius) {
     throw InputError("case", "wheel.defect.length",
-                     "flat length " + Format(length) + " m exceeds the wheel diameter " +
-                         Format(2.0 * radius) + " m");
+                     "flat length " + FormatProfileNumber(length) +
+                         " m exceeds the wheel diameter " + FormatProfileNumber(2.0 * radius) +
+                         " m");
   }
   const double length_limit = 2.0 * radius * std::sin(kMaxFlatHalfAngle);
   if (length > length_limit) {
     throw InputError("case", "wheel.defect.length",
-                     "impossible flat: length " + Format(length) + " m exceeds the limit " +
-                         Format(length_limit) +
+                     "impossible flat: length " + FormatProfileNumber(length) +
+                         " m exceeds the limit " + FormatProfileNumber(length_limit) +
                          " m (2 R sin(pi/4): a chord flat may cover at most a quarter of "
                          "the circumference)");
   }
@@ -220,22 +221,22 @@ void CheckHaversineFlat(double radius, const WheelDefect& defect) {
   const double length_limit = 0.5 * kPi * radius;
   if (!(std::isfinite(length) && length > 0.0)) {
     throw InputError("case", "wheel.defect.length",
-                     "flat length must be positive, got " + Format(length) + " m");
+                     "flat length must be positive, got " + FormatProfileNumber(length) + " m");
   }
   if (length >= length_limit) {
     throw InputError("case", "wheel.defect.length",
-                     "impossible flat: arc length " + Format(length) +
-                         " m is not below the limit " + Format(length_limit) +
+                     "impossible flat: arc length " + FormatProfileNumber(length) +
+                         " m is not below the limit " + FormatProfileNumber(length_limit) +
                          " m (pi R / 2, a quarter of the circumference)");
   }
   if (!(std::isfinite(depth) && depth > 0.0)) {
     throw InputError("case", "wheel.defect.depth",
-                     "flat depth must be positive, got " + Format(depth) + " m");
+                     "flat depth must be positive, got " + FormatProfileNumber(depth) + " m");
   }
   if (depth >= 0.1 * radius) {
-    throw InputError(
-        "case", "wheel.defect.depth",
-        "flat depth " + Format(depth) + " m is not below R/10 = " + Format(0.1 * radius) + " m");
+    throw InputError("case", "wheel.defect.depth",
+                     "flat depth " + FormatProfileNumber(depth) +
+                         " m is not below R/10 = " + FormatProfileNumber(0.1 * radius) + " m");
   }
 }
 
@@ -254,21 +255,22 @@ void CheckDefectTable(double radius, const WheelDefect& defect) {
   }
   for (std::size_t i = 0; i < angle.size(); ++i) {
     if (!(std::isfinite(angle[i]) && angle[i] >= -kPi && angle[i] < kPi)) {
-      throw InputError(
-          "case", "wheel.defect.table_angle",
-          "angle[" + std::to_string(i) + "] = " + Format(angle[i]) + " rad is outside [-pi, pi)");
+      throw InputError("case", "wheel.defect.table_angle",
+                       "angle[" + std::to_string(i) + "] = " + FormatProfileNumber(angle[i]) +
+                           " rad is outside [-pi, pi)");
     }
     if (i > 0 && !(angle[i] > angle[i - 1])) {
       throw InputError("case", "wheel.defect.table_angle",
                        "angles must be strictly increasing, but angle[" + std::to_string(i) +
-                           "] = " + Format(angle[i]) + " rad follows " + Format(angle[i - 1]) +
-                           " rad");
+                           "] = " + FormatProfileNumber(angle[i]) + " rad follows " +
+                           FormatProfileNumber(angle[i - 1]) + " rad");
     }
     if (!(std::isfinite(deviation[i]) && std::abs(deviation[i]) < 0.1 * radius)) {
-      throw InputError("case", "wheel.defect.table_deviation",
-                       "deviation[" + std::to_string(i) + "] = " + Format(deviation[i]) +
-                           " m must be finite with magnitude below R/10 = " + Format(0.1 * radius) +
-                           " m");
+      throw InputError(
+          "case", "wheel.defect.table_deviation",
+          "deviation[" + std::to_string(i) + "] = " + FormatProfileNumber(deviation[i]) +
+              " m must be finite with magnitude below R/10 = " + FormatProfileNumber(0.1 * radius) +
+              " m");
     }
   }
 }
@@ -278,9 +280,9 @@ void CheckDefectTable(double radius, const WheelDefect& defect) {
 void WheelProfile::CheckParameters(double nominal_radius, const WheelDefect& defect,
                                    int harmonics) {
   if (!(std::isfinite(nominal_radius) && nominal_radius > 0.0)) {
-    throw InputError(
-        "case", "wheel.radius",
-        "wheel radius must be positive and finite, got " + Format(nominal_radius) + " m");
+    throw InputError("case", "wheel.radius",
+                     "wheel radius must be positive and finite, got " +
+                         FormatProfileNumber(nominal_radius) + " m");
   }
   if (harmonics < 1 || harmonics > kMaxHarmonics) {
     throw InputError("case", "wheel.harmonics",

@@ -7,12 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace wt::calib {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A burst at t0: a(t) = amplitude (1 - exp(-s / rise)) exp(-s / tau) sin(2 pi f s + phase),
 // s = t - t0 >= 0, plus a slow quasi-static bowl that the envelope's trend removal must not
@@ -24,10 +23,10 @@ std::vector<double> Burst(const std::vector<double>& t, double t0, double f, dou
   std::vector<double> y(t.size());
   for (size_t i = 0; i < t.size(); ++i) {
     const double s = t[i] - t0;
-    y[i] = 0.05 * amplitude * std::cos(2 * kPi * 20 * t[i]);
+    y[i] = 0.05 * amplitude * std::cos(2 * std::numbers::pi * 20 * t[i]);
     if (s >= 0)
       y[i] += amplitude * (1 - std::exp(-s / kRise)) * std::exp(-s / tau) *
-              std::sin(2 * kPi * f * s + phase);
+              std::sin(2 * std::numbers::pi * f * s + phase);
   }
   return y;
 }
@@ -40,9 +39,9 @@ std::vector<double> Times(double rate, double duration) {
 
 // The measured burst is the model's "true" burst at model time 0.015 s; model time =
 // measured time + offset, so it appears at measured time 0.015 - offset.
-constexpr double kImpact = 0.015;   // s, model time
-constexpr double kOffset = 0.0013;  // s, the truth
-constexpr double kModelRate = 1e5;  // Hz
+constexpr double kImpact = 0.015;       // s, model time
+constexpr double kTrueOffset = 0.0013;  // s, the truth
+constexpr double kModelRate = 1e5;      // Hz
 constexpr double kMeasuredRate = 2e4;
 
 struct Pair {
@@ -55,7 +54,7 @@ Pair MakePair(double model_frequency, double model_tau, double model_amplitude,
   p.model_time = Times(kModelRate, 0.035);
   p.model = Burst(p.model_time, kImpact, model_frequency, model_tau, model_amplitude, model_phase);
   p.measured_time = Times(kMeasuredRate, 0.035);
-  p.measured = Burst(p.measured_time, kImpact - kOffset, 2000, 0.002, 300);
+  p.measured = Burst(p.measured_time, kImpact - kTrueOffset, 2000, 0.002, 300);
   return p;
 }
 
@@ -96,14 +95,14 @@ TEST(AlignEnvelopes, DoNotDependOnTheRingingsFrequencyOrPhase) {
     for (double phase : {0.0, 1.0, 2.5}) {
       const Pair p = MakePair(frequency, 0.002, 150, phase);
       const EnvelopeAlignment a = AlignPair(p, true);
-      EXPECT_NEAR(a.offset, kOffset, 2e-5) << frequency << " Hz, phase " << phase;
+      EXPECT_NEAR(a.offset, kTrueOffset, 2e-5) << frequency << " Hz, phase " << phase;
       EXPECT_GT(a.correlation, 0.9);
       EXPECT_EQ(a.candidates, 4001);  // +-20 ms at 10 us
-      envelope_min = std::min(envelope_min, a.offset - kOffset);
-      envelope_max = std::max(envelope_max, a.offset - kOffset);
+      envelope_min = std::min(envelope_min, a.offset - kTrueOffset);
+      envelope_max = std::max(envelope_max, a.offset - kTrueOffset);
       const EnvelopeAlignment raw = AlignPair(p, false);
-      raw_min = std::min(raw_min, raw.offset - kOffset);
-      raw_max = std::max(raw_max, raw.offset - kOffset);
+      raw_min = std::min(raw_min, raw.offset - kTrueOffset);
+      raw_max = std::max(raw_max, raw.offset - kTrueOffset);
     }
   }
   EXPECT_GT(raw_max - raw_min, 10 * (envelope_max - envelope_min));
@@ -118,7 +117,7 @@ TEST(AlignEnvelopes, ADecayFortyPercentOffBiasesTheOffsetByLessThanAThirdOfAMill
   for (double frequency : {1600.0, 2500.0}) {
     for (double tau : {0.0012, 0.0028}) {
       const EnvelopeAlignment a = AlignPair(MakePair(frequency, tau, 150, 1.0), true);
-      EXPECT_NEAR(a.offset, kOffset, 3.5e-4) << frequency << " Hz, decay " << tau << " s";
+      EXPECT_NEAR(a.offset, kTrueOffset, 3.5e-4) << frequency << " Hz, decay " << tau << " s";
     }
   }
 }
@@ -130,7 +129,7 @@ TEST(AlignEnvelopes, StaysWithinTheBoundsAndClampsTheRefinement) {
   // The exact model: the offset to within the grid and the sampling (10 us).
   const EnvelopeAlignment exact = AlignEnvelopes(p.model_time, model_envelope, p.measured_time,
                                                  measured_envelope, -0.002, 0.002, 1e-5);
-  EXPECT_NEAR(exact.offset, kOffset, 1e-5);
+  EXPECT_NEAR(exact.offset, kTrueOffset, 1e-5);
   EXPECT_NEAR(exact.correlation, 1.0, 1e-3);
   // The truth outside the bounds: the best offset is the nearer bound.
   const EnvelopeAlignment bounded = AlignEnvelopes(p.model_time, model_envelope, p.measured_time,

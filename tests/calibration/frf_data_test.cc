@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,6 @@
 namespace wt::calib {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // The CSV keeps 9 significant digits (io/run_folder.h): rows agree to ~1e-9 relative, times the
 // 1/sd = 33 of the rows; 1e-6 leaves room and still fails on any real error (a wrong sign, a
 // missed conversion is O(1)).
@@ -29,7 +29,7 @@ constexpr double kRowTolerance = 1e-6;
 constexpr double kSd = 0.03, kPhaseSdDeg = 2.0;
 
 const std::vector<double> kFrequencies = {30, 100, 450, 1000, 2500};
-const std::complex<double> kFactor = std::polar(1.05, 3.0 * kPi / 180);  // M = q H
+const std::complex<double> kFactor = std::polar(1.05, 3.0 * std::numbers::pi / 180);  // M = q H
 
 // Writes the model's receptance from rail:node=156 to `respond`, times kFactor, as `unit`.
 std::string WriteMeasurement(const cli_test::ScratchDir& dir, const Case& c,
@@ -65,7 +65,7 @@ TEST(FrfData, RowsAreTheClosedFormsInEveryQuantityAndResidual) {
   cli_test::ScratchDir dir("frf-data");
   const Case c = LoadCase(cli_test::kPaperCase.string());
   const double log_row = -std::log(std::abs(kFactor)) / kSd;  // ln|H| - ln|qH|
-  const double phase_row = -std::arg(kFactor) / (kPhaseSdDeg * kPi / 180);
+  const double phase_row = -std::arg(kFactor) / (kPhaseSdDeg * std::numbers::pi / 180);
   const std::complex<double> complex_row = (1.0 - kFactor) / (kSd * std::abs(kFactor));
   const std::vector<std::pair<FrfQuantity, std::string>> quantities = {
       {FrfQuantity::kReceptance, "m/N"},

@@ -32,11 +32,11 @@ const fs::path kData = fs::path(WHEELTRACK_SOURCE_DIR) / "data/calibration";
 constexpr int kFirstSleeper = 6;  // the spec's gaps are sleepers 6 to 10, in order
 constexpr int kCandidates = 5;
 constexpr double kMinGap = 0.3e-3, kMaxGap = 2e-3;  // m, the range of secrets
-constexpr double kNoiseFraction = 0.03;
-constexpr double kOffset = 0.0008;  // s
+constexpr double kHangingSleeperNoiseFraction = 0.03;
+constexpr double kHangingSleeperOffset = 0.0008;  // s
 // The criteria: 10 % of the truth, and 3 SE (the linearised 99.7 % interval).
-constexpr double kRelativeTolerance = 0.10;
-constexpr double kSeMultiple = 3.0;
+constexpr double kHangingSleeperRelativeTolerance = 0.10;
+constexpr double kHangingSleeperSeMultiple = 3.0;
 // The budget for one identification on 2 cores.
 constexpr double kWallBudgetS = 60.0;
 
@@ -56,8 +56,8 @@ fs::path Synthesise(const Secret& secret, const fs::path& folder) {
   o.channels.push_back("r61=rail_accel:node=61");
   o.channels.push_back("r81=rail_accel:node=81");
   o.rate_hz = 10240;
-  o.noise_fraction = kNoiseFraction;
-  o.offset_s = kOffset;
+  o.noise_fraction = kHangingSleeperNoiseFraction;
+  o.offset_s = kHangingSleeperOffset;
   o.seed = 7;
   o.out = (folder / "trace.csv").string();
   if (RunSynthCommand(o) != 0) throw std::runtime_error("synth failed");
@@ -74,7 +74,9 @@ CalibrationSpec SpecOn(const fs::path& trace) {
     const std::vector<double>& v = data.Find(c.column)->values;
     double sum = 0;
     for (double x : v) sum += x * x;
-    c.noise_sd = kNoiseFraction * std::sqrt(sum / v.size() / (1 + kNoiseFraction * kNoiseFraction));
+    c.noise_sd = kHangingSleeperNoiseFraction *
+                 std::sqrt(sum / v.size() /
+                           (1 + kHangingSleeperNoiseFraction * kHangingSleeperNoiseFraction));
   }
   spec.optimizer.threads = 2;
   return spec;
@@ -107,9 +109,9 @@ TEST(NonlinearSupportRunHangingSleeper, TwoSecretsAreFound) {
     ASSERT_TRUE(h.found);
     ASSERT_EQ(h.sleepers, std::vector<int>{kFirstSleeper + secret.candidate});
     EXPECT_FALSE(h.never_closes);
-    EXPECT_NEAR(h.gap, secret.gap, kRelativeTolerance * secret.gap);
+    EXPECT_NEAR(h.gap, secret.gap, kHangingSleeperRelativeTolerance * secret.gap);
     ASSERT_TRUE(std::isfinite(h.standard_error) && h.standard_error > 0);
-    EXPECT_LE(std::abs(h.gap - secret.gap), kSeMultiple * h.standard_error);
+    EXPECT_LE(std::abs(h.gap - secret.gap), kHangingSleeperSeMultiple * h.standard_error);
     EXPECT_LT(wall, kWallBudgetS);
   }
 }

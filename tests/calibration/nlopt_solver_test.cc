@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -18,8 +19,6 @@
 
 namespace wt::calib {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 OptimizerSettings Settings(Method method, int max_evaluations = 2000, double ftol = 1e-10) {
   OptimizerSettings s;
@@ -63,7 +62,7 @@ bool Rastrigin(std::span<const double> u, double* cost, std::string*) {
   double f = 20.0;
   for (int i = 0; i < 2; ++i) {
     const double z = u[i] - kShift[i];
-    f += z * z - 10.0 * std::cos(2.0 * kPi * z);
+    f += z * z - 10.0 * std::cos(2.0 * std::numbers::pi * z);
   }
   *cost = f;
   return true;

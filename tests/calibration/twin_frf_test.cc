@@ -19,16 +19,16 @@ namespace {
 // The issue's recovery bound: 2 % of the truth and 3 standard errors (the linearised 99.7 %
 // interval). The SEs of this design are 0.3-0.5 % (measured: pad stiffness 0.41 %, pad damping
 // 0.48 %, ballast 0.45 %, sleeper mass 0.30 %), so 3 SE is the tighter bound.
-constexpr double kRelativeTolerance = 0.02;
-constexpr double kSeMultiple = 3.0;
+constexpr double kFrfRelativeTolerance = 0.02;
+constexpr double kFrfSeMultiple = 3.0;
 // The issue asks for <= 2 s; measured ~0.5-1.2 s. The assertion is generous (ASan runs the
 // suite ~5x slower, and the CI shares 2 cores); the figure is in the report.
 constexpr double kWallBoundSeconds = 30.0;
 // log_magnitude with noise_sd = the synthetic sd: 2 cost / (m - n) is chi^2 / nu with
 // nu = 400 - 4, 1 +- sqrt(2 / 396) = 1 +- 0.071; 0.25 is 3.5 of those.
-constexpr double kS2Tolerance = 0.25;
+constexpr double kFrfS2Tolerance = 0.25;
 
-constexpr double kNoiseFraction = 0.03;     // sd of ln|H|
+constexpr double kFrfNoiseFraction = 0.03;  // sd of ln|H|
 constexpr double kTrueSleeperMass = 265.0;  // kg, the paper track
 constexpr const char* kSleeperMass = "track.support.sleeper_mass";
 constexpr const char* kExcite = "rail:node=156";
@@ -47,7 +47,7 @@ const fs::path& HammerCsv() {
     o.from_hz = 20;
     o.to_hz = 3000;
     o.points = 200;
-    o.noise_fraction = kNoiseFraction;
+    o.noise_fraction = kFrfNoiseFraction;
     o.phase_noise_deg = 1.0;
     o.seed = 1;
     o.out = (dir.path() / "hammer.csv").string();
@@ -64,7 +64,7 @@ FrfSpec Frf(const std::string& respond, FrfResidual residual = FrfResidual::kLog
   f.excite = kExcite;
   f.respond = respond;
   f.residual = residual;
-  f.noise_sd = kNoiseFraction;
+  f.noise_sd = kFrfNoiseFraction;
   f.phase_noise_deg = 1.0;
   return f;
 }
@@ -108,8 +108,8 @@ TEST(TwinFrf, HammerTestRecoversPadBallastAndSleeperFrom40PercentOff) {
   std::printf("[TwinFrf] fit wall time %.3f s, %ld model evaluations (no time simulation)\n", wall,
               problem.simulations());
   EXPECT_TRUE(run.Successful()) << run.best.termination;
-  ExpectRecovered(run.analysis, truths, kRelativeTolerance, kSeMultiple);
-  EXPECT_NEAR(run.analysis.s2, 1.0, kS2Tolerance);
+  ExpectRecovered(run.analysis, truths, kFrfRelativeTolerance, kFrfSeMultiple);
+  EXPECT_NEAR(run.analysis.s2, 1.0, kFrfS2Tolerance);
   EXPECT_LT(wall, kWallBoundSeconds);
 }
 
@@ -123,7 +123,7 @@ TEST(TwinFrf, MagnitudePhaseResidualsRecoverTheTruthsToo) {
   const CalibrationRun run = RunCalibration(problem);
   Report("TwinFrfPhase", problem, run, truths);
   EXPECT_TRUE(run.Successful()) << run.best.termination;
-  ExpectRecovered(run.analysis, truths, kRelativeTolerance, kSeMultiple);
+  ExpectRecovered(run.analysis, truths, kFrfRelativeTolerance, kFrfSeMultiple);
 }
 
 // At the truth the log-magnitude residuals are the synthetic noise itself: -ln(noise factor)
@@ -163,7 +163,7 @@ TEST(TwinFrf, CombinedReceptanceAndTraceRecoverTheirTruths) {
   const CalibrationRun run = RunCalibration(problem);
   Report("TwinFrfCombined", problem, run, truths);
   EXPECT_TRUE(run.Successful()) << run.best.termination;
-  ExpectRecovered(run.analysis, truths, 0.03, kSeMultiple);
+  ExpectRecovered(run.analysis, truths, 0.03, kFrfSeMultiple);
 }
 
 // A sleeper override is a track key the fit can free: the pad of sleeper 16 alone, under the
@@ -227,7 +227,7 @@ TEST(TwinFrf, DecayRateRecoversPadStiffnessAndDamping) {
   Report("TwinTdr", problem, run, truths);
   EXPECT_TRUE(run.Successful()) << run.best.termination;
   // 18 bands see the pads less sharply than 400 FRF rows (SEs 3 %): 3 SE only.
-  ExpectRecovered(run.analysis, truths, 0.10, kSeMultiple);
+  ExpectRecovered(run.analysis, truths, 0.10, kFrfSeMultiple);
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ namespace {
 using twin::Free;
 
 constexpr double kRateHz = 20000;
-constexpr double kNoiseFraction = 0.03;
+constexpr double kStagedNoiseFraction = 0.03;
 
 // The truth, and the start 40 % off it.
 const std::vector<Free>& Truth() {
@@ -59,7 +59,7 @@ const std::vector<Channel>& Channels() {
   return channels;
 }
 
-// One noisy trace per channel; noise sd = kNoiseFraction x the RMS of its clean signal.
+// One noisy trace per channel; noise sd = kStagedNoiseFraction x the RMS of its clean signal.
 struct Measurement {
   std::unique_ptr<cli_test::ScratchDir> dir;
   std::vector<std::string> files;
@@ -88,7 +88,7 @@ Measurement Synthesise(const std::string& name, const std::vector<std::string>& 
     o.seed = seed++;
     o.out = (m.dir->path() / (std::string(c.column) + "-clean.csv")).string();
     if (RunSynthCommand(o) != 0) throw std::runtime_error("synth failed");
-    const double sd = kNoiseFraction * Rms(o.out, c.column);
+    const double sd = kStagedNoiseFraction * Rms(o.out, c.column);
     o.noise = sd;
     o.out = (m.dir->path() / (std::string(c.column) + ".csv")).string();
     if (RunSynthCommand(o) != 0) throw std::runtime_error("synth failed");

@@ -29,11 +29,11 @@ namespace {
 // ballast stiffness, so for the ballast the 3 % bound is the tighter one (~1 SE). It holds
 // because the least-squares estimate of this noise draw is +1.7 % (a fit to the noise-free trace
 // returns the truth to 1e-8); an optimiser that stops short of the minimum fails it first.
-constexpr double kRelativeTolerance = 0.03;
-constexpr double kSeMultiple = 3.0;
+constexpr double kTwinRelativeTolerance = 0.03;
+constexpr double kTwinSeMultiple = 3.0;
 // s2 = 2 cost / (m - n) with noise_sd equal to the true noise sd: a chi-square over m - n = 871
 // degrees of freedom, so s2 = 1 +- sqrt(2 / 871) = 1 +- 0.048; 0.15 is 3 of those.
-constexpr double kS2Tolerance = 0.15;
+constexpr double kTwinS2Tolerance = 0.15;
 // Lag-1 autocorrelation of white residuals: 0 +- 1 / sqrt(876) = 0 +- 0.034; 3 of those.
 constexpr double kWhiteLag1 = 0.10;
 
@@ -111,8 +111,8 @@ TEST(TwinRailAccelCeresLm, RecoversFiveParametersWithin3PercentAnd3Se) {
 
   ASSERT_TRUE(run.best.success) << run.best.termination;
   ASSERT_TRUE(run.analysis.jacobian_ok);
-  ExpectRecovered(run.analysis, WithOffset(free), kRelativeTolerance, kSeMultiple);
-  EXPECT_NEAR(run.analysis.s2, 1.0, kS2Tolerance) << "the noise model does not fit";
+  ExpectRecovered(run.analysis, WithOffset(free), kTwinRelativeTolerance, kTwinSeMultiple);
+  EXPECT_NEAR(run.analysis.s2, 1.0, kTwinS2Tolerance) << "the noise model does not fit";
   EXPECT_LT(std::abs(run.analysis.residual_lag1_autocorrelation), kWhiteLag1);
   EXPECT_TRUE(run.analysis.warnings.empty())
       << "first warning: " << (run.analysis.warnings.empty() ? "" : run.analysis.warnings[0]);
@@ -145,8 +145,8 @@ TEST(TwinRailAccelBobyqa, RecoversFourParametersWithin3PercentAnd3Se) {
 
   ASSERT_TRUE(run.best.success) << run.best.termination;
   ASSERT_TRUE(run.analysis.jacobian_ok);
-  ExpectRecovered(run.analysis, free, kRelativeTolerance, kSeMultiple);
-  EXPECT_NEAR(run.analysis.s2, 1.0, kS2Tolerance);
+  ExpectRecovered(run.analysis, free, kTwinRelativeTolerance, kTwinSeMultiple);
+  EXPECT_NEAR(run.analysis.s2, 1.0, kTwinS2Tolerance);
   EXPECT_LT(std::abs(run.analysis.residual_lag1_autocorrelation), kWhiteLag1);
   EXPECT_TRUE(run.analysis.warnings.empty())
       << "first warning: " << (run.analysis.warnings.empty() ? "" : run.analysis.warnings[0]);
@@ -181,7 +181,7 @@ TEST(TwinGlobalFromPoorStart, DirectLRecoversPadStiffnessAndDepth) {
   ASSERT_TRUE(run.analysis.jacobian_ok);
   constexpr double kGlobalRelative = 0.02, kGlobalSeMultiple = 4.0;
   ExpectRecovered(run.analysis, free, kGlobalRelative, kGlobalSeMultiple);
-  EXPECT_NEAR(run.analysis.s2, 1.0, kS2Tolerance);
+  EXPECT_NEAR(run.analysis.s2, 1.0, kTwinS2Tolerance);
   ExpectWellDetermined(run.analysis);
   EXPECT_EQ(problem.failures(), 0);
 }
@@ -209,10 +209,10 @@ TEST(TwinUnidentifiableParameterIsFlagged, DeepBallastDampingIsPoorlyDetermined)
                       w.find("poorly determined") != std::string::npos);
   EXPECT_TRUE(named) << "no 'poorly determined' warning names " << kBallastDamping3;
   // Its SE is honest: the truth lies within 3 SE of the value it ended at.
-  EXPECT_LE(std::abs(deep->value - kTrueBallastDamping3), kSeMultiple * deep->standard_error);
+  EXPECT_LE(std::abs(deep->value - kTrueBallastDamping3), kTwinSeMultiple * deep->standard_error);
   // The five identifiable parameters: still within 3 % and 3 SE, and well determined.
   std::vector<Free> identifiable = WithOffset(FourModelParameters());
-  ExpectRecovered(run.analysis, identifiable, kRelativeTolerance, kSeMultiple);
+  ExpectRecovered(run.analysis, identifiable, kTwinRelativeTolerance, kTwinSeMultiple);
   for (const Free& f : identifiable) EXPECT_TRUE(Find(run.analysis, f.key)->well_determined);
 }
 

@@ -132,7 +132,7 @@ TEST(CliBench, ThroughputOfAnEvaluationLiesBetweenItsSetupAndItsRun) {
 // A tiny calibration in a spec written here: the pad stiffness alone, from 10 % off, fitted to
 // the shipped twin trace (data/calibration/twin-rail-accel.toml) with its offset held at the
 // truth, one start and at most 5 iterations (~10 simulations of the 35 ms twin case).
-std::string TinySpec() {
+std::string TinyBenchSpec() {
   return "format_version = 1\nname = \"bench-tiny\"\nbase_case = \"" +
          (kSourceDir / "data/cases/twin-short.toml").string() +
          "\"\n"
@@ -152,7 +152,7 @@ std::string TinySpec() {
 TEST(CliBench, CalibrationSpecAloneGivesTheCalibrationObject) {
   ScratchDir scratch("bench-calibration");
   const fs::path spec = scratch.path() / "tiny.toml";
-  WriteFile(spec, TinySpec());
+  WriteFile(spec, TinyBenchSpec());
   const RunResult result =
       RunWheeltrack({"bench", "--calibration", spec.string(), "--quiet"}, scratch.path());
   ASSERT_EQ(result.exit_code, 0) << result.err;

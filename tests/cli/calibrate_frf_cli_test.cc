@@ -16,15 +16,15 @@ namespace {
 
 const fs::path kBadFrfDir = kBadInputDir / "frf";
 
-struct BadSpec {
+struct BadFrfSpec {
   std::string name, spec;
   std::vector<std::string> expected;
 };
 
-void PrintTo(const BadSpec& bad, std::ostream* out) { *out << bad.name; }
+void PrintTo(const BadFrfSpec& bad, std::ostream* out) { *out << bad.name; }
 
-const std::vector<BadSpec>& BadSpecs() {
-  static const std::vector<BadSpec> cases = {
+const std::vector<BadFrfSpec>& BadFrfSpecs() {
+  static const std::vector<BadFrfSpec> cases = {
       {"frequency_not_increasing",
        "frequency_not_increasing.toml",
        {"frequency_not_increasing.csv:5: frequency:", "70 Hz is not above the previous 80 Hz"}},
@@ -72,10 +72,10 @@ const std::vector<BadSpec>& BadSpecs() {
   return cases;
 }
 
-class CliCalibrateFrfBadInputTest : public ::testing::TestWithParam<BadSpec> {};
+class CliCalibrateFrfBadInputTest : public ::testing::TestWithParam<BadFrfSpec> {};
 
 TEST_P(CliCalibrateFrfBadInputTest, ExitsWithStatus2AndOneLineAndWritesNothing) {
-  const BadSpec& bad = GetParam();
+  const BadFrfSpec& bad = GetParam();
   ScratchDir scratch("calibrate-frf-bad-" + bad.name);
   const std::set<std::string> before = scratch.Entries();
   const RunResult result = RunWheeltrack(
@@ -85,14 +85,14 @@ TEST_P(CliCalibrateFrfBadInputTest, ExitsWithStatus2AndOneLineAndWritesNothing) 
 }
 
 INSTANTIATE_TEST_SUITE_P(CliCalibrateFrfBadInputs, CliCalibrateFrfBadInputTest,
-                         ::testing::ValuesIn(BadSpecs()),
-                         [](const ::testing::TestParamInfo<BadSpec>& info) {
+                         ::testing::ValuesIn(BadFrfSpecs()),
+                         [](const ::testing::TestParamInfo<BadFrfSpec>& info) {
                            return info.param.name;
                          });
 
 TEST(CliCalibrateFrfBadInputFiles, EverySpecIsACase) {
   std::set<std::string> specs;
-  for (const BadSpec& bad : BadSpecs()) specs.insert(bad.spec);
+  for (const BadFrfSpec& bad : BadFrfSpecs()) specs.insert(bad.spec);
   for (const auto& entry : fs::directory_iterator(kBadFrfDir)) {
     if (entry.path().extension() == ".toml") {
       EXPECT_TRUE(specs.count(entry.path().filename().string())) << entry.path();

@@ -19,7 +19,7 @@
 namespace wt::cli_test {
 namespace {
 
-const fs::path kTwinCase = kSourceDir / "data/cases/twin-short.toml";
+const fs::path kHdf5TwinCase = kSourceDir / "data/cases/twin-short.toml";
 
 // The CSVs hold 9 significant digits: a CSV value is within half a unit of the 9th digit of the
 // full-precision value, |csv - h5| <= 5e-9 |h5|.
@@ -53,7 +53,7 @@ class OutputFormatRun : public testing::Test {
              {"csv", {"--set", "output.format=csv"}},
              {"both", {"--set", "output.format=csv+hdf5"}},
              {"hdf5", {"--set", "output.format=hdf5"}}}) {
-      std::vector<std::string> args = {"simulate", kTwinCase.string()};
+      std::vector<std::string> args = {"simulate", kHdf5TwinCase.string()};
       args.insert(args.end(), extra.begin(), extra.end());
       args.insert(args.end(), {"--out", folder});
       const RunResult result = RunWheeltrack(args, scratch_->path());
@@ -202,7 +202,7 @@ TEST(OutputFormatEstimate, Hdf5CountsEightBytesANumber) {
   std::map<std::string, RunResult> results;
   for (const std::string format : {"csv", "hdf5", "csv+hdf5"}) {
     results[format] =
-        RunWheeltrack({"simulate", kTwinCase.string(), "--set", "output.format=" + format,
+        RunWheeltrack({"simulate", kHdf5TwinCase.string(), "--set", "output.format=" + format,
                        "--max-output-gb", "1e-6", "--out", "run"},
                       scratch.path());
     EXPECT_EQ(results[format].exit_code, 2) << results[format].err;
@@ -223,9 +223,9 @@ TEST(OutputFormatEstimate, Hdf5CountsEightBytesANumber) {
 TEST(OutputFormatEstimate, BadValueIsAOneLineErrorNamingTheKey) {
   ScratchDir scratch("output-format-bad");
   const std::set<std::string> before = scratch.Entries();
-  const RunResult result =
-      RunWheeltrack({"simulate", kTwinCase.string(), "--set", "output.format=mat", "--out", "run"},
-                    scratch.path());
+  const RunResult result = RunWheeltrack(
+      {"simulate", kHdf5TwinCase.string(), "--set", "output.format=mat", "--out", "run"},
+      scratch.path());
   ExpectCleanInputError(result, {"output.format", "mat"}, scratch, before);
 }
 

@@ -16,7 +16,7 @@
 namespace wt::cli_test {
 namespace {
 
-const fs::path kTwinCase = kSourceDir / "data/cases/twin-short.toml";  // 0.035 s, dt 1e-5 s
+const fs::path kSynthTwinCase = kSourceDir / "data/cases/twin-short.toml";  // 0.035 s, dt 1e-5 s
 
 struct BadSynth {
   std::string name;
@@ -135,7 +135,7 @@ TEST_P(CliSynthBadOptionTest, ExitsWith2NamingTheOptionBeforeAnySimulation) {
   ScratchDir scratch("synth-bad-" + bad.name);
   WriteFile(scratch.path() / "notes.txt", "someone's notes\n");
   const std::set<std::string> before = scratch.Entries();
-  std::vector<std::string> args = {"synth", kTwinCase.string()};
+  std::vector<std::string> args = {"synth", kSynthTwinCase.string()};
   args.insert(args.end(), bad.args.begin(), bad.args.end());
   args.insert(args.end(), {"--out", (scratch.path() / "trace.csv").string()});
 
@@ -163,8 +163,8 @@ INSTANTIATE_TEST_SUITE_P(CliSynthBadOptions, CliSynthBadOptionTest,
 TEST(CliSynth, ALargeNegativeOffsetShiftsTheTimesWithoutAnEmptyLoop) {
   ScratchDir scratch("synth-lead");
   auto synth = [&](const std::string& offset, const std::string& file) {
-    return RunWheeltrack({"synth", kTwinCase.string(), "--channel", kChannel, "--rate", "25600",
-                          "--offset", offset, "--out", (scratch.path() / file).string()},
+    return RunWheeltrack({"synth", kSynthTwinCase.string(), "--channel", kChannel, "--rate",
+                          "25600", "--offset", offset, "--out", (scratch.path() / file).string()},
                          scratch.path());
   };
   const RunResult zero = synth("0", "zero.csv");
@@ -193,8 +193,8 @@ TEST(CliSynth, AFolderAsOutIsRefusedBeforeTheSimulationAndKept) {
   fs::create_directories(scratch.path() / "data");
   WriteFile(scratch.path() / "data" / "keep.txt", "mine\n");
   const RunResult r =
-      RunWheeltrack({"synth", kTwinCase.string(), "--channel", kChannel, "--rate", "25600", "--out",
-                     (scratch.path() / "data").string(), "--overwrite"},
+      RunWheeltrack({"synth", kSynthTwinCase.string(), "--channel", kChannel, "--rate", "25600",
+                     "--out", (scratch.path() / "data").string(), "--overwrite"},
                     scratch.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(LineCount(r.err), 1) << r.err;

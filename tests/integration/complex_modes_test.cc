@@ -41,12 +41,13 @@ TEST(ComplexModes, DampedOscillatorMatchesClosedForm) {
 }
 
 // A 6-DOF chain to ground with dampers on two springs only (non-proportional).
-struct Chain {
+struct DampedChain {
   Eigen::MatrixXd m, c, k;
 };
-Chain MakeChain() {
+DampedChain MakeDampedChain() {
   const int n = 6;
-  Chain s{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+  DampedChain s{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n),
+                Eigen::MatrixXd::Zero(n, n)};
   for (int i = 0; i < n; ++i) s.m(i, i) = 1.0 + 0.3 * i;
   for (int i = 0; i < n; ++i) test::AddLink(s.k, i, i - 1, 1e6 * (1 + i));
   test::AddLink(s.c, 0, -1, 300.0);
@@ -55,7 +56,7 @@ Chain MakeChain() {
 }
 
 TEST(ComplexModes, ChainMatchesTheDenseQuadraticEigenproblem) {
-  const Chain s = MakeChain();
+  const DampedChain s = MakeDampedChain();
   const int n = static_cast<int>(s.m.rows());
   ComplexModesOptions options;
   options.cutoff_hz = 1e6;  // keep every mode
@@ -96,7 +97,7 @@ TEST(ComplexModes, ChainMatchesTheDenseQuadraticEigenproblem) {
 TEST(ComplexModes, TruncationLeavesThePositiveResidualFlexibility) {
   // Keep the lower modes only: K^-1 - (kept static part) is what the dropped modes carry, a
   // positive semi-definite matrix (undamped limit) with a positive diagonal.
-  const Chain s = MakeChain();
+  const DampedChain s = MakeDampedChain();
   ComplexModesOptions options;
   options.cutoff_hz = 150.0;
   options.basis_factor = 10.0;

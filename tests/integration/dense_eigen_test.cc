@@ -13,7 +13,7 @@ namespace {
 
 // Round-off of a well-conditioned 60 x 60 problem, with room for the conditioning of the
 // random matrices (condition numbers ~1e2..1e3).
-constexpr double kTolerance = 1e-10;
+constexpr double kDenseEigenTolerance = 1e-10;
 
 Eigen::MatrixXd RandomSymmetricPositive(int n, unsigned seed) {
   std::mt19937 gen(seed);
@@ -33,16 +33,17 @@ TEST(GeneralizedSymmetricEigen, MatchesEigenOnTheSelectedRange) {
   ASSERT_EQ(result.eigenvalues.size(), 25);
   for (int j = 0; j < 25; ++j) {
     EXPECT_NEAR(result.eigenvalues(j), reference.eigenvalues()(j),
-                kTolerance * reference.eigenvalues()(n - 1));
+                kDenseEigenTolerance * reference.eigenvalues()(n - 1));
     const Eigen::VectorXd x = result.eigenvectors.col(j);
-    EXPECT_NEAR((k * x - result.eigenvalues(j) * m * x).norm(), 0.0, kTolerance * k.norm());
-    EXPECT_NEAR(x.dot(m * x), 1.0, kTolerance);
+    EXPECT_NEAR((k * x - result.eigenvalues(j) * m * x).norm(), 0.0,
+                kDenseEigenTolerance * k.norm());
+    EXPECT_NEAR(x.dot(m * x), 1.0, kDenseEigenTolerance);
   }
   EXPECT_NEAR((result.eigenvectors.transpose() * m * result.eigenvectors -
                Eigen::MatrixXd::Identity(25, 25))
                   .cwiseAbs()
                   .maxCoeff(),
-              0.0, kTolerance);
+              0.0, kDenseEigenTolerance);
 }
 
 TEST(GeneralizedSymmetricEigen, SpringMassChainClosedForm) {
@@ -80,9 +81,9 @@ TEST(RealEigen, EigenpairsOfADampedStateMatrix) {
   int pairs = 0;
   for (int j = 0; j < 2 * m; ++j) {
     const Eigen::VectorXcd v = result.eigenvectors.col(j);
-    EXPECT_NEAR(v.norm(), 1.0, kTolerance);
+    EXPECT_NEAR(v.norm(), 1.0, kDenseEigenTolerance);
     EXPECT_NEAR((complex_state * v - result.eigenvalues(j) * v).norm(), 0.0,
-                kTolerance * state.norm());
+                kDenseEigenTolerance * state.norm());
     if (result.eigenvalues(j).imag() > 0) ++pairs;
   }
   // The same spectrum as Eigen's real Schur (an independent implementation).
@@ -91,7 +92,7 @@ TEST(RealEigen, EigenpairsOfADampedStateMatrix) {
     double nearest = INFINITY;
     for (int k = 0; k < 2 * m; ++k)
       nearest = std::min(nearest, std::abs(reference.eigenvalues()(k) - result.eigenvalues(j)));
-    EXPECT_LT(nearest, kTolerance * state.norm());
+    EXPECT_LT(nearest, kDenseEigenTolerance * state.norm());
   }
   EXPECT_GT(pairs, 0);
 }

@@ -17,7 +17,7 @@ LocalVector Values(std::initializer_list<double> values) {
 }
 
 // Sums of three O(100) numbers: round-off of a few 1e-14.
-constexpr double kTolerance = 1e-12;
+constexpr double kForceHistoryTolerance = 1e-12;
 
 TEST(LocalForceHistory, ExtrapolatesAQuadraticExactly) {
   // f(n) = 5 + 3 n - 2 n^2 on DOF 7 and g(n) = -1 + n^2 on DOF 2, given in changing order.
@@ -30,11 +30,11 @@ TEST(LocalForceHistory, ExtrapolatesAQuadraticExactly) {
   history.Push(forward, Values({f(2), g(2)}));
   const std::vector<int> query = {2, 7};
   const LocalVector warm = history.Extrapolate(query);
-  EXPECT_NEAR(warm(0), g(3), kTolerance);
-  EXPECT_NEAR(warm(1), f(3), kTolerance);
+  EXPECT_NEAR(warm(0), g(3), kForceHistoryTolerance);
+  EXPECT_NEAR(warm(1), f(3), kForceHistoryTolerance);
   // One step later the oldest (n = 0) is gone and n = 1..3 predict n = 4.
   history.Push(forward, Values({f(3), g(3)}));
-  EXPECT_NEAR(history.Extrapolate(query)(1), f(4), kTolerance);
+  EXPECT_NEAR(history.Extrapolate(query)(1), f(4), kForceHistoryTolerance);
   EXPECT_EQ(history.last_dofs(), forward);
   EXPECT_EQ(history.last_force()(0), f(3));
 }
@@ -45,10 +45,10 @@ TEST(LocalForceHistory, FallsBackToTheStepsThatHadTheDof) {
   history.Push(std::vector<int>{1, 2}, Values({12.0, 4.0}));
   history.Push(std::vector<int>{1, 2, 3}, Values({15.0, 5.0, 9.0}));
   const LocalVector warm = history.Extrapolate(std::vector<int>{1, 2, 3, 4});
-  EXPECT_NEAR(warm(0), 3 * (15.0 - 12.0) + 10.0, kTolerance);  // three steps: quadratic
-  EXPECT_NEAR(warm(1), 2 * 5.0 - 4.0, kTolerance);             // two: linear
-  EXPECT_EQ(warm(2), 9.0);                                     // one: the last value
-  EXPECT_EQ(warm(3), 0.0);                                     // new: no force
+  EXPECT_NEAR(warm(0), 3 * (15.0 - 12.0) + 10.0, kForceHistoryTolerance);  // three steps: quadratic
+  EXPECT_NEAR(warm(1), 2 * 5.0 - 4.0, kForceHistoryTolerance);             // two: linear
+  EXPECT_EQ(warm(2), 9.0);                                                 // one: the last value
+  EXPECT_EQ(warm(3), 0.0);                                                 // new: no force
   // A DOF missing from the middle step has only its last value (the steps must be consecutive).
   history.Push(std::vector<int>{2}, Values({6.0}));
   history.Push(std::vector<int>{1, 2}, Values({20.0, 7.0}));

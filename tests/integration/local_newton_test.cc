@@ -303,7 +303,7 @@ class TwoSupports final : public LocalNonlinearity {
 // A 5-DOF chain to ground (the modal block) under gravity, with a sixth, physical DOF (a soft
 // suspension) that only the local laws may couple to it; supports under DOFs 1 and 3 (gaps
 // below the static deflection, so both close) and, for the modal solver's physical block, none.
-SecondOrderSystem MakeChain() {
+SecondOrderSystem MakeNewtonChain() {
   const int n = 6;
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n), c = m, k = m;
   for (int i = 0; i < 5; ++i) m(i, i) = 10.0 + 2.0 * i;
@@ -321,11 +321,12 @@ SecondOrderSystem MakeChain() {
   return s;
 }
 
-struct Histories {
+struct NewtonHistories {
   std::vector<double> u1, u3, a3;
 };
 
-Histories Integrate(TimeIntegrator* integrator, const SecondOrderSystem& system, int steps) {
+NewtonHistories IntegrateNewton(TimeIntegrator* integrator, const SecondOrderSystem& system,
+                                int steps) {
   const int n = system.size();
   // Start at rest at the linear static state (the supports then close and the chain rings).
   const Eigen::VectorXd u0 = Eigen::MatrixXd(system.stiffness).ldlt().solve(system.constant_load);
@@ -333,7 +334,7 @@ Histories Integrate(TimeIntegrator* integrator, const SecondOrderSystem& system,
   const std::vector<int> motion = {1, 3};
   integrator->Observe({}, motion);
   integrator->Initialize(0.0, u0, zero, zero);
-  Histories run;
+  NewtonHistories run;
   for (int s = 0; s < steps; ++s) {
     integrator->Step();
     run.u1.push_back(integrator->displacement()(1));
@@ -346,7 +347,7 @@ Histories Integrate(TimeIntegrator* integrator, const SecondOrderSystem& system,
 TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   const double dt = 2e-5;
   const int steps = 3000;
-  const SecondOrderSystem system = MakeChain();
+  const SecondOrderSystem system = MakeNewtonChain();
   const Eigen::VectorXd u_static =
       Eigen::MatrixXd(system.stiffness).ldlt().solve(system.constant_load);
   // Gaps at 80 % of the static deflection; viscous supports, so their law jumps on closing.
@@ -361,7 +362,7 @@ TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   auto [ref_a, ref_b] = supports();
   TwoSupports combined(ref_a.get(), ref_b.get());
   GeneralizedAlpha reference(system, &combined, direct_options);
-  const Histories expected = Integrate(&reference, system, steps);
+  const NewtonHistories expected = IntegrateNewton(&reference, system, steps);
   ASSERT_GT(ref_a->closed_steps(), 100) << "support 1 never closed";
   ASSERT_GT(ref_b->closed_steps(), 100) << "support 3 never closed";
 
@@ -370,7 +371,7 @@ TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   auto [direct_a, direct_b] = supports();
   LocalNonlinearity* direct_members[] = {direct_a.get(), direct_b.get()};
   GeneralizedAlpha direct(system, direct_members, direct_options);
-  const Histories got_direct = Integrate(&direct, system, steps);
+  const NewtonHistories got_direct = IntegrateNewton(&direct, system, steps);
   constexpr double kSameEquations = 1e-14;
   EXPECT_LT(test::MaxRelative(expected.u1, got_direct.u1), kSameEquations);
   EXPECT_LT(test::MaxRelative(expected.u3, got_direct.u3), kSameEquations);
@@ -391,7 +392,7 @@ TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
   modal_options.time_step = dt;
   modal_options.newton.tolerance = 1e-15;
   ModalTrapezoidal modal(system, 5, modes, modal_members, modal_options);
-  const Histories got_modal = Integrate(&modal, system, steps);
+  const NewtonHistories got_modal = IntegrateNewton(&modal, system, steps);
   // As in ModalTrapezoidal.AllModesReproduceNewmarkToRoundOff.
   constexpr double kRoundOff = 1e-8;
   EXPECT_LT(test::MaxRelative(expected.u1, got_modal.u1), kRoundOff);
@@ -406,7 +407,7 @@ TEST(LocalNewtonInIntegrators, TwoSupportsInBothIntegrators) {
 }
 
 TEST(LocalNewtonInIntegrators, ANonFiniteLawIsASimulationError) {
-  const SecondOrderSystem system = MakeChain();
+  const SecondOrderSystem system = MakeNewtonChain();
   ScalarLaw law(1, NanLaw);
   GeneralizedAlpha direct(system, &law, GeneralizedAlphaOptions::Newmark(1e-5));
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(system.size());

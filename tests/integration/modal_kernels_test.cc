@@ -11,7 +11,7 @@ namespace {
 
 // Sums of 37 products of O(1) numbers: round-off of a few 1e-16, whatever the summation order
 // the vectorised loop picks.
-constexpr double kTolerance = 1e-13;
+constexpr double kKernelTolerance = 1e-13;
 
 // Uniform random numbers in [-1, 1) from a fixed seed.
 class RandomFill {
@@ -53,7 +53,7 @@ TEST(RealProjection, MatchesTheComplexDotProductsForEveryVectorCount) {
         for (int j = 0; j < modes; ++j)
           sum += std::complex<double>(shape_re[r * modes + j], shape_im[r * modes + j]) *
                  std::complex<double>(re[k][j], im[k][j]);
-        EXPECT_NEAR(out[k][r], sum.real(), kTolerance) << "count " << count << " k " << k;
+        EXPECT_NEAR(out[k][r], sum.real(), kKernelTolerance) << "count " << count << " k " << k;
       }
   }
 }
@@ -114,8 +114,8 @@ TEST(TrapezoidalUpdate, ManyRowsMatchTheComplexFormulas) {
                                                 eta = C(state0_re[j], state0_im[j]) + b,
                                                 state = C(decay_re[j], decay_im[j]) * eta + b;
     auto expect = [&](double re, double im, C z, const char* what) {
-      EXPECT_NEAR(re, z.real(), kTolerance) << what << " mode " << j;
-      EXPECT_NEAR(im, z.imag(), kTolerance) << what << " mode " << j;
+      EXPECT_NEAR(re, z.real(), kKernelTolerance) << what << " mode " << j;
+      EXPECT_NEAR(im, z.imag(), kKernelTolerance) << what << " mode " << j;
     };
     expect(eta_re[j], eta_im[j], eta, "eta");
     expect(eta_rate_re[j], eta_rate_im[j], lambda * eta, "eta_rate");

@@ -54,12 +54,12 @@ class Bumper final : public LocalNonlinearity {
 
 // Modal block: a 5-DOF chain to ground, dampers on two links only; physical block: one mass
 // resting on the chain's DOF 2 through the bumper, under gravity.
-struct Model {
+struct TrapezoidalModel {
   SecondOrderSystem system;
   Eigen::VectorXd static_state;
 };
 
-Model MakeModel(Bumper* bumper) {
+TrapezoidalModel MakeModel(Bumper* bumper) {
   const int n = 6;
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n), c = m, k = m;
   for (int i = 0; i < 5; ++i) m(i, i) = 10.0 + 2.0 * i;
@@ -68,7 +68,7 @@ Model MakeModel(Bumper* bumper) {
   test::AddLink(c, 0, -1, 4e3);
   test::AddLink(c, 3, 2, 2e3);
   k(5, 5) = 1.0;  // a soft suspension keeps the physical block non-singular
-  Model model;
+  TrapezoidalModel model;
   model.system.mass = m.sparseView();
   model.system.damping = c.sparseView();
   model.system.stiffness = k.sparseView();
@@ -87,16 +87,17 @@ Model MakeModel(Bumper* bumper) {
   return model;
 }
 
-struct Histories {
+struct TrapezoidalHistories {
   std::vector<double> u2, u5, a5;
 };
 
-Histories Integrate(TimeIntegrator* integrator, const Eigen::VectorXd& u0, int steps) {
+TrapezoidalHistories IntegrateTrapezoidal(TimeIntegrator* integrator, const Eigen::VectorXd& u0,
+                                          int steps) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(u0.size());
   const std::vector<int> motion = {2, 4, 5};
   integrator->Observe({}, motion);
   integrator->Initialize(0.0, u0, zero, zero);
-  Histories h;
+  TrapezoidalHistories h;
   for (int s = 0; s < steps; ++s) {
     integrator->Step();
     h.u2.push_back(integrator->displacement()(2));
@@ -110,11 +111,11 @@ TEST(ModalTrapezoidal, AllModesReproduceNewmarkToRoundOff) {
   const double dt = 2e-5;
   const int steps = 5000;  // 0.1 s: four openings of the bumper
   Bumper direct_bumper(2, 5, 5e7, 2e3), modal_bumper(2, 5, 5e7, 2e3);
-  const Model model = MakeModel(&direct_bumper);
+  const TrapezoidalModel model = MakeModel(&direct_bumper);
   GeneralizedAlphaOptions direct_options = GeneralizedAlphaOptions::Newmark(dt);
   direct_options.newton.tolerance = 1e-15;
   GeneralizedAlpha direct(model.system, &direct_bumper, direct_options);
-  const Histories expected = Integrate(&direct, model.static_state, steps);
+  const TrapezoidalHistories expected = IntegrateTrapezoidal(&direct, model.static_state, steps);
 
   ComplexModesOptions mode_options;
   mode_options.cutoff_hz = 1e7;  // every mode
@@ -128,7 +129,7 @@ TEST(ModalTrapezoidal, AllModesReproduceNewmarkToRoundOff) {
   options.time_step = dt;
   options.newton.tolerance = 1e-15;
   ModalTrapezoidal modal(model.system, 5, modes, &modal_bumper, options);
-  const Histories got = Integrate(&modal, model.static_state, steps);
+  const TrapezoidalHistories got = IntegrateTrapezoidal(&modal, model.static_state, steps);
 
   // The bumper must actually open for the test to mean something.
   ASSERT_GT(direct_bumper.open_steps(), 100) << "the bumper never opened";
@@ -146,9 +147,9 @@ TEST(ModalTrapezoidal, TruncationErrorFallsAsModesAreAdded) {
   const double dt = 2e-5;
   const int steps = 5000;
   Bumper direct_bumper(2, 5, 5e7, 2e3);
-  const Model model = MakeModel(&direct_bumper);
+  const TrapezoidalModel model = MakeModel(&direct_bumper);
   GeneralizedAlpha direct(model.system, &direct_bumper, GeneralizedAlphaOptions::Newmark(dt));
-  const Histories expected = Integrate(&direct, model.static_state, steps);
+  const TrapezoidalHistories expected = IntegrateTrapezoidal(&direct, model.static_state, steps);
 
   const SparseMatrix m = model.system.mass.topLeftCorner(5, 5);
   const SparseMatrix c = model.system.damping.topLeftCorner(5, 5);
@@ -175,7 +176,7 @@ TEST(ModalTrapezoidal, TruncationErrorFallsAsModesAreAdded) {
     ModalTrapezoidalOptions integrator_options;
     integrator_options.time_step = dt;
     ModalTrapezoidal modal(model.system, 5, modes, &bumper, integrator_options);
-    const Histories got = Integrate(&modal, model.static_state, steps);
+    const TrapezoidalHistories got = IntegrateTrapezoidal(&modal, model.static_state, steps);
     errors.push_back(
         std::max(test::MaxRelative(expected.u2, got.u2), test::MaxRelative(expected.u5, got.u5)));
   }

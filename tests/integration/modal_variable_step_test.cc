@@ -44,13 +44,13 @@ class HintedSpring final : public LocalNonlinearity {
 };
 
 // A 5-DOF chain to ground (the modal block) and a 50 kg mass on its DOF 2 through the spring.
-struct Model {
+struct VariableStepModel {
   SecondOrderSystem system;
   Eigen::VectorXd static_state;
   std::shared_ptr<const ComplexModes> modes;
 };
 
-Model MakeModel() {
+VariableStepModel MakeModel() {
   const int n = 6;
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n), c = m, k = m;
   for (int i = 0; i < 5; ++i) m(i, i) = 10.0 + 2.0 * i;
@@ -58,7 +58,7 @@ Model MakeModel() {
   for (int i = 0; i < 5; ++i) test::AddLink(k, i, i - 1, 2e7 * (1 + 0.5 * i));
   for (int i = 0; i < 5; ++i) test::AddLink(c, i, i - 1, 2e3);
   k(5, 5) = 1.0;
-  Model model;
+  VariableStepModel model;
   model.system.mass = m.sparseView();
   model.system.damping = c.sparseView();
   model.system.stiffness = k.sparseView();
@@ -86,7 +86,7 @@ struct History {
 };
 
 // `limit` > 0: LimitNextSpan(min(limit, steps left)) before each step; 0: never called.
-History Integrate(const Model& model, int max_step_factor, long limit) {
+History Integrate(const VariableStepModel& model, int max_step_factor, long limit) {
   HintedSpring spring(2, 5, kEvent);
   ModalTrapezoidalOptions options;
   options.time_step = kDt;
@@ -112,7 +112,7 @@ History Integrate(const Model& model, int max_step_factor, long limit) {
 }
 
 TEST(ModalVariableStep, WithoutTheCallersLimitItIsTheFixedStep) {
-  const Model model = MakeModel();
+  const VariableStepModel model = MakeModel();
   const History fixed = Integrate(model, 1, 0), variable = Integrate(model, 16, 0);
   ASSERT_EQ(fixed.u5.size(), static_cast<size_t>(kSteps));
   EXPECT_EQ(fixed.u5, variable.u5);  // bit for bit
@@ -120,7 +120,7 @@ TEST(ModalVariableStep, WithoutTheCallersLimitItIsTheFixedStep) {
 }
 
 TEST(ModalVariableStep, StaysOnTheGridAndNeverStepsOverTheHint) {
-  const Model model = MakeModel();
+  const VariableStepModel model = MakeModel();
   const History run = Integrate(model, 16, 1000);
   int longest = 1;
   double before = 0.0;
@@ -138,7 +138,7 @@ TEST(ModalVariableStep, StaysOnTheGridAndNeverStepsOverTheHint) {
 }
 
 TEST(ModalVariableStep, TheCallersLimitHolds) {
-  const Model model = MakeModel();
+  const VariableStepModel model = MakeModel();
   const History run = Integrate(model, 16, 3);  // powers of two: at most 2
   int longest = 1;
   for (int span : run.span) longest = std::max(longest, span);
@@ -161,7 +161,7 @@ TEST(ModalVariableStep, LongStepsConvergeToTheFixedStepAsHSquared) {
   // The trapezoidal rule is second order: with steps up to 2 and up to 4 dt the deviation from
   // the fixed step grows ~4x (measured 5.0x: 1.31e-5 -> 6.57e-5 of the dynamic range); a
   // predictor not rebuilt for the new h at each change of step would be first order or worse.
-  const Model model = MakeModel();
+  const VariableStepModel model = MakeModel();
   const History fixed = Integrate(model, 1, 0);
   const double up_to_2 = DeviationFromFixed(fixed, Integrate(model, 2, 1000));
   const double up_to_4 = DeviationFromFixed(fixed, Integrate(model, 4, 1000));

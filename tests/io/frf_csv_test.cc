@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <string>
 
 #include "base/errors.h"
@@ -13,7 +14,6 @@
 namespace wt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // polar(m, phase) rounds in the last bits: 4 ulp of the magnitude.
 constexpr double kPolarTolerance = 1e-15;
 
@@ -46,7 +46,8 @@ TEST(FrfCsv, ReadsRealImagAndMagnitudePhaseWithExtraColumns) {
   EXPECT_EQ(sleeper->unit, "m/s^2/N");
   EXPECT_NEAR(sleeper->values[0].real(), 0.0, kPolarTolerance);
   EXPECT_NEAR(sleeper->values[0].imag(), 0.5, kPolarTolerance);
-  EXPECT_NEAR(std::abs(std::arg(sleeper->values[1])), kPi, kPolarTolerance);  // -180 deg
+  EXPECT_NEAR(std::abs(std::arg(sleeper->values[1])), std::numbers::pi,
+              kPolarTolerance);  // -180 deg
   EXPECT_EQ(t.Find("coherence"), nullptr);
 }
 

@@ -21,11 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool Contains(const std::string& text, const std::string& part) {
+bool TomlMessageContains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-InputError ReadErrorOf(const std::string& path) {
+InputError TomlReadErrorOf(const std::string& path) {
   try {
     ReadTomlFile(path);
   } catch (const InputError& e) {
@@ -45,7 +45,7 @@ fs::path TempPath(const std::string& name) {
 TEST(TomlFileTest, RefusesAFifoWithoutOpeningIt) {
   const test::ScratchFifo fifo("case.toml");
   InputError error("", "", "");
-  const double seconds = test::SecondsOfCallOn(fifo, [&] { error = ReadErrorOf(fifo.path()); });
+  const double seconds = test::SecondsOfCallOn(fifo, [&] { error = TomlReadErrorOf(fifo.path()); });
   EXPECT_LT(seconds, 1.0);
   EXPECT_EQ(error.source(), fifo.path());
   EXPECT_EQ(error.reason(), "is a FIFO (named pipe), not a regular TOML file");
@@ -54,7 +54,7 @@ TEST(TomlFileTest, RefusesAFifoWithoutOpeningIt) {
 // /dev/zero once read 2 GB before the NUL check; a device is refused before it is opened.
 TEST(TomlFileTest, RefusesADeviceBeforeReadingIt) {
   const auto start = std::chrono::steady_clock::now();
-  const InputError error = ReadErrorOf("/dev/zero");
+  const InputError error = TomlReadErrorOf("/dev/zero");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 1.0);
@@ -73,7 +73,7 @@ TEST(TomlFileTest, RefusesASocket) {
   ASSERT_LT(name.size(), sizeof(address.sun_path));
   std::copy(name.begin(), name.end(), address.sun_path);
   ASSERT_EQ(bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)), 0);
-  const InputError error = ReadErrorOf(path.string());
+  const InputError error = TomlReadErrorOf(path.string());
   close(fd);
   fs::remove(path);
   EXPECT_EQ(error.reason(), "is a socket, not a regular TOML file");
@@ -84,7 +84,7 @@ TEST(TomlFileTest, RefusesAFileAboveTheSizeLimitFromItsSize) {
   const fs::path path = TempPath("huge.toml");
   { std::ofstream(path) << "format_version = 1\n"; }
   fs::resize_file(path, kTomlMaxFileBytes + 1);
-  const InputError error = ReadErrorOf(path.string());
+  const InputError error = TomlReadErrorOf(path.string());
   fs::remove(path);
   EXPECT_EQ(error.source(), path.string());
   EXPECT_EQ(error.reason(), "the file is larger than the limit of 64 MiB for a TOML file");
@@ -104,8 +104,9 @@ TEST(TomlFileTest, ReadsARegularFileAndALinkToIt) {
   fs::remove(path);
   EXPECT_EQ(table["format_version"].value<int64_t>(), 1);
   EXPECT_EQ(table["name"].value<std::string>(), "x");
-  EXPECT_TRUE(Contains(ReadErrorOf("/nonexistent/case.toml").reason(), "cannot open the file"));
-  EXPECT_EQ(ReadErrorOf(fs::temp_directory_path().string()).reason(),
+  EXPECT_TRUE(TomlMessageContains(TomlReadErrorOf("/nonexistent/case.toml").reason(),
+                                  "cannot open the file"));
+  EXPECT_EQ(TomlReadErrorOf(fs::temp_directory_path().string()).reason(),
             "is a folder, not a case file");
 }
 
@@ -113,8 +114,9 @@ TEST(TomlFileTest, ReadsARegularFileAndALinkToIt) {
 // whole: the reader reads until the end, not to the stat size.
 TEST(TomlFileTest, ReadsAFileWhoseStatSizeIsZero) {
   if (!fs::exists("/proc/self/status")) GTEST_SKIP() << "no /proc";
-  const InputError error = ReadErrorOf("/proc/self/status");
-  EXPECT_TRUE(Contains(error.reason(), "TOML syntax error")) << error.what();  // read, parsed
+  const InputError error = TomlReadErrorOf("/proc/self/status");
+  EXPECT_TRUE(TomlMessageContains(error.reason(), "TOML syntax error"))
+      << error.what();  // read, parsed
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ Case PaperCase(SolverKind solver, double duration) {
   return c;
 }
 
-double Weight(const Case& c) {
+double DynamicWeight(const Case& c) {
   double total = 0.0;
   for (double m : c.vehicle.masses) total += m;
   return total * c.simulation.gravity;
@@ -186,7 +186,7 @@ void ExpectBilinearBelowKneeIsLinear(SolverKind solver) {
   o.pad_stiffness_beyond_knee = 2 * linear.track.support.pad_stiffness;
   bilinear.track.overrides.push_back(o);
   const Trace reference = RunCase(linear), result = RunCase(bilinear);
-  ASSERT_GT(reference.peak, 1.5 * Weight(linear));  // the impact is in the run
+  ASSERT_GT(reference.peak, 1.5 * DynamicWeight(linear));  // the impact is in the run
   const double difference = MaxDifference(result.force, reference.force, reference.force);
   EXPECT_LE(difference, kSamePathTolerance);
   testing::Test::RecordProperty(std::string("max_force_difference_") + SolverName(solver),

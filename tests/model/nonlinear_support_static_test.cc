@@ -64,7 +64,7 @@ void SetWeight(Case* c, double weight) {
   for (double& m : c->vehicle.masses) m *= scale;
 }
 
-double Weight(const Case& c) {
+double StaticWeight(const Case& c) {
   double total = 0.0;
   for (double m : c.vehicle.masses) total += m;
   return total * c.simulation.gravity;
@@ -120,7 +120,7 @@ double RelativeError(double value, double reference) {
 
 TEST(NonlinearSupportStatic, HangingSleeperFollowsBilinearLoadDeflectionCurve) {
   Case c = PointContactCase();
-  const double nominal = Weight(c);  // ~1e5 N
+  const double nominal = StaticWeight(c);  // ~1e5 N
   const LinearTrack linear(c, kLoadedSleeper);
   const Eigen::VectorXd open_unit = linear.open.solve(linear.Unit(linear.rail));
   const Eigen::VectorXd closed_unit = linear.closed.solve(linear.Unit(linear.rail));
@@ -162,7 +162,7 @@ TEST(NonlinearSupportStatic, HangingSleeperFollowsBilinearLoadDeflectionCurve) {
 TEST(NonlinearSupportStatic, ZeroGapLinearLawIsTheLinearTrack) {
   Case c = PointContactCase();
   const LinearTrack linear(c, kLoadedSleeper);
-  const double w = linear.closed.solve(linear.Unit(linear.rail))(linear.rail) * Weight(c);
+  const double w = linear.closed.solve(linear.Unit(linear.rail))(linear.rail) * StaticWeight(c);
   Simulation paper(c);
   const StaticState reference = paper.SolveStatic();
   EXPECT_LT(RelativeError(reference.displacement(linear.rail), w), kClosedFormTolerance);
@@ -203,7 +203,7 @@ TEST(NonlinearSupportStatic, SelfWeightSleeperHangsOverLargeGapTouchesOverSmall)
   c.track.self_weight = true;
   constexpr int kHanging = 15;
   const LinearTrack linear(c, kHanging);
-  const double P = Weight(c);
+  const double P = StaticWeight(c);
   const Eigen::VectorXd open = linear.Open(P);
   const double settlement = linear.Compression(open);
   ASSERT_GT(settlement, 0.0) << "the sleeper would not settle onto the ballast";

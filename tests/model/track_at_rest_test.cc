@@ -15,13 +15,14 @@
 namespace wt {
 namespace {
 
-const std::string kPaperCase = std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/paper-60kmh.toml";
+const std::string kAtRestPaperCase =
+    std::string(WHEELTRACK_SOURCE_DIR) + "/data/cases/paper-60kmh.toml";
 constexpr double kGravity = 9.81;  // m/s^2
 constexpr int kSleeper = 8;        // 1-based: the hanging sleeper
 
 // The paper track with `o` appended at sleeper 8.
 TrackParams WithOverride(SupportOverride o) {
-  TrackParams t = LoadCase(kPaperCase).track;
+  TrackParams t = LoadCase(kAtRestPaperCase).track;
   o.sleepers = {kSleeper};
   t.overrides.push_back(std::move(o));
   return t;
@@ -42,7 +43,7 @@ Eigen::VectorXd LinearRest(const RailParams& rail, const TrackParams& track) {
 TEST(TrackAtRest, AnOpenVoidIsTheTrackWithoutThatSpringInTheFrequencyResponse) {
   // self_weight = false: the rest state is u = 0, so a 1 mm void under sleeper 8 is open and
   // the linear track of small motions lacks k_s01 and C_s01 there.
-  const RailParams rail = LoadCase(kPaperCase).rail;
+  const RailParams rail = LoadCase(kAtRestPaperCase).rail;
   SupportOverride gap;
   gap.ballast_gap = std::vector<double>{1e-3, 0.0, 0.0, 0.0};
   const TrackAtRest rest = SolveTrackAtRest(rail, WithOverride(gap), kGravity);
@@ -62,13 +63,13 @@ TEST(TrackAtRest, AnOpenVoidIsTheTrackWithoutThatSpringInTheFrequencyResponse) {
   constexpr double kRoundOff = 1e-12;
   EXPECT_LE((a - b).cwiseAbs().maxCoeff(), kRoundOff * b.cwiseAbs().maxCoeff());
   // And not the closed track's (the test can fail): the void changes the sleeper's receptance.
-  const TrackFrequencyResponse closed(rail, LoadCase(kPaperCase).track);
+  const TrackFrequencyResponse closed(rail, LoadCase(kAtRestPaperCase).track);
   const Eigen::MatrixXcd h = closed.Receptance(rail_point, {sleeper}, hz);
   EXPECT_GT((h.col(0) - b.col(1)).cwiseAbs().maxCoeff(), 0.1 * b.col(1).cwiseAbs().maxCoeff());
 }
 
 TEST(TrackAtRest, UnderItsWeightASleeperHangsOverADeepVoidAndTouchesAShallowOne) {
-  const Case paper = LoadCase(kPaperCase);
+  const Case paper = LoadCase(kAtRestPaperCase);
   // Relative 1e-9: a sparse LDL^T solve of the same system and Newton's tolerance 1e-12.
   constexpr double kRelative = 1e-9;
   TrackParams removed_track = paper.track;
@@ -107,7 +108,7 @@ TEST(TrackAtRest, UnderItsWeightASleeperHangsOverADeepVoidAndTouchesAShallowOne)
 }
 
 TEST(TrackAtRest, ABilinearPadBeyondItsKneeEntersWithItsSecondStiffness) {
-  const Case paper = LoadCase(kPaperCase);
+  const Case paper = LoadCase(kAtRestPaperCase);
   SupportOverride o;
   o.pad_law = SupportLawKind::kBilinear;
   o.pad_knee = 1e-7;                    // m: the self-weight compresses the pad beyond it
@@ -122,7 +123,7 @@ TEST(TrackAtRest, ABilinearPadBeyondItsKneeEntersWithItsSecondStiffness) {
 }
 
 TEST(TrackAtRest, ALinearTrackIsReturnedUnchanged) {
-  const Case paper = LoadCase(kPaperCase);
+  const Case paper = LoadCase(kAtRestPaperCase);
   const TrackAtRest rest = SolveTrackAtRest(paper.rail, paper.track, kGravity);
   EXPECT_EQ(rest.nonlinear_elements, 0);
   EXPECT_TRUE(rest.linearized.overrides.empty());

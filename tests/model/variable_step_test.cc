@@ -20,8 +20,8 @@ namespace wt {
 namespace {
 
 // The tolerances (tests/model/solver_agreement_test.cc).
-constexpr double kTight = 1e-3;     // contact force, penetration, vehicle accelerations
-constexpr double kRailLp5k = 1e-2;  // rail accelerations low-passed at 5 kHz
+constexpr double kVariableStepTight = 1e-3;     // contact force, penetration, vehicle accelerations
+constexpr double kVariableStepRailLp5k = 1e-2;  // rail accelerations low-passed at 5 kHz
 // Against the fixed-step modal run: what the variable step adds. Measured on this window
 // (wheeltrack simulate ... --set simulation.duration=0.2, RMS of the difference): vehicle
 // accelerations 1.6e-4 at factor 8 and 1.9e-4 at 16, contact force and penetration < 3.1e-5,
@@ -93,7 +93,7 @@ void ExpectWithin(const SolverDeviation& d, double tight, double rail) {
 TEST_F(VariableStep, AgreesWithTheDirectSolver) {
   ASSERT_EQ(direct_->summary.impacts.size(), 1u);  // the window covers the first impact
   for (const SimulationResult* run : {factor8_.get(), factor16_.get()})
-    ExpectWithin(CompareRuns(*direct_, *run), kTight, kRailLp5k);
+    ExpectWithin(CompareRuns(*direct_, *run), kVariableStepTight, kVariableStepRailLp5k);
 }
 
 TEST_F(VariableStep, AgreesWithTheFixedStep) {

@@ -12,12 +12,11 @@
 namespace wt {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 // Analog Butterworth at pre-warped frequencies: the bilinear transform with pre-warping maps
 // the digital frequency f to the analog tan(pi f / fs), so this is the exact one-pass |H|.
 double PrewarpedAnalogMagnitude(double f_hz, double fs_hz, double fc_hz, int order) {
-  const double ratio = std::tan(kPi * f_hz / fs_hz) / std::tan(kPi * fc_hz / fs_hz);
+  const double ratio =
+      std::tan(std::numbers::pi * f_hz / fs_hz) / std::tan(std::numbers::pi * fc_hz / fs_hz);
   return 1.0 / std::sqrt(1.0 + std::pow(ratio, 2.0 * order));
 }
 
@@ -30,7 +29,7 @@ std::vector<double> UniformTime(double fs_hz, std::size_t count) {
 std::vector<double> Sine(std::span<const double> time, double f_hz, double phase_rad) {
   std::vector<double> value(time.size());
   for (std::size_t i = 0; i < time.size(); ++i) {
-    value[i] = std::sin(2.0 * kPi * f_hz * time[i] + phase_rad);
+    value[i] = std::sin(2.0 * std::numbers::pi * f_hz * time[i] + phase_rad);
   }
   return value;
 }
@@ -41,8 +40,8 @@ double ToneAmplitude(std::span<const double> time, std::span<const double> value
                      std::size_t begin, std::size_t end) {
   double sin_sum = 0.0, cos_sum = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
-    sin_sum += value[i] * std::sin(2.0 * kPi * f_hz * time[i]);
-    cos_sum += value[i] * std::cos(2.0 * kPi * f_hz * time[i]);
+    sin_sum += value[i] * std::sin(2.0 * std::numbers::pi * f_hz * time[i]);
+    cos_sum += value[i] * std::cos(2.0 * std::numbers::pi * f_hz * time[i]);
   }
   const double count = static_cast<double>(end - begin);
   return 2.0 * std::hypot(sin_sum, cos_sum) / count;
@@ -109,8 +108,10 @@ TEST(FilterLowPassZeroPhase, SineWellBelowCutoffPassesWithoutPhaseShift) {
     if ((output[i] < 0.0) == (output[i + 1] < 0.0)) continue;
     const double crossing_s =
         time[i] + (time[i + 1] - time[i]) * output[i] / (output[i] - output[i + 1]);
-    const double k = std::round((2.0 * kPi * kF * crossing_s + kPhase) / kPi);
-    EXPECT_NEAR(crossing_s, (k * kPi - kPhase) / (2.0 * kPi * kF), kCrossingTolerance);
+    const double k =
+        std::round((2.0 * std::numbers::pi * kF * crossing_s + kPhase) / std::numbers::pi);
+    EXPECT_NEAR(crossing_s, (k * std::numbers::pi - kPhase) / (2.0 * std::numbers::pi * kF),
+                kCrossingTolerance);
     ++crossings;
   }
   EXPECT_EQ(crossings, 16);  // 0.4 s of a 20 Hz sine

@@ -14,7 +14,6 @@
 namespace wt {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 // The oscillator: 100 Hz, 2 % damping, 10 kg.
 constexpr double kMass = 10.0, kNaturalHz = 100.0, kZeta = 0.02;
 // 100 kHz sampling: the sampled impulse response aliases by about (pi^2 / 3) (f / fs)^2
@@ -26,7 +25,7 @@ constexpr double kSampleRateHz = 1e5, kRecordS = 1.0;
 constexpr double kClosedFormTolerance = 1e-3;
 constexpr int kClosedFormPadding = 16;
 
-double Wn() { return 2.0 * kPi * kNaturalHz; }
+double Wn() { return 2.0 * std::numbers::pi * kNaturalHz; }
 
 std::complex<double> Receptance(std::complex<double> w) {
   const double k = kMass * Wn() * Wn(), c = 2.0 * kZeta * kMass * Wn();
@@ -92,7 +91,7 @@ TEST(FrfEstimator, ImpulseOfOscillatorGivesItsReceptance) {
   const std::vector<double> f = Frequencies();
   const Eigen::MatrixXcd h1 = InterpolateFrf(e, f);
   for (size_t i = 0; i < f.size(); ++i) {
-    const std::complex<double> exact = Receptance(2.0 * kPi * f[i]);
+    const std::complex<double> exact = Receptance(2.0 * std::numbers::pi * f[i]);
     EXPECT_LT(std::abs(h1(static_cast<Eigen::Index>(i), 0) - exact),
               kClosedFormTolerance * std::abs(exact))
         << f[i] << " Hz";
@@ -113,7 +112,7 @@ TEST(FrfEstimator, ExponentialWindowAddsKnownDamping) {
   const Eigen::MatrixXcd h1 = InterpolateFrf(e, f);
   double peak_windowed = 0.0;
   for (size_t i = 0; i < f.size(); ++i) {
-    const std::complex<double> shifted(2.0 * kPi * f[i], -sigma);
+    const std::complex<double> shifted(2.0 * std::numbers::pi * f[i], -sigma);
     const std::complex<double> expected = Receptance(shifted);
     EXPECT_LT(std::abs(h1(static_cast<Eigen::Index>(i), 0) - expected),
               kClosedFormTolerance * std::abs(expected))
@@ -150,7 +149,8 @@ TEST(FrfEstimator, CoherenceIsOneWithoutNoise) {
   for (int hit = 0; hit < 3; ++hit) {
     Eigen::VectorXd force = Eigen::VectorXd::Zero(samples);
     const int width = 20 + 15 * hit;  // half-sines of 0.2, 0.35 and 0.5 ms
-    for (int n = 0; n <= width; ++n) force(n) = (1.0 + hit) * std::sin(kPi * n / width);
+    for (int n = 0; n <= width; ++n)
+      force(n) = (1.0 + hit) * std::sin(std::numbers::pi * n / width);
     hits.push_back(HitWith(force));
   }
   const FrfEstimate e = EstimateH1(hits, Processing());
@@ -191,14 +191,15 @@ TEST(FrfEstimator, ForceLevelFollowsTheHalfSineSpectrum) {
   constexpr double kLevelToleranceDb = 0.03;
   constexpr double kPulseS = 0.5e-3;
   Eigen::VectorXd force = Eigen::VectorXd::Zero(10001);
-  for (int n = 0; n <= 50; ++n) force(n) = std::sin(kPi * n / 50.0);
+  for (int n = 0; n <= 50; ++n) force(n) = std::sin(std::numbers::pi * n / 50.0);
   const FrfEstimate e = EstimateH1(
       std::span<const ImpactRecord>(std::vector<ImpactRecord>{HitWith(force)}), Processing());
   EXPECT_DOUBLE_EQ(e.ForceLevelDb(0), 0.0);
   for (double f : {500.0, 1000.0, 2000.0}) {
     const auto k = static_cast<Eigen::Index>(std::lround(f / e.resolution_hz()));
     const double x = e.frequency_hz(k) * kPulseS;
-    const double exact = 20.0 * std::log10(std::abs(std::cos(kPi * x) / (1.0 - 4.0 * x * x)));
+    const double exact =
+        20.0 * std::log10(std::abs(std::cos(std::numbers::pi * x) / (1.0 - 4.0 * x * x)));
     EXPECT_NEAR(e.ForceLevelDb(k), exact, kLevelToleranceDb) << f << " Hz";
   }
   const auto zero = static_cast<Eigen::Index>(std::lround(1.5 / kPulseS / e.resolution_hz()));

@@ -15,8 +15,8 @@ namespace {
 // kink is exact but for round-off: eps |N| / h ~ 2e-16 * 1e6 N / 1e-9 m ~ 0.2 N/m against
 // slopes ~1e8 N/m (2e-6 N s/m against 45e3 N s/m with the rate step), i.e. <= 1e-9 relative;
 // 1e-7 leaves room and still catches a wrong slope.
-constexpr double kStep = 1e-9;      // m, the compression step (the kinks are >= 5e-5 m away)
-constexpr double kRateStep = 1e-4;  // m/s, the rate step (k s + c r stays far from 0)
+constexpr double kLawStep = 1e-9;      // m, the compression step (the kinks are >= 5e-5 m away)
+constexpr double kLawRateStep = 1e-4;  // m/s, the rate step (k s + c r stays far from 0)
 constexpr double kDerivativeTolerance = 1e-7;  // relative to the slope's scale
 // Values computed by the same few products in another order: a few ulps of forces <= 1e6 N.
 constexpr double kForceTolerance = 1e-8;  // N
@@ -45,12 +45,12 @@ SupportLaw Law(SupportLawKind kind, double gap = 0.0) {
 void ExpectDerivativesMatchDifferences(const SupportLaw& law, double d, double r) {
   double dn_dd = 0.0, dn_dr = 0.0;
   law.Force(d, r, &dn_dd, &dn_dr);
-  const double fd_dd =
-      (law.Force(d + kStep, r, nullptr, nullptr) - law.Force(d - kStep, r, nullptr, nullptr)) /
-      (2 * kStep);
-  const double fd_dr = (law.Force(d, r + kRateStep, nullptr, nullptr) -
-                        law.Force(d, r - kRateStep, nullptr, nullptr)) /
-                       (2 * kRateStep);
+  const double fd_dd = (law.Force(d + kLawStep, r, nullptr, nullptr) -
+                        law.Force(d - kLawStep, r, nullptr, nullptr)) /
+                       (2 * kLawStep);
+  const double fd_dr = (law.Force(d, r + kLawRateStep, nullptr, nullptr) -
+                        law.Force(d, r - kLawRateStep, nullptr, nullptr)) /
+                       (2 * kLawRateStep);
   EXPECT_NEAR(dn_dd, fd_dd, kDerivativeTolerance * kStiffness) << "d = " << d << ", rate = " << r;
   EXPECT_NEAR(dn_dr, fd_dr, kDerivativeTolerance * kDamping) << "d = " << d << ", rate = " << r;
 }
@@ -163,12 +163,12 @@ TEST(SupportLaw, BilinearIsContinuousAtTheKnee) {
   const SupportLaw law = Law(SupportLawKind::kBilinear);
   const double knee = law.knee;
   double below = 0.0, above = 0.0;
-  const double left = law.Spring(knee - kStep, &below);
-  const double right = law.Spring(knee + kStep, &above);
+  const double left = law.Spring(knee - kLawStep, &below);
+  const double right = law.Spring(knee + kLawStep, &above);
   EXPECT_EQ(below, kStiffness);
   EXPECT_EQ(above, 3 * kStiffness);
-  // The jump across 2 kStep is the slopes' share alone: no step in the force.
-  EXPECT_NEAR(right - left, (below + above) * kStep, kForceTolerance);
+  // The jump across 2 kLawStep is the slopes' share alone: no step in the force.
+  EXPECT_NEAR(right - left, (below + above) * kLawStep, kForceTolerance);
   EXPECT_NEAR(law.Spring(knee, nullptr), kStiffness * knee, kForceTolerance);
   EXPECT_NEAR(law.Spring(2 * knee, nullptr), kStiffness * knee + 3 * kStiffness * knee,
               kForceTolerance);

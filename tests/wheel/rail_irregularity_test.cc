@@ -14,8 +14,6 @@
 namespace wt {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 IrregularityParams Harmonic(double amplitude, double wavelength, double phase) {
   IrregularityParams params;
   params.type = IrregularityType::kHarmonic;
@@ -47,7 +45,7 @@ TEST(RailIrregularityTest, NoneIsAStraightRail) {
 
 TEST(RailIrregularityTest, HarmonicMatchesAnalyticAndFiniteDifferenceDerivatives) {
   constexpr double kAmplitude = 0.5e-3, kWavelength = 1.2, kPhase = 0.3;  // m, m, rad
-  const double wavenumber = 2.0 * kPi / kWavelength;
+  const double wavenumber = 2.0 * std::numbers::pi / kWavelength;
   // Analytic values: only rounding of ~1e-3 sized products.
   constexpr double kRoundingTolerance = 1e-17;
   // Central differences with step h: truncation h^2/6 * A k^3 (slope) and h^2/12 * A k^4
@@ -75,7 +73,7 @@ TEST(RailIrregularityTest, HarmonicMatchesAnalyticAndFiniteDifferenceDerivatives
 
 TEST(RailIrregularityTest, InverseRadiusIsPositiveOnACrest) {
   constexpr double kAmplitude = 1e-3, kWavelength = 2.0;  // m
-  const double wavenumber = 2.0 * kPi / kWavelength;
+  const double wavenumber = 2.0 * std::numbers::pi / kWavelength;
   const RailIrregularity rail(Harmonic(kAmplitude, kWavelength, 0.0));
   // Crest at x = lambda/4 (dz = +A, dz' = 0): 1/R_R = A k^2 exactly; trough: -A k^2.
   constexpr double kRoundingTolerance = 1e-15;  // 1/m, rounding of A k^2 ~ 1e-2
@@ -169,13 +167,13 @@ TEST(RailIrregularityTest, SplineOfASineConvergesAtFourthOrder) {
   auto max_error = [](int segments) {
     std::vector<double> x, dz;
     for (int i = 0; i <= segments; ++i) {
-      x.push_back(kPi * i / segments);
+      x.push_back(std::numbers::pi * i / segments);
       dz.push_back(1e-3 * std::sin(x.back()));
     }
     const RailIrregularity rail(Table(x, dz));
     double worst = 0.0;
     for (int j = 0; j <= 2000; ++j) {
-      const double xj = kPi * j / 2000.0;
+      const double xj = std::numbers::pi * j / 2000.0;
       worst = std::max(worst, std::abs(rail.Evaluate(xj).height - 1e-3 * std::sin(xj)));
     }
     return worst;
@@ -185,7 +183,7 @@ TEST(RailIrregularityTest, SplineOfASineConvergesAtFourthOrder) {
   EXPECT_LT(coarse / fine, 20.0);
   // And the level: below the clamped-spline bound 5/384 h^4 max|f''''| (Hall and Meyer, 1976),
   // which a spline with exact end moments also meets (0.2 of it measured).
-  const double h = kPi / 32.0;
+  const double h = std::numbers::pi / 32.0;
   EXPECT_LT(fine, 5.0 / 384.0 * std::pow(h, 4) * 1e-3);
 }
 

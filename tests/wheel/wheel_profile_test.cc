@@ -17,7 +17,6 @@
 namespace wt {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 // The paper case: R_W = 0.495 m, a 100 mm flat, NH = 201.
 constexpr double kPaperRadius = 0.495;      // m
 constexpr double kPaperFlatLength = 0.100;  // m
@@ -53,11 +52,11 @@ TEST(WheelProfileTest, ChordExactRadiusIsPolarLineInsideAndNominalOutside) {
   // Outside the flat: the undamaged tread.
   EXPECT_EQ(profile.ExactRadius(phi0 + 1e-9), kPaperRadius);
   EXPECT_EQ(profile.ExactRadius(-phi0 - 1e-9), kPaperRadius);
-  EXPECT_EQ(profile.ExactRadius(kPi), kPaperRadius);
+  EXPECT_EQ(profile.ExactRadius(std::numbers::pi), kPaperRadius);
   // Periodic in theta (wrapping loses ~eps * 20 rad in the angle).
-  EXPECT_NEAR(profile.ExactRadius(6.0 * kPi), apothem, kRoundingTolerance);
-  EXPECT_NEAR(profile.ExactRadius(-4.0 * kPi + 0.5 * phi0), apothem / std::cos(0.5 * phi0),
-              kRoundingTolerance);
+  EXPECT_NEAR(profile.ExactRadius(6.0 * std::numbers::pi), apothem, kRoundingTolerance);
+  EXPECT_NEAR(profile.ExactRadius(-4.0 * std::numbers::pi + 0.5 * phi0),
+              apothem / std::cos(0.5 * phi0), kRoundingTolerance);
   // The chord's corners are on the circle: continuous at |theta| = phi0.
   EXPECT_NEAR(profile.ExactRadius(phi0 * (1.0 - 1e-12)), kPaperRadius, 1e-12);
 }
@@ -77,7 +76,7 @@ TEST(WheelProfileTest, ChordCoefficientsMatchAnalyticRecurrence) {
   ASSERT_EQ(profile.sine_coefficients().size(), kPaperHarmonics + 1);
   for (int k = 1; k <= kPaperHarmonics; ++k) {
     const double expected =
-        (apothem * integral - 2.0 * kPaperRadius * std::sin(k * phi0) / k) / kPi;
+        (apothem * integral - 2.0 * kPaperRadius * std::sin(k * phi0) / k) / std::numbers::pi;
     EXPECT_NEAR(profile.cosine_coefficients()(k), expected, kCoefficientTolerance) << "k = " << k;
     // A flat symmetric about theta = 0 has no sine terms.
     EXPECT_NEAR(profile.sine_coefficients()(k), 0.0, kCoefficientTolerance) << "k = " << k;
@@ -95,14 +94,14 @@ TEST(WheelProfileTest, ChordMeanRadiusMatchesAnalyticMean) {
   const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   const double phi0 = PaperHalfAngle();
   const double expected =
-      kPaperRadius + kPaperRadius / kPi *
+      kPaperRadius + kPaperRadius / std::numbers::pi *
                          (std::cos(phi0) * std::log(1.0 / std::cos(phi0) + std::tan(phi0)) - phi0);
   EXPECT_NEAR(profile.cosine_coefficients()(0), expected, kMeanTolerance);
   // Cross-check of the magnitude: mean change ~ (2/3) d phi0 / pi for a shallow flat
   // (the mean of a parabola-shaped dip of depth d over 2 phi0); the difference is of
   // relative order phi0^2 ~ 1e-2 times a small factor (8.5e-4 measured): allow 1 %.
   const double depth = profile.exact_depth();
-  EXPECT_NEAR(kPaperRadius - expected, 2.0 / 3.0 * depth * phi0 / kPi,
+  EXPECT_NEAR(kPaperRadius - expected, 2.0 / 3.0 * depth * phi0 / std::numbers::pi,
               0.01 * (kPaperRadius - expected));
 }
 
@@ -136,10 +135,10 @@ TEST(WheelProfileTest, TableOfSampledHarmonicsGivesSincSquaredCoefficients) {
   constexpr int kCosineOrder = 3, kSineOrder = 5;
   constexpr double kCosineAmplitude = -1e-3, kSineAmplitude = 4e-4;  // m
   constexpr double kTableCoefficientTolerance = 1e-16;               // m: rounding of ~1e-3 m terms
-  const double step = 2.0 * kPi / kPoints;
+  const double step = 2.0 * std::numbers::pi / kPoints;
   std::vector<double> angle, deviation;
   for (int j = 0; j < kPoints; ++j) {
-    const double theta = -kPi + j * step;  // last point pi - h < pi
+    const double theta = -std::numbers::pi + j * step;  // last point pi - h < pi
     angle.push_back(theta);
     deviation.push_back(kCosineAmplitude * std::cos(kCosineOrder * theta) +
                         kSineAmplitude * std::sin(kSineOrder * theta));
@@ -160,7 +159,7 @@ TEST(WheelProfileTest, TableOfSampledHarmonicsGivesSincSquaredCoefficients) {
   EXPECT_NEAR(profile.ExactRadius(angle[10]), kPaperRadius + deviation[10], kRoundingTolerance);
   EXPECT_NEAR(profile.ExactRadius(0.5 * (angle[10] + angle[11])),
               kPaperRadius + 0.5 * (deviation[10] + deviation[11]), kRoundingTolerance);
-  EXPECT_NEAR(profile.ExactRadius(kPi - 0.5 * step),
+  EXPECT_NEAR(profile.ExactRadius(std::numbers::pi - 0.5 * step),
               kPaperRadius + 0.5 * (deviation.back() + deviation.front()), kRoundingTolerance);
 }
 
@@ -168,15 +167,15 @@ TEST(WheelProfileTest, TableWrapsFromTheLastPointToTheFirst) {
   // Two points: the wrap segment runs from theta = 1 (2 mm) to -1 + 2 pi (0 mm), so at
   // theta = pi, its midpoint, the deviation is 1 mm; the "inner" segment -1..1 rises 0..2 mm.
   const WheelProfile profile(kPaperRadius, test::DefectTable({-1.0, 1.0}, {0.0, 2e-3}), 100);
-  EXPECT_NEAR(profile.ExactRadius(kPi), kPaperRadius + 1e-3, kRoundingTolerance);
-  EXPECT_NEAR(profile.ExactRadius(-kPi), kPaperRadius + 1e-3, kRoundingTolerance);
+  EXPECT_NEAR(profile.ExactRadius(std::numbers::pi), kPaperRadius + 1e-3, kRoundingTolerance);
+  EXPECT_NEAR(profile.ExactRadius(-std::numbers::pi), kPaperRadius + 1e-3, kRoundingTolerance);
   EXPECT_NEAR(profile.ExactRadius(0.0), kPaperRadius + 1e-3, kRoundingTolerance);
   EXPECT_NEAR(profile.ExactRadius(0.5), kPaperRadius + 1.5e-3, kRoundingTolerance);
   double radius, slope;
   profile.Evaluate(ProfileKind::kExact, 0.5, &radius, &slope);
   EXPECT_NEAR(slope, 1e-3, 1e-18);  // 2 mm over 2 rad
-  profile.Evaluate(ProfileKind::kExact, kPi, &radius, &slope);
-  EXPECT_NEAR(slope, -2e-3 / (2.0 * kPi - 2.0), 1e-18);
+  profile.Evaluate(ProfileKind::kExact, std::numbers::pi, &radius, &slope);
+  EXPECT_NEAR(slope, -2e-3 / (2.0 * std::numbers::pi - 2.0), 1e-18);
   // No material removed: the depth, max of (R - r), is 0 (at theta = -1).
   EXPECT_EQ(profile.exact_depth(), 0.0);
   // a_0: mean of the piecewise-linear deviation = 1 mm (both segments average 1 mm).
@@ -204,7 +203,7 @@ TEST(WheelProfileTest, PaperCaseReconstructionErrorIsTheKinkTruncationError) {
   constexpr double kKinkBoundMargin = 1.10;
   const WheelProfile profile(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   const double slope_jump = kPaperRadius * std::tan(PaperHalfAngle());
-  const double kink_error = slope_jump / (kPi * kPaperHarmonics);
+  const double kink_error = slope_jump / (std::numbers::pi * kPaperHarmonics);
   std::printf("[ paper case NH = 201 ] RMS %.4e m, max %.4e m, kink estimate J/(pi NH) %.4e m\n",
               profile.ReconstructionRmsError(), profile.ReconstructionMaxError(), kink_error);
   EXPECT_LT(profile.ReconstructionMaxError(), kKinkBoundMargin * kink_error);
@@ -292,8 +291,9 @@ TEST(WheelProfileTest, HaversineDepthAtCentreAndContinuousAtEnds) {
   EXPECT_NEAR(profile.ExactRadius(quarter), kPaperRadius - 0.5 * depth, kRoundingTolerance);
   // Ends at s = +-L/2: r -> R with zero slope (the deviation ~ d (pi ds / L)^2 nearby).
   const double half_angle = 0.5 * length / kPaperRadius;
-  const double inset = 1e-7;                                                             // rad
-  const double expected_gap = depth * std::pow(kPi * inset * kPaperRadius / length, 2);  // ~1e-15
+  const double inset = 1e-7;  // rad
+  const double expected_gap =
+      depth * std::pow(std::numbers::pi * inset * kPaperRadius / length, 2);  // ~1e-15
   for (double side : {-1.0, 1.0}) {
     EXPECT_NEAR(profile.ExactRadius(side * (half_angle - inset)), kPaperRadius,
                 expected_gap + kRoundingTolerance);
@@ -302,13 +302,13 @@ TEST(WheelProfileTest, HaversineDepthAtCentreAndContinuousAtEnds) {
     profile.Evaluate(ProfileKind::kExact, side * (half_angle - inset), &radius, &slope);
     // Slope (d/2) w sin(w theta), w = 2 pi R / L, vanishes linearly: (d/2) w^2 inset at
     // the inset (6e-8 m/rad); 1e-6 relative covers sin x ~ x and rounding of w theta near pi.
-    const double frequency = 2.0 * kPi * kPaperRadius / length;
+    const double frequency = 2.0 * std::numbers::pi * kPaperRadius / length;
     const double expected_slope = side * 0.5 * depth * frequency * frequency * inset;
     EXPECT_NEAR(slope, expected_slope, 1e-6 * std::abs(expected_slope));
   }
   // Mean: the cosine part integrates to zero over its period, so a_0 = R - d L / (4 pi R).
   EXPECT_NEAR(profile.cosine_coefficients()(0),
-              kPaperRadius - depth * length / (4.0 * kPi * kPaperRadius), 1e-14);
+              kPaperRadius - depth * length / (4.0 * std::numbers::pi * kPaperRadius), 1e-14);
   // A smooth (C1) dip needs few harmonics: NH = 201 is far more accurate than for the chord.
   const WheelProfile chord(kPaperRadius, test::ChordFlat(kPaperFlatLength), kPaperHarmonics);
   EXPECT_LT(profile.ReconstructionMaxError(), 0.1 * chord.ReconstructionMaxError());
@@ -384,7 +384,7 @@ TEST(WheelProfileTest, BadInputsThrowInputErrorNamingTheKey) {
                    "wheel.defect.table_angle", "at least 2");
   ExpectInputError(
       [&] {
-        WheelProfile(r, test::DefectTable({-0.1, 0.0, kPi}, {0, -1e-3, 0}), 50);
+        WheelProfile(r, test::DefectTable({-0.1, 0.0, std::numbers::pi}, {0, -1e-3, 0}), 50);
       },
       "wheel.defect.table_angle", "outside [-pi, pi)");
   ExpectInputError(
