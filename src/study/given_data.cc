@@ -83,14 +83,19 @@ GivenDataIndices EstimateFirstOrderFromGivenData(const std::vector<double>& inpu
     std::vector<double>& v = draws[i];
     if (v.empty()) continue;
     std::sort(v.begin(), v.end());
+    // Resampling repeats rows within a class, which inflates the index by about bins / rows:
+    // the percentiles are shifted by the bootstrap's own estimate of that bias.
+    double mean = 0.0;
+    for (double x : v) mean += x;
+    const double bias = mean / v.size() - result.first[i];
     auto quantile = [&](double q) {  // Hyndman and Fan type 7
       const double h = q * (v.size() - 1);
       const size_t lo = static_cast<size_t>(std::floor(h));
       const size_t hi = std::min(lo + 1, v.size() - 1);
       return v[lo] + (h - lo) * (v[hi] - v[lo]);
     };
-    result.first_low[i] = quantile(tail);
-    result.first_high[i] = quantile(1.0 - tail);
+    result.first_low[i] = quantile(tail) - bias;
+    result.first_high[i] = quantile(1.0 - tail) - bias;
   }
   return result;
 }

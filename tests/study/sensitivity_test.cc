@@ -274,9 +274,10 @@ TEST(SobolGivenData, IshigamiFirstOrderFromALatinHypercube) {
   const double expected[3] = {0.5 * std::pow(1 + 0.1 * pi4 / 5, 2) / v, 49.0 / 8 / v, 0.0};
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(s.first[i], expected[i], kGivenDataTolerance) << "x" << i + 1;
-    // Resampling with replacement repeats rows within a class, which biases the bootstrap of
-    // this estimator upwards by about (classes / rows): the intervals are approximate, but they
-    // lie within the tolerance of the analytic index.
+    // The bias-shifted percentile interval holds the estimate and lies within the tolerance of
+    // the analytic index.
+    EXPECT_LE(s.first_low[i], s.first[i]) << "x" << i + 1;
+    EXPECT_GE(s.first_high[i], s.first[i]) << "x" << i + 1;
     EXPECT_GT(s.first_high[i], expected[i] - kGivenDataTolerance) << "x" << i + 1;
     EXPECT_LT(s.first_low[i], expected[i] + kGivenDataTolerance) << "x" << i + 1;
     EXPECT_LT(s.first_high[i] - s.first_low[i], 0.1) << "x" << i + 1;
