@@ -20,7 +20,6 @@ namespace wt::calib {
 namespace {
 
 constexpr double kStandardGravity = 9.81;  // m/s^2, the "g" of traces and targets
-constexpr size_t kCacheSize = 16;          // model runs kept (Jacobian columns, offsets)
 // A zone widened for a fitted flat length reaches 5 % past the flat's corners, so that both
 // corners lie inside it rather than on its edge.
 constexpr double kFlatZoneMargin = 1.05;
@@ -87,8 +86,11 @@ CalibrationProblem::CalibrationProblem(CalibrationSpec spec) : spec_(std::move(s
   }
   stated_sd_rows_.resize(num_residuals_, 1);  // targets and priors: each has its sd
   LoadFrequencyData();
+  // Under MPI one thread per rank (the usual layout: one rank per core).
   threads_ = spec_.optimizer.threads > 0 ? spec_.optimizer.threads
-                                         : std::max(1u, std::thread::hardware_concurrency());
+             : ExecutorIsDistributed()
+                 ? 1
+                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (num_parameters() == 0)  // LoadCalibrationSpec refuses such a spec; a spec built in code
     throw InputError(spec_.source, "parameter",
                      "nothing to fit: no [[parameter]] and no channel with offset.fit or "
@@ -329,13 +331,8 @@ Case CalibrationProblem::CaseWith(const std::vector<double>& model_values) const
   return c;
 }
 
-std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunModel(
+std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::ComputeModel(
     const std::vector<double>& model_values) const {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = cache_.find(model_values);
-    if (it != cache_.end()) return it->second;
-  }
   auto out = std::make_shared<ModelOutputs>();
   try {
     const Case c = CaseWith(model_values);
@@ -353,12 +350,31 @@ std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunM
   } catch (const Interrupted&) {
     out->ok = false;
     out->error = "interrupted";
-    return out;  // not cached: the same point may be evaluated again
+    out->interrupted = true;  // not cached: the same point may be evaluated again
   } catch (const std::exception& e) {
     out->ok = false;
     out->error = e.what();
   }
+  return out;
+}
+
+std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunModel(
+    const std::vector<double>& model_values) const {
+  bool noted = false;  // run elsewhere and counted then: the serial run had it cached here
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache_.find(model_values);
+    if (it != cache_.end() && !it->second->remote) return it->second;
+    noted = it != cache_.end();
+  }
+  std::shared_ptr<const ModelOutputs> out = ComputeModel(model_values);
+  if (out->interrupted) return out;
   std::lock_guard<std::mutex> lock(mutex_);
+  if (noted) {
+    auto it = cache_.find(model_values);
+    if (it != cache_.end()) it->second = out;  // in place: the cache's order stays the serial one
+    return out;
+  }
   ++simulations_;
   if (!out->ok) ++failed_simulations_;
   if (cache_.size() >= kCacheSize && !cache_order_.empty()) {
@@ -386,23 +402,31 @@ void CalibrationProblem::Record(std::span<const double> u, double cost, const st
 bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> residuals,
                                    std::string* error, const char* purpose, double band_hz) const {
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  std::string status;
+  const double cost =
+      Evaluate(u, residuals, band_hz, &CalibrationProblem::RunModel, &status, nullptr);
+  Record(u, cost, status,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), purpose);
+  if (status == "ok") return true;
+  if (error) *error = status;
+  return false;
+}
+
+double CalibrationProblem::Evaluate(std::span<const double> u, std::span<double> residuals,
+                                    double band_hz, ModelRunner run, std::string* status,
+                                    std::shared_ptr<const ModelOutputs>* model_used) const {
   for (int i = 0; i < num_parameters(); ++i) {
     if (!std::isfinite(u[i]) || u[i] < parameters_[i].lower - 1e-12 ||
         u[i] > parameters_[i].upper + 1e-12) {
-      const std::string message = parameters_[i].name + " is outside its bounds";
-      if (error) *error = message;
-      Record(u, NAN, message, elapsed(), purpose);
-      return false;
+      *status = parameters_[i].name + " is outside its bounds";
+      return NAN;
     }
   }
-  const std::shared_ptr<const ModelOutputs> model = RunModel(ModelValues(u));
+  const std::shared_ptr<const ModelOutputs> model = (this->*run)(ModelValues(u));
+  if (model_used) *model_used = model;
   if (!model->ok) {
-    if (error) *error = model->error;
-    Record(u, NAN, model->error, elapsed(), purpose);
-    return false;
+    *status = model->error;
+    return NAN;
   }
   int row = 0;
   std::vector<double> shifted;
@@ -450,10 +474,8 @@ bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> 
         break;
     }
     if (!std::isfinite(value)) {
-      const std::string message = missing.empty() ? "a target could not be evaluated" : missing;
-      if (error) *error = message;
-      Record(u, NAN, message, elapsed(), purpose);
-      return false;
+      *status = missing.empty() ? "a target could not be evaluated" : missing;
+      return NAN;
     }
     residuals[row++] = (value - t.value) / t.sd;
   }
@@ -466,51 +488,8 @@ bool CalibrationProblem::Residuals(std::span<const double> u, std::span<double> 
   FrequencyResiduals(*model, residuals.subspan(row));
   double cost = 0.0;
   for (double r : residuals) cost += 0.5 * r * r;
-  Record(u, cost, "ok", elapsed(), purpose);
-  return true;
-}
-
-bool CalibrationProblem::Jacobian(std::span<const double> u, std::span<const double> r0,
-                                  std::span<double> jacobian, std::string* error,
-                                  double band_hz) const {
-  const int n = num_parameters(), m = num_residuals();
-  // Steps: a fraction of each parameter's range (in optimiser coordinates), inwards at the
-  // upper bound. With the default 1e-4 this is far above the simulator's noise (~1e-10).
-  std::vector<double> step(n);
-  for (int j = 0; j < n; ++j) {
-    const ParameterInfo& p = parameters_[j];
-    step[j] = spec_.optimizer.fd_relative_step * (p.upper - p.lower);
-    if (u[j] + step[j] > p.upper) step[j] = -step[j];
-  }
-  // Model columns in parallel (each is a full simulation); nuisance columns reuse u's run.
-  std::vector<std::string> errors(n);
-  std::vector<char> ok(n, 1);
-  std::atomic<int> next{0};
-  auto column = [&](int j) {
-    std::vector<double> perturbed(u.begin(), u.end());
-    perturbed[j] += step[j];
-    std::span<double> col(jacobian.data() + static_cast<size_t>(j) * m, m);
-    if (!Residuals(perturbed, col, &errors[j], "jacobian", band_hz)) {
-      ok[j] = 0;
-      return;
-    }
-    for (int i = 0; i < m; ++i) col[i] = (col[i] - r0[i]) / step[j];
-  };
-  auto worker = [&] {
-    for (int j = next++; j < n; j = next++) column(j);
-  };
-  const int pool_size = std::min(threads_, n);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < pool_size; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  for (int j = 0; j < n; ++j) {
-    if (!ok[j]) {
-      if (error) *error = parameters_[j].name + " column: " + errors[j];
-      return false;
-    }
-  }
-  return true;
+  *status = "ok";
+  return cost;
 }
 
 const std::vector<double>& CalibrationProblem::MeasuredInBand(size_t channel,

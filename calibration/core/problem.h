@@ -42,6 +42,7 @@
 #include "model/case.h"
 #include "model/case_io.h"
 #include "model/simulation.h"
+#include "study/executor.h"
 
 namespace wt::calib {
 
@@ -108,9 +109,21 @@ class CalibrationProblem {
   bool Residuals(std::span<const double> u, std::span<double> residuals, std::string* error,
                  const char* purpose = "residual", double band_hz = 0.0) const;
   // Forward-difference Jacobian (column-major, m x n) around u with residuals r0 (of the same
-  // band_hz), the model columns in parallel threads; steps go inwards at a bound.
+  // band_hz), the model columns in parallel threads, or as tasks of the column executor; steps
+  // go inwards at a bound.
   bool Jacobian(std::span<const double> u, std::span<const double> r0, std::span<double> jacobian,
                 std::string* error, double band_hz = 0.0) const;
+  // The Jacobian's model columns as tasks of `executor` (study/executor.h, e.g. over MPI
+  // ranks) instead of this problem's threads; null: threads again. Every process must hold the
+  // same problem (built from the same spec), the executor's handler calling ColumnTask. Not
+  // owned. The nuisance columns (offsets, gains: no simulation) stay local. The evaluation
+  // log, failures and simulation counts are kept as the serial run (threads = 1) keeps them
+  // (problem_columns.cc).
+  void SetColumnExecutor(Executor* executor) { column_executor_ = executor; }
+  // The column executor's handler: one model column (a request of Jacobian) -> its perturbed
+  // residuals and what the coordinator's bookkeeping needs. Touches no log, count or cache.
+  // Thread-safe; never throws for a failed simulation.
+  std::string ColumnTask(const std::string& request) const;
   // The highest anti-alias cut-off of the trace channels (Hz; 0 without traces): a band stage
   // at or above it changes nothing.
   double max_channel_cutoff_hz() const;
@@ -160,6 +173,10 @@ class CalibrationProblem {
     std::vector<std::vector<double>> channel;  // filtered model output per trace channel
     std::vector<Eigen::MatrixXcd> frf;         // receptances per excitation (frf_data.h)
     std::vector<std::vector<double>> decay;    // dB/m per [[decay_rate]] (decay_data.h)
+    bool interrupted = false;                  // never cached
+    // Run by the column executor elsewhere: only ok and error are known here; computed (and
+    // not counted: the serial run had it cached) when first needed (problem_columns.cc).
+    bool remote = false;
   };
   // Construction steps: the base case and the typed slots of the free parameters, their
   // optimiser coordinates, one trace channel (its nuisance parameters), its mapping's check.
@@ -182,6 +199,23 @@ class CalibrationProblem {
   // checks and the rules they concern. Throws InputError.
   Case CaseWith(const std::vector<double>& model_values) const;
   std::shared_ptr<const ModelOutputs> RunModel(const std::vector<double>& model_values) const;
+  // The simulation and frequency responses alone: no cache, no count.
+  std::shared_ptr<const ModelOutputs> ComputeModel(const std::vector<double>& model_values) const;
+  // RunModel's cache and counts as if it had run `model_values` with this outcome here.
+  void NoteRemoteModelRun(const std::vector<double>& model_values, bool ok,
+                          const std::string& error) const;
+  // r(u) into residuals through `run` (RunModel or ComputeModel), recording nothing: the cost,
+  // NaN on failure with *status the failure ("ok" otherwise); *model the run used (null when
+  // u is outside its bounds).
+  using ModelRunner =
+      std::shared_ptr<const ModelOutputs> (CalibrationProblem::*)(const std::vector<double>&) const;
+  double Evaluate(std::span<const double> u, std::span<double> residuals, double band_hz,
+                  ModelRunner run, std::string* status,
+                  std::shared_ptr<const ModelOutputs>* model) const;
+  // ColumnTask's results for Jacobian's model columns in column order, through
+  // column_executor_ (an empty string: not run, the run was interrupted).
+  std::vector<std::string> MapModelColumns(std::span<const double> u,
+                                           const std::vector<double>& step, double band_hz) const;
   std::vector<double> ModelValues(std::span<const double> u) const;
   void Record(std::span<const double> u, double cost, const std::string& status, double wall,
               const char* purpose) const;
@@ -214,10 +248,12 @@ class CalibrationProblem {
   // The frequency-domain rows (4. and 5.) of the model outputs into `rows`.
   void FrequencyResiduals(const ModelOutputs& model, std::span<double> rows) const;
   bool needs_simulation_ = true;  // false: no traces and no targets
+  Executor* column_executor_ = nullptr;
 
   // The measured samples of a channel low-passed at a band stage's band, computed once.
   const std::vector<double>& MeasuredInBand(size_t channel, double band_hz) const;
 
+  static constexpr size_t kCacheSize = 16;  // model runs kept (Jacobian columns, offsets)
   mutable std::mutex mutex_;
   mutable std::map<std::pair<size_t, double>, std::vector<double>> band_measured_;
   mutable std::map<std::vector<double>, std::shared_ptr<const ModelOutputs>> cache_;

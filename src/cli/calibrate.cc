@@ -13,6 +13,7 @@
 #include "model/case_io.h"
 #include "model/run_output.h"
 #include "run_calibration.h"
+#include "study/executor.h"
 
 namespace wt::calib {
 namespace fs = std::filesystem;
@@ -353,6 +354,22 @@ CalibrationOutcome Calibrate(const CalibrateOptions& options) {
           : LoadCalibrationSpec(options.spec_file, options.overrides);
   const fs::path out = options.out.empty() ? fs::path("runs") / spec.name : fs::path(options.out);
   CalibrationProblem problem(spec);
+  // Under mpirun every rank builds the same problem; the Jacobian's model columns go over the
+  // ranks (core/problem.h, SetColumnExecutor). The other ranks serve them, print and write
+  // nothing, and exit 0 (MpiSession::RunRank reports their errors).
+  std::unique_ptr<Executor> columns;
+  if (ExecutorIsDistributed()) {
+    columns =
+        MakeExecutor([&problem](const std::string& request) { return problem.ColumnTask(request); },
+                     problem.threads());
+    if (!columns->coordinator()) {
+      columns->Serve();
+      return CalibrationOutcome{};
+    }
+    problem.SetColumnExecutor(columns.get());
+    std::cerr << "calibrate: the Jacobian's model columns over " << columns->processes()
+              << " processes (" << columns->workers() << " workers)\n";
+  }
   std::optional<StagedDirectory> staged;
   if (options.write_folder)
     staged.emplace(out, StagingOptions{options.overwrite, options.force_delete, "calibrate"});

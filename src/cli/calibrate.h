@@ -43,7 +43,9 @@ struct CalibrationOutcome {
 };
 
 // Runs the spec and, with write_folder, writes its folder (staged). Prints only the optimiser's
-// progress lines on stderr. Throws InputError for a bad spec.
+// progress lines on stderr. Throws InputError for a bad spec. Under mpirun the Jacobian's model
+// columns go over the ranks; a rank other than the coordinator serves them and returns an empty
+// outcome (exit code 0, no folder, no report).
 CalibrationOutcome Calibrate(const CalibrateOptions& options);
 // Calibrate(), then the report on stdout; returns the exit code.
 int RunCalibrateCommand(const CalibrateOptions& options);
