@@ -114,7 +114,7 @@ if(WHEELTRACK_MPI)
 endif()
 set(WHEELTRACK_MPI_TESTS Mpi.ExecutorThreeRanks Mpi.ExecutorOneRank Mpi.NoLauncherNoInit
                          Mpi.RankErrors)
-list(APPEND WHEELTRACK_MPI_TESTS Mpi.CalibrateColumns)
+list(APPEND WHEELTRACK_MPI_TESTS Mpi.CalibrateColumns Mpi.CalibrateStarts)
 set(WHEELTRACK_MPI_SKIPPED "WHEELTRACK_MPI=OFF")
 if(WHEELTRACK_MPI AND MPI_CXX_FOUND)
   file(GLOB WHEELTRACK_MPI_SOURCES CONFIGURE_DEPENDS mpi/*.cc)
@@ -144,11 +144,18 @@ if(WHEELTRACK_BUILD_TESTS AND TARGET wheeltrack_mpi AND MPIEXEC_EXECUTABLE)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/rank_errors_check.sh
                    ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack>
                    $<TARGET_FILE:wheeltrack_mpi_check>)
-  # calibrate on 3 ranks (the Jacobian's columns over them) = the serial run, bit for bit.
+  # calibrate on 3 ranks (the Jacobian's columns, or the independent starts, over them) = the
+  # serial run, bit for bit.
   add_test(NAME Mpi.CalibrateColumns
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/calibrate_ranks_check.sh
-                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack>
+                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack> columns
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/calibration/twin-rail-accel.toml)
+  add_test(NAME Mpi.CalibrateStarts
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/calibrate_ranks_check.sh
+                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack> starts
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/calibration/twin-rail-accel.toml
+                   --set optimizer.starts=3 --set optimizer.stop_at_success=false
+                   --set optimizer.max_iterations=4)
   set_tests_properties(${WHEELTRACK_MPI_TESTS} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 elseif(WHEELTRACK_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@
 #include "base/format.h"
 #include "base/interrupt.h"
 #include "ceres/ceres_solver.h"
+#include "core/wire.h"
 #include "nlopt/nlopt_solver.h"
 
 namespace wt::calib {
@@ -187,9 +188,152 @@ SolverOutcome SolveStaged(const CalibrationProblem& problem, const std::vector<d
   return outcome;
 }
 
+// One start from u0 as RunCalibration's loop runs it (not a polish).
+SolverOutcome RunStart(const CalibrationProblem& problem, const std::vector<double>& u0,
+                       StartLog* log) {
+  const OptimizerSettings& settings = problem.spec().optimizer;
+  return settings.strategy == Strategy::kStaged ? SolveStaged(problem, u0, settings, true, log)
+                                                : Solve(problem, u0, settings, 0.0);
+}
+
+// A start's result as StartTask sends it: its outcome and log, then the evaluations and model
+// runs of its problem, for CalibrationProblem::Adopt.
+struct StartResult {
+  SolverOutcome outcome;
+  StartLog log;
+  std::vector<EvaluationRecord> records;
+  std::vector<CalibrationProblem::ModelRun> runs;
+};
+
+std::string EncodeStart(const StartResult& r) {
+  std::string b;
+  const SolverOutcome& o = r.outcome;
+  PutDoubles(b, o.start);
+  PutDoubles(b, o.u);
+  Put(b, o.cost);
+  Put(b, o.iterations);
+  Put(b, o.evaluations);
+  PutText(b, o.termination);
+  Put(b, o.success);
+  PutDoubles(b, o.cost_history);
+  PutText(b, o.brief_report);
+  Put(b, static_cast<uint64_t>(r.log.alignment.size()));
+  for (const OffsetAlignment& a : r.log.alignment) {
+    Put(b, a.parameter);
+    PutText(b, a.name);
+    for (double x : {a.from, a.offset, a.correlation}) Put(b, x);
+  }
+  PutText(b, r.log.alignment_error);
+  Put(b, static_cast<uint64_t>(r.log.stages.size()));
+  for (const StageSummary& s : r.log.stages) {
+    Put(b, s.band_hz);
+    Put(b, s.cost);
+    Put(b, s.evaluations);
+    PutText(b, s.termination);
+  }
+  Put(b, r.log.polish);
+  Put(b, static_cast<uint64_t>(r.records.size()));
+  for (const EvaluationRecord& e : r.records) {
+    PutDoubles(b, e.physical);
+    for (double x : {e.cost, e.wall_s}) Put(b, x);
+    PutText(b, e.status);
+    PutText(b, e.purpose);
+  }
+  Put(b, static_cast<uint64_t>(r.runs.size()));
+  for (const CalibrationProblem::ModelRun& m : r.runs) {
+    PutDoubles(b, m.model_values);
+    Put(b, m.ok);
+    Put(b, m.interrupted);
+    PutText(b, m.error);
+  }
+  return b;
+}
+
+StartResult DecodeStart(const std::string& bytes) {
+  WireReader in(bytes);
+  StartResult r;
+  SolverOutcome& o = r.outcome;
+  o.start = in.GetDoubles();
+  o.u = in.GetDoubles();
+  o.cost = in.Get<double>();
+  o.iterations = in.Get<int>();
+  o.evaluations = in.Get<long>();
+  o.termination = in.GetText();
+  o.success = in.Get<bool>();
+  o.cost_history = in.GetDoubles();
+  o.brief_report = in.GetText();
+  r.log.alignment.resize(in.Get<uint64_t>());
+  for (OffsetAlignment& a : r.log.alignment) {
+    a.parameter = in.Get<int>();
+    a.name = in.GetText();
+    a.from = in.Get<double>();
+    a.offset = in.Get<double>();
+    a.correlation = in.Get<double>();
+  }
+  r.log.alignment_error = in.GetText();
+  r.log.stages.resize(in.Get<uint64_t>());
+  for (StageSummary& s : r.log.stages) {
+    s.band_hz = in.Get<double>();
+    s.cost = in.Get<double>();
+    s.evaluations = in.Get<long>();
+    s.termination = in.GetText();
+  }
+  r.log.polish = in.Get<bool>();
+  r.records.resize(in.Get<uint64_t>());
+  for (EvaluationRecord& e : r.records) {
+    e.physical = in.GetDoubles();
+    e.cost = in.Get<double>();
+    e.wall_s = in.Get<double>();
+    e.status = in.GetText();
+    e.purpose = in.GetText();
+  }
+  r.runs.resize(in.Get<uint64_t>());
+  for (CalibrationProblem::ModelRun& m : r.runs) {
+    m.model_values = in.GetDoubles();
+    m.ok = in.Get<bool>();
+    m.interrupted = in.Get<bool>();
+    m.error = in.GetText();
+  }
+  return r;
+}
+
+// The starts of `design` as tasks of `executor`, in start order (nullopt: not run, interrupted).
+std::vector<std::optional<StartResult>> MapStarts(Executor& executor,
+                                                  const std::vector<std::vector<double>>& design) {
+  std::vector<std::string> requests;
+  for (const std::vector<double>& u0 : design) {
+    std::string request;
+    PutDoubles(request, u0);
+    requests.push_back(std::move(request));
+  }
+  std::vector<std::optional<StartResult>> results(design.size());
+  executor.Map(requests, [&](size_t k, std::string&& bytes) { results[k] = DecodeStart(bytes); });
+  return results;
+}
+
 }  // namespace
 
-CalibrationRun RunCalibration(const CalibrationProblem& problem) {
+bool StartsRunApart(const OptimizerSettings& settings) {
+  return !IsGlobal(settings.method) && settings.starts > 1 && !settings.stop_at_success;
+}
+
+std::string StartTask(const CalibrationSpec& spec, const std::string& request) {
+  WireReader in(request);
+  const std::vector<double> u0 = in.GetDoubles();
+  StartResult r;
+  try {
+    CalibrationProblem problem(spec);  // its own books: the start's alone
+    problem.KeepModelRuns();
+    r.outcome = RunStart(problem, u0, &r.log);
+    r.records = problem.evaluations();
+    r.runs = problem.model_runs();
+  } catch (const std::exception& e) {  // the spec loaded on this process before: not expected
+    r.outcome.termination = std::string("failure: ") + e.what();
+  }
+  return EncodeStart(r);
+}
+
+CalibrationRun RunCalibration(const CalibrationProblem& problem, Executor* starts_executor) {
   const auto start = std::chrono::steady_clock::now();
   const OptimizerSettings& settings = problem.spec().optimizer;
   CalibrationRun run;
@@ -202,6 +346,9 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
     run.gap_screening.push_back(ScreenGaps(problem, design[0], settings.envelope_hz));
     if (run.gap_screening[0].best_candidate >= 0) design[0] = run.gap_screening[0].start;
   }
+  std::optional<std::vector<std::optional<StartResult>>> apart;  // the starts run elsewhere
+  if (starts_executor && StartsRunApart(settings) && starts > 1)
+    apart = MapStarts(*starts_executor, design);
   std::optional<FitAnalysis> best_analysis;  // of run.best, once computed
   // A start that ended inside the noise band and off the bounds but short of the minimum (the
   // Gauss-Newton check failed: typical of a derivative-free method stopping on its cost
@@ -216,8 +363,16 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem) {
                 << "'s end point, which is inside the noise band but short of the minimum\n";
     StartLog log;
     log.polish = polish;
-    SolverOutcome outcome = staged ? SolveStaged(problem, u0, settings, !polish, &log)
-                                   : Solve(problem, u0, settings, 0.0);
+    SolverOutcome outcome;
+    if (apart) {                 // run elsewhere: book it here as the serial loop would have
+      if (!apart->at(k)) break;  // interrupted before it ran
+      problem.Adopt(apart->at(k)->records, apart->at(k)->runs);
+      outcome = std::move(apart->at(k)->outcome);
+      log = std::move(apart->at(k)->log);
+    } else {
+      outcome = staged ? SolveStaged(problem, u0, settings, !polish, &log)
+                       : Solve(problem, u0, settings, 0.0);
+    }
     polish = false;
     if (!staged)
       log.stages.push_back({0.0, outcome.cost, outcome.evaluations, outcome.termination});

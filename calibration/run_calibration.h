@@ -66,7 +66,20 @@ struct CalibrationRun {
 // is followed by one from its end point (StartLog::polish: no alignment, no band stages), which
 // takes the place of the design's next point. With several starts, the spread of the
 // best minima is computed and a distinct minimum close in cost to the best is a warning.
-CalibrationRun RunCalibration(const CalibrationProblem& problem);
+//
+// With `starts` (an executor whose handler is StartTask, e.g. over MPI ranks) and
+// StartsRunApart(settings), the starts run as its tasks, each on a fresh problem built from
+// the same spec on whichever process takes it; the outcomes are then taken in start order as
+// the serial loop takes them (the same best), and each start's evaluations and model runs are
+// booked on `problem` as the serial run books them (CalibrationProblem::Adopt).
+CalibrationRun RunCalibration(const CalibrationProblem& problem, Executor* starts = nullptr);
+// True when the starts of a calibration are independent, so that running them apart cannot
+// change the result: more than one start of a local method and no optimizer.stop_at_success
+// (with it, whether the next start runs, and from where, depends on the previous one).
+bool StartsRunApart(const OptimizerSettings& settings);
+// The handler of the starts executor: one start (request of RunCalibration) on a fresh problem
+// built from `spec`. Thread-safe; never throws for a failed simulation.
+std::string StartTask(const CalibrationSpec& spec, const std::string& request);
 
 std::string MethodName(Method method);
 

@@ -364,12 +364,16 @@ std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunM
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = cache_.find(model_values);
+    if (keep_model_runs_ && it != cache_.end() && !it->second->remote)
+      model_runs_.push_back({model_values, it->second->ok, false, it->second->error});
     if (it != cache_.end() && !it->second->remote) return it->second;
     noted = it != cache_.end();
   }
   std::shared_ptr<const ModelOutputs> out = ComputeModel(model_values);
-  if (out->interrupted) return out;
   std::lock_guard<std::mutex> lock(mutex_);
+  if (keep_model_runs_)
+    model_runs_.push_back({model_values, out->ok, out->interrupted, out->error});
+  if (out->interrupted) return out;
   if (noted) {
     auto it = cache_.find(model_values);
     if (it != cache_.end()) it->second = out;  // in place: the cache's order stays the serial one

@@ -124,6 +124,19 @@ class CalibrationProblem {
   // residuals and what the coordinator's bookkeeping needs. Touches no log, count or cache.
   // Thread-safe; never throws for a failed simulation.
   std::string ColumnTask(const std::string& request) const;
+  // A model run as RunModel met it (a start run on another process, run_calibration.cc).
+  struct ModelRun {
+    std::vector<double> model_values;
+    bool ok = false, interrupted = false;
+    std::string error;
+  };
+  // From now on, keep every model run this problem asks for (cached or not), in order.
+  void KeepModelRuns() { keep_model_runs_ = true; }
+  std::vector<ModelRun> model_runs() const;
+  // Books the evaluations and model runs of a start another process's problem made (built from
+  // the same spec), as if this problem had made them: the log continues with `records`
+  // (renumbered), the counts and the cache with `runs` (a run cached here counts nothing).
+  void Adopt(const std::vector<EvaluationRecord>& records, const std::vector<ModelRun>& runs) const;
   // The highest anti-alias cut-off of the trace channels (Hz; 0 without traces): a band stage
   // at or above it changes nothing.
   double max_channel_cutoff_hz() const;
@@ -261,6 +274,8 @@ class CalibrationProblem {
   mutable std::vector<EvaluationRecord> log_;
   mutable long failures_ = 0;
   mutable long simulations_ = 0, failed_simulations_ = 0;
+  bool keep_model_runs_ = false;
+  mutable std::vector<ModelRun> model_runs_;
 };
 
 }  // namespace wt::calib

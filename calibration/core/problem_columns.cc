@@ -17,48 +17,10 @@
 #include <thread>
 
 #include "core/problem.h"
+#include "core/wire.h"
 
 namespace wt::calib {
 namespace {
-
-// Raw bytes of trivially copyable values: doubles travel exactly.
-template <typename T>
-void Put(std::string& bytes, const T& value) {
-  bytes.append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-void PutText(std::string& bytes, const std::string& text) {
-  Put(bytes, static_cast<uint64_t>(text.size()));
-  bytes += text;
-}
-
-class Reader {
- public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get() {
-    T value;
-    std::memcpy(&value, Take(sizeof(T)), sizeof(T));
-    return value;
-  }
-  std::string GetText() {
-    const size_t size = Get<uint64_t>();
-    return std::string(Take(size), size);
-  }
-  void GetDoubles(std::span<double> out) {
-    std::memcpy(out.data(), Take(out.size_bytes()), out.size_bytes());
-  }
-
- private:
-  const char* Take(size_t size) {
-    if (bytes_.size() - position_ < size)
-      throw std::logic_error("calibration column message: truncated");
-    const char* at = bytes_.data() + position_;
-    position_ += size;
-    return at;
-  }
-  const std::string& bytes_;
-  size_t position_ = 0;
-};
 
 // What ColumnTask answers, decoded.
 struct ColumnResult {
@@ -70,7 +32,7 @@ struct ColumnResult {
 };
 
 ColumnResult DecodeColumn(const std::string& bytes, std::span<double> residuals) {
-  Reader in(bytes);
+  WireReader in(bytes);
   ColumnResult r;
   const auto flags = in.Get<uint8_t>();
   r.model_run = flags & 1;
@@ -80,7 +42,7 @@ ColumnResult DecodeColumn(const std::string& bytes, std::span<double> residuals)
   r.cost = in.Get<double>();
   r.wall_s = in.Get<double>();
   r.status = in.GetText();
-  in.GetDoubles(residuals);
+  in.GetRaw(residuals);
   return r;
 }
 
@@ -89,9 +51,9 @@ ColumnResult DecodeColumn(const std::string& bytes, std::span<double> residuals)
 std::string CalibrationProblem::ColumnTask(const std::string& request) const {
   const auto start = std::chrono::steady_clock::now();
   const int n = num_parameters(), m = num_residuals();
-  Reader in(request);
+  WireReader in(request);
   std::vector<double> perturbed(n);
-  in.GetDoubles(perturbed);
+  in.GetRaw(perturbed);
   const auto j = in.Get<int32_t>();
   const double step = in.Get<double>(), band_hz = in.Get<double>();
   perturbed[j] += step;  // as Jacobian's local column
@@ -128,6 +90,23 @@ void CalibrationProblem::NoteRemoteModelRun(const std::vector<double>& model_val
   entry->error = error;
   entry->remote = true;
   if (cache_.emplace(model_values, std::move(entry)).second) cache_order_.push_back(model_values);
+}
+
+std::vector<CalibrationProblem::ModelRun> CalibrationProblem::model_runs() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return model_runs_;
+}
+
+void CalibrationProblem::Adopt(const std::vector<EvaluationRecord>& records,
+                               const std::vector<ModelRun>& runs) const {
+  for (const ModelRun& run : runs)
+    if (!run.interrupted) NoteRemoteModelRun(run.model_values, run.ok, run.error);
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (EvaluationRecord r : records) {
+    r.index = static_cast<long>(log_.size());
+    if (r.status != "ok") ++failures_;
+    log_.push_back(std::move(r));
+  }
 }
 
 std::vector<std::string> CalibrationProblem::MapModelColumns(std::span<const double> u,

@@ -354,21 +354,27 @@ CalibrationOutcome Calibrate(const CalibrateOptions& options) {
           : LoadCalibrationSpec(options.spec_file, options.overrides);
   const fs::path out = options.out.empty() ? fs::path("runs") / spec.name : fs::path(options.out);
   CalibrationProblem problem(spec);
-  // Under mpirun every rank builds the same problem; the Jacobian's model columns go over the
-  // ranks (core/problem.h, SetColumnExecutor). The other ranks serve them, print and write
+  // Under mpirun every rank builds the same problem; independent starts (StartsRunApart) or
+  // else the Jacobian's model columns (core/problem.h, SetColumnExecutor) go over the ranks,
+  // one or the other (one executor at a time). The other ranks serve them, print and write
   // nothing, and exit 0 (MpiSession::RunRank reports their errors).
-  std::unique_ptr<Executor> columns;
+  std::unique_ptr<Executor> executor;
+  const bool starts_apart = StartsRunApart(spec.optimizer);
   if (ExecutorIsDistributed()) {
-    columns =
-        MakeExecutor([&problem](const std::string& request) { return problem.ColumnTask(request); },
-                     problem.threads());
-    if (!columns->coordinator()) {
-      columns->Serve();
+    TaskHandler handler = [&problem](const std::string& request) {
+      return problem.ColumnTask(request);
+    };
+    if (starts_apart)
+      handler = [&spec](const std::string& request) { return StartTask(spec, request); };
+    executor = MakeExecutor(std::move(handler), problem.threads());
+    if (!executor->coordinator()) {
+      executor->Serve();
       return CalibrationOutcome{};
     }
-    problem.SetColumnExecutor(columns.get());
-    std::cerr << "calibrate: the Jacobian's model columns over " << columns->processes()
-              << " processes (" << columns->workers() << " workers)\n";
+    if (!starts_apart) problem.SetColumnExecutor(executor.get());
+    std::cerr << "calibrate: the " << (starts_apart ? "starts" : "Jacobian's model columns")
+              << " over " << executor->processes() << " processes (" << executor->workers()
+              << " workers)\n";
   }
   std::optional<StagedDirectory> staged;
   if (options.write_folder)
@@ -376,7 +382,7 @@ CalibrationOutcome Calibrate(const CalibrateOptions& options) {
   std::cerr << "calibrate: " << problem.num_parameters() << " parameters, "
             << problem.num_residuals() << " residuals, method "
             << MethodName(problem.spec().optimizer.method) << "\n";
-  const CalibrationRun run = RunCalibration(problem);
+  const CalibrationRun run = RunCalibration(problem, starts_apart ? executor.get() : nullptr);
   CalibrationOutcome outcome;
   if (staged) {
     WriteCalibrationFolder(staged->path(), spec, problem, run);

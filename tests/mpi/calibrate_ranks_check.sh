@@ -3,10 +3,16 @@
 # folders must agree bit for bit but for the timing (calibration.json's wall_time_s,
 # evaluations.csv's wall_time_s column), and so must the exit codes; the worker ranks print
 # nothing on stdout. core/problem.h (SetColumnExecutor), cli/calibrate.cc.
-# Usage: calibrate_ranks_check.sh MPIEXEC NUMPROC_FLAG WHEELTRACK SPEC [--set key=value ...]
+# Usage: calibrate_ranks_check.sh MPIEXEC NUMPROC_FLAG WHEELTRACK columns|starts SPEC
+#        [--set key=value ...]   (the mode: what rank 0 must say it spread over the ranks)
 set -u
-mpirun="$1 --allow-run-as-root --oversubscribe $2" wheeltrack=$3 spec=$4
-shift 4
+mpirun="$1 --allow-run-as-root --oversubscribe $2" wheeltrack=$3 mode=$4 spec=$5
+shift 5
+case $mode in
+  columns) what="the Jacobian's model columns" ;;
+  starts) what="the starts" ;;
+  *) echo "unknown mode $mode"; exit 2 ;;
+esac
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $1"; for f in "$work"/*.err; do echo "--- $f"; tail -20 "$f"; done; exit 1; }
@@ -20,8 +26,8 @@ $mpirun 3 "$wheeltrack" calibrate "$spec" --set optimizer.threads=1 "$@" --out "
   >"$work/ranks.out" 2>"$work/ranks.err"
 ranks_code=$?
 [ "$serial_code" -eq "$ranks_code" ] || fail "exit code $ranks_code on 3 ranks, $serial_code serial"
-grep -q "model columns over 3 processes" "$work/ranks.err" || fail "the columns did not go over 3 ranks"
-! grep -q "model columns over" "$work/serial.err" || fail "the serial run used a column executor"
+grep -q "calibrate: $what over 3 processes" "$work/ranks.err" || fail "$what did not go over 3 ranks"
+! grep -q "processes (" "$work/serial.err" || fail "the serial run used an executor"
 [ -f "$work/serial/calibration.json" ] || fail "the serial run wrote no calibration.json"
 
 # The report on stdout once (rank 0), equal to the serial one but for the wall time and folder.
