@@ -43,7 +43,7 @@ Trace Exercise(const CalibrationProblem& problem) {
                      (problem.parameters()[0].upper - problem.parameters()[0].lower);
   Trace trace;
   std::string error;
-  for (const std::vector<double>* u : {&a, &b, &a}) {
+  for (const std::vector<double>* u : std::vector<const std::vector<double>*>{&a, &b, &a}) {
     std::vector<double> r(m), jacobian(static_cast<size_t>(m) * n);
     EXPECT_TRUE(problem.Residuals(*u, r, &error)) << error;
     EXPECT_TRUE(problem.Jacobian(*u, r, jacobian, &error)) << error;
