@@ -160,6 +160,7 @@ if(WHEELTRACK_MPI)
 endif()
 set(WHEELTRACK_MPI_TESTS Mpi.ExecutorThreeRanks Mpi.ExecutorOneRank Mpi.NoLauncherNoInit
                          Mpi.RankErrors Mpi.SweepThreeRanksEqualsSerial)
+list(APPEND WHEELTRACK_MPI_TESTS Mpi.CalibrateColumns Mpi.CalibrateStarts)
 set(WHEELTRACK_MPI_SKIPPED "WHEELTRACK_MPI=OFF")
 if(WHEELTRACK_MPI AND MPI_CXX_FOUND)
   file(GLOB WHEELTRACK_MPI_SOURCES CONFIGURE_DEPENDS mpi/*.cc)
@@ -193,6 +194,18 @@ if(WHEELTRACK_BUILD_TESTS AND TARGET wheeltrack_mpi AND MPIEXEC_EXECUTABLE)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/sweep_ranks_check.sh
                    ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/cases/paper-60kmh.toml)
+  # calibrate on 3 ranks (the Jacobian's columns, or the independent starts, over them) = the
+  # serial run, bit for bit.
+  add_test(NAME Mpi.CalibrateColumns
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/calibrate_ranks_check.sh
+                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack> columns
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/calibration/twin-rail-accel.toml)
+  add_test(NAME Mpi.CalibrateStarts
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/calibrate_ranks_check.sh
+                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack> starts
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/calibration/twin-rail-accel.toml
+                   --set optimizer.starts=3 --set optimizer.stop_at_success=false
+                   --set optimizer.max_iterations=4)
   set_tests_properties(${WHEELTRACK_MPI_TESTS} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 elseif(WHEELTRACK_BUILD_TESTS)
   enable_testing()

@@ -13,6 +13,7 @@
 #include "model/case_io.h"
 #include "model/run_output.h"
 #include "run_calibration.h"
+#include "study/executor.h"
 
 namespace wt::calib {
 namespace fs = std::filesystem;
@@ -353,13 +354,35 @@ CalibrationOutcome Calibrate(const CalibrateOptions& options) {
           : LoadCalibrationSpec(options.spec_file, options.overrides);
   const fs::path out = options.out.empty() ? fs::path("runs") / spec.name : fs::path(options.out);
   CalibrationProblem problem(spec);
+  // Under mpirun every rank builds the same problem; independent starts (StartsRunApart) or
+  // else the Jacobian's model columns (core/problem.h, SetColumnExecutor) go over the ranks,
+  // one or the other (one executor at a time). The other ranks serve them, print and write
+  // nothing, and exit 0 (MpiSession::RunRank reports their errors).
+  std::unique_ptr<Executor> executor;
+  const bool starts_apart = StartsRunApart(spec.optimizer);
+  if (ExecutorIsDistributed()) {
+    TaskHandler handler = [&problem](const std::string& request) {
+      return problem.ColumnTask(request);
+    };
+    if (starts_apart)
+      handler = [&spec](const std::string& request) { return StartTask(spec, request); };
+    executor = MakeExecutor(std::move(handler), problem.threads());
+    if (!executor->coordinator()) {
+      executor->Serve();
+      return CalibrationOutcome{};
+    }
+    if (!starts_apart) problem.SetColumnExecutor(executor.get());
+    std::cerr << "calibrate: the " << (starts_apart ? "starts" : "Jacobian's model columns")
+              << " over " << executor->processes() << " processes (" << executor->workers()
+              << " workers)\n";
+  }
   std::optional<StagedDirectory> staged;
   if (options.write_folder)
     staged.emplace(out, StagingOptions{options.overwrite, options.force_delete, "calibrate"});
   std::cerr << "calibrate: " << problem.num_parameters() << " parameters, "
             << problem.num_residuals() << " residuals, method "
             << MethodName(problem.spec().optimizer.method) << "\n";
-  const CalibrationRun run = RunCalibration(problem);
+  const CalibrationRun run = RunCalibration(problem, starts_apart ? executor.get() : nullptr);
   CalibrationOutcome outcome;
   if (staged) {
     WriteCalibrationFolder(staged->path(), spec, problem, run);
