@@ -60,7 +60,7 @@ TEST(CliParseRange, MalformedRangesAreInputErrors) {
   EXPECT_EQ(RangeError("x=2:1:1"), "STEP must be non-zero and go from FROM towards TO");
   EXPECT_EQ(RangeError("x=a:2:1"), "'a' is not a number");
   EXPECT_EQ(RangeError("x=1:inf:1"), "'inf' is not a number");
-  EXPECT_EQ(RangeError("x=1:2:1:4"), "'1:4' is not a number");
+  EXPECT_EQ(RangeError("x=1:2:1:4"), "expected KEY=FROM:TO:STEP");  // four parts
   EXPECT_EQ(RangeError("x=0:1e6:1"), "more than 100000 values");
 }
 
