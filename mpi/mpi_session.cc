@@ -155,7 +155,6 @@ bool StartedByMpiLauncher() {
   return false;
 }
 
-
 MpiSession::MpiSession(int* argc, char*** argv) {
   using namespace mpi_detail;
   if (g_open) throw std::logic_error("MpiSession: one per process");

@@ -338,8 +338,8 @@ int MergeSweeps(const SweepOptions& options) {
   WriteStudyFolder(options, inputs, identity, all, lines, false,
                    {{"computed", 0}, {"resumed", 0}, {"merged_shards", shards.size()}},
                    options.out);
-  std::cout << "merged " << shards.size() << " shards, " << points << " points\nresults: "
-            << options.out << "/ (sweep.csv, sweep.h5, sweep.json"
+  std::cout << "merged " << shards.size() << " shards, " << points
+            << " points\nresults: " << options.out << "/ (sweep.csv, sweep.h5, sweep.json"
             << (fs::exists(fs::path(options.out) / "sensitivity.csv") ? ", sensitivity.csv" : "")
             << ")\n";
   return 0;

@@ -15,9 +15,9 @@
 namespace wt {
 
 struct GivenDataIndices {
-  int rows_used = 0;                                 // rows with a finite output
-  int rows_dropped = 0;                              // rows with a failed (non-finite) output
-  int bins = 0;                                      // classes per parameter
+  int rows_used = 0;     // rows with a finite output
+  int rows_dropped = 0;  // rows with a failed (non-finite) output
+  int bins = 0;          // classes per parameter
   // Per parameter. The intervals are bootstrap percentiles shifted by the bootstrap's estimate
   // of its bias (resampling repeats rows within a class, which inflates the index by about
   // bins / rows).

@@ -15,7 +15,6 @@
 namespace wt::cli_test {
 namespace {
 
-
 // The time from the signal to the exit: the runs check the flag every 1024 steps (~0.05 s of
 // the paper case on this machine); 3 s leaves room for a loaded machine and the process start.
 constexpr double kExitWithinS = 3.0;

@@ -18,16 +18,11 @@ namespace {
 // Short runs of the paper case (the direct solver, 2 ms): a few tens of ms a point.
 const std::vector<std::string> kStudyRun = {"--set", "simulation.duration=0.002", "--set",
                                             "output.every=10"};
-const std::vector<std::string> kLhs200 = {"--sample",
-                                          "lhs",
-                                          "--samples",
-                                          "200",
-                                          "--vary",
-                                          "track.support.pad_stiffness=1e8:3e8:log",
-                                          "--vary",
-                                          "vehicle.speed_kmh=40:120",
-                                          "--seed",
-                                          "7"};
+const std::vector<std::string> kLhs200 = {"--sample",  "lhs",
+                                          "--samples", "200",
+                                          "--vary",    "track.support.pad_stiffness=1e8:3e8:log",
+                                          "--vary",    "vehicle.speed_kmh=40:120",
+                                          "--seed",    "7"};
 
 RunResult Study(const fs::path& dir, const std::string& out, std::vector<std::string> design,
                 const std::vector<std::string>& extra = {}) {
@@ -64,8 +59,7 @@ TEST(CliStudy, GridTableIsInInputOrderWhateverTheThreads) {
 // journal; returns the journal lines at the kill.
 std::vector<std::string> KillWhenJournalHas(const fs::path& dir, size_t lines) {
   std::string command = "cd " + ShellQuote(dir.string()) + " && exec " +
-                        ShellQuote(kBinary.string()) + " sweep " +
-                        ShellQuote(kPaperCase.string());
+                        ShellQuote(kBinary.string()) + " sweep " + ShellQuote(kPaperCase.string());
   for (const auto* list : {&kStudyRun, &kLhs200})
     for (const std::string& a : *list) command += " " + ShellQuote(a);
   command += " --threads 2 --out killed >/dev/null 2>&1 & echo $!";
@@ -114,15 +108,16 @@ TEST(CliStudy, KilledHalfwayAndResumedGivesTheUninterruptedTableWithNoPointRunTw
 
 TEST(CliStudy, ShardsMergedGiveTheOneRunTable) {
   ScratchDir dir("study-shards");
-  const std::vector<std::string> design = {"--sample", "sobol", "--samples", "8", "--vary",
-                                           "wheel.defect.depth=0.0005:0.002"};
+  const std::vector<std::string> design = {"--sample", "sobol",  "--samples",
+                                           "8",        "--vary", "wheel.defect.depth=0.0005:0.002"};
   ASSERT_EQ(Study(dir.path(), "all", design).exit_code, 0);
   for (const char* shard : {"1/3", "2/3", "3/3"}) {
     const RunResult r = Study(dir.path(), std::string("s") + shard[0], design, {"--shard", shard});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(Lines(ReadFile(dir.path() / "s2/sweep.csv")).size(), 1u + 3u);  // points 1, 4, 7
-  const RunResult missing = RunWheeltrack({"sweep", "--merge", "s1", "s3", "--out", "m"}, dir.path());
+  const RunResult missing =
+      RunWheeltrack({"sweep", "--merge", "s1", "s3", "--out", "m"}, dir.path());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("point 1 is in no shard given"), std::string::npos) << missing.err;
   const RunResult merged =
@@ -155,11 +150,11 @@ TEST(CliStudy, ResumeErrorsAreOneLine) {
 
 TEST(CliStudy, SaltelliDesignReportsSobolIndicesPerOutputAndKey) {
   ScratchDir dir("study-saltelli");
-  const RunResult r = Study(dir.path(), "s",
-                            {"--sample", "saltelli", "--samples", "8", "--vary",
-                             "wheel.defect.depth=0.0005:0.002", "--vary",
-                             "vehicle.speed_kmh=40:120", "--sensitivity",
-                             "peak.contact_force_N,accel_g.wheelset"});
+  const RunResult r =
+      Study(dir.path(), "s",
+            {"--sample", "saltelli", "--samples", "8", "--vary", "wheel.defect.depth=0.0005:0.002",
+             "--vary", "vehicle.speed_kmh=40:120", "--sensitivity",
+             "peak.contact_force_N,accel_g.wheelset"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> lines = Lines(ReadFile(dir.path() / "s/sensitivity.csv"));
   ASSERT_EQ(lines.size(), 1u + 2u * 2u);

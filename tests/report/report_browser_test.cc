@@ -191,12 +191,12 @@ TEST(ReportBrowser, StudyReportDrawsTheSobolIndices) {
   REQUIRE_CHROMIUM();
   ScratchDir scratch("report-browser-study");
   const fs::path folder = scratch.path() / "study";
-  const RunResult run = RunWheeltrack(
-      {"sweep", kPaperCase.string(), "--set", "simulation.duration=0.002", "--sample", "saltelli",
-       "--samples", "8", "--vary", "wheel.defect.depth=0.0005:0.002", "--vary",
-       "vehicle.speed_kmh=40:120", "--sensitivity", "peak.contact_force_N,accel_g.wheelset",
-       "--report", "--out", folder.string()},
-      scratch.path());
+  const RunResult run =
+      RunWheeltrack({"sweep", kPaperCase.string(), "--set", "simulation.duration=0.002", "--sample",
+                     "saltelli", "--samples", "8", "--vary", "wheel.defect.depth=0.0005:0.002",
+                     "--vary", "vehicle.speed_kmh=40:120", "--sensitivity",
+                     "peak.contact_force_N,accel_g.wheelset", "--report", "--out", folder.string()},
+                    scratch.path());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string dom = CheckPage(chromium, folder / "report.html", 14 + 2, "sweep", 1800);
   for (const char* text : {"Study of wheel.defect.depth, vehicle.speed_kmh",

@@ -12,11 +12,12 @@ namespace wt {
 namespace {
 
 nlohmann::json Summary(double peak, int impacts) {
-  nlohmann::json s = {{"peak", {{"contact_force_N", peak}}},
-                      {"case", "x"},
-                      {"wall_time_s", 1.5},
-                      {"contact_loss", {{{"start_s", 0.1}, {"end_s", 0.125}},
-                                        {{"start_s", 0.3}, {"end_s", 0.3125}}}}};
+  nlohmann::json s = {
+      {"peak", {{"contact_force_N", peak}}},
+      {"case", "x"},
+      {"wall_time_s", 1.5},
+      {"contact_loss",
+       {{{"start_s", 0.1}, {"end_s", 0.125}}, {{"start_s", 0.3}, {"end_s", 0.3125}}}}};
   s["impacts"] = nlohmann::json::array();
   for (int i = 0; i < impacts; ++i) s["impacts"].push_back({{"time_s", 0.1 * (i + 1)}});
   return s;
