@@ -7,8 +7,8 @@ runs the point (a cost drawn from a measured study's per-point wall times), send
 back (latency L), the coordinator takes it (service time S: parse, journal append, fsync,
 measured by sweep.json's coordinator_s / computed), then sends the worker its next point
 (latency L). The coordinator serves one result at a time, so it saturates when the workers
-together finish more than 1 / S points a second. Rank 0's own threads compute too; at many
-cores its core is counted as a worker whose compute is slowed by the share of time it serves.
+together finish more than 1 / S points a second. Every core is counted as a worker (rank 0's
+threads compute too in wheeltrack); the coordinator's own service time is not taken from one.
 
 Usage: project-scaling.py SWEEP_JSON [--points N] [--latency-s L] [--service-s S]
                           [--startup-s T] [--cores 1,2,...]
@@ -57,7 +57,10 @@ def main():
     measured = [r["wall_s"] for r in study["rows"] if r.get("status") == "ok" and "wall_s" in r]
     service = args.service_s
     if service is None:
-        service = study["coordinator_s"] / max(1, study["computed"])
+        if not study.get("computed") or "coordinator_s" not in study:
+            raise SystemExit(f"{args.sweep_json}: no coordinator_s and computed of a run "
+                             "(a merged or older sweep.json); give --service-s")
+        service = study["coordinator_s"] / study["computed"]
     rng = random.Random(args.seed)
     costs = [rng.choice(measured) for _ in range(args.points)]
     total = sum(costs)

@@ -109,7 +109,7 @@ Command AddSweepCommand(CLI::App& app) {
   sw->add_option("--points", design.points_file,
                  "CSV file: a header of case keys, then one row of values per point");
   sw->add_option("--sensitivity", sweep->sensitivity,
-                 "Outputs whose Sobol indices a saltelli design reports (comma-separated; "
+                 "Outputs whose Sobol indices a sampled design reports (comma-separated; "
                  "default: peak force, impact ratio, first impact time, contact loss, "
                  "accelerations)")
       ->delimiter(',');

@@ -1,6 +1,7 @@
 // `wheeltrack sweep`: a study over a design (study/design.h), its points on threads or MPI
 // ranks (study/executor.h), each finished point journaled (study/journal.h) so that --resume
 // continues a killed study, and one result table in input order (study/study_table.h).
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -39,17 +40,16 @@ constexpr size_t kPointsCheckedUpFront = 1000;
 std::pair<size_t, size_t> ParseShard(const std::string& text) {
   if (text.empty()) return {0, 1};
   const size_t slash = text.find('/');
+  // Digits only: no sign, no blank (std::stoul would take "-1" as 2^64 - 1).
+  auto whole = [](std::string_view digits, size_t* value) {
+    auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), *value);
+    return !digits.empty() && ec == std::errc() && end == digits.data() + digits.size();
+  };
   size_t index = 0, count = 0;
-  try {
-    size_t used = 0;
-    index = std::stoul(text.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("");
-    count = std::stoul(text.substr(slash + 1), &used);
-    if (used != text.size() - slash - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
+  if (slash == std::string::npos || !whole(std::string_view(text).substr(0, slash), &index) ||
+      !whole(std::string_view(text).substr(slash + 1), &count))
     throw InputError("--shard", text, "expected i/N, e.g. 2/8");
-  }
-  if (slash == std::string::npos || count < 1 || index < 1 || index > count)
+  if (count < 1 || index < 1 || index > count)
     throw InputError("--shard", text, "expected i/N with 1 <= i <= N");
   return {index - 1, count};
 }
@@ -112,8 +112,12 @@ std::string SensitivityCsv(const SweepOptions& options, const StudyDesign& desig
   auto number = [](double v) { return std::isfinite(v) ? FormatSignificant(v, 6) : std::string(); };
   for (const std::string& output : SensitivityOutputs(options, table)) {
     const std::vector<double> column = table.Column(output);
-    if (column.empty())
-      throw InputError("--sensitivity", output, "no point of the study has this output");
+    if (column.empty()) {  // after a long study: said, and the folder is written all the same
+      std::cerr << "wheeltrack: warning: --sensitivity: " << output
+                << ": no point of the study has this output (see the columns of sweep.csv)\n";
+      (*json)[output] = {{"error", "no point of the study has this output"}, {"method", method}};
+      continue;
+    }
     SobolIndices s;
     try {
       if (saltelli) {
@@ -214,29 +218,35 @@ struct Progress {
 
 // Writes the study's folder (sweep.csv, sweep.json and, for a complete saltelli design,
 // sensitivity.csv) from the journal lines of `points`.
-void WriteStudyFolder(const SweepOptions& options, const StudyInputs& inputs,
+// Returns whether it wrote sensitivity.csv.
+bool WriteStudyFolder(const SweepOptions& options, const StudyInputs& inputs,
                       const nlohmann::json& identity, const std::vector<size_t>& points,
                       const Lines& lines, bool interrupted, const nlohmann::json& run,
                       const fs::path& out) {
   const StudyTable table = BuildStudyTable(inputs.design, points, lines);
   nlohmann::json json = StudyJson(inputs, identity, points, lines, interrupted);
   json.update(run);  // this run's counts: computed, resumed, workers, processes
-  StagedDirectory staged(out, {true, options.force_delete, "sweep"});
+  // --resume replaces the folder an interrupted run of the study wrote.
+  StagedDirectory staged(out, {options.overwrite || options.resume, options.force_delete, "sweep"});
   WriteText(staged.path() / "sweep.csv", StudyTableCsv(table));
   const std::vector<Hdf5TableColumn> columns = StudyTableColumns(table);
   WriteTableHdf5(staged.path() / "sweep.h5", {WHEELTRACK_VERSION, CaseNameOf(inputs), 1}, "sweep",
                  columns);
-  const bool complete_design = !interrupted && identity.value("shard", "").empty();
+  const bool complete_design =
+      !interrupted && ParseShard(identity.value("shard", std::string())).second == 1;
+  bool sensitivity_written = false;
   if (inputs.design.kind != "grid" && complete_design) {
     nlohmann::json sensitivity = nlohmann::json::object();
     const std::string csv = SensitivityCsv(options, inputs.design, table, &sensitivity);
     if (!csv.empty()) {
       WriteText(staged.path() / "sensitivity.csv", csv);
       json["sensitivity"] = std::move(sensitivity);
+      sensitivity_written = true;
     }
   }
   WriteText(staged.path() / "sweep.json", ToJson(json));
   staged.Commit();
+  return sensitivity_written;
 }
 
 // Line i of the journal, parsed; the file and line in the error when it is not one we wrote.
@@ -245,8 +255,10 @@ nlohmann::json ParseJournalLine(const StudyJournal& journal, size_t i) {
       (journal.folder() / "points.jsonl").string() + ":" + std::to_string(i + 1);
   try {
     nlohmann::json line = nlohmann::json::parse(journal.finished()[i]);
-    if (!line.contains("point") || !line.at("point").is_number_unsigned() ||
-        !line.contains("status"))
+    const bool ok = line.is_object() && line.contains("status") && line["status"] == "ok";
+    if (!line.is_object() || !line.contains("point") || !line.at("point").is_number_unsigned() ||
+        !line.contains("status") || !line.at("status").is_string() ||
+        (ok && !(line.contains("summary") && line.at("summary").is_object())))
       throw InputError(where, "--resume", "a line without its point and status");
     return line;
   } catch (const nlohmann::json::exception& e) {
@@ -258,12 +270,38 @@ nlohmann::json ParseJournalLine(const StudyJournal& journal, size_t i) {
 nlohmann::json ReadShard(const fs::path& folder) {
   std::ifstream in(folder / "sweep.json");
   if (!in) throw InputError(folder.string(), "--merge", "has no sweep.json (not a sweep folder)");
+  const std::string file = (folder / "sweep.json").string();
+  nlohmann::json shard;
   try {
-    return nlohmann::json::parse(in);
+    shard = nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError((folder / "sweep.json").string(), "--merge",
-                     std::string("unreadable: ") + e.what());
+    throw InputError(file, "--merge", std::string("unreadable: ") + e.what());
   }
+  // The shape a study's sweep.json has (a one-key sweep of an earlier version has no keys).
+  auto fail = [&](const std::string& why) {
+    throw InputError(file, "--merge", why + " (not the sweep.json of a study)");
+  };
+  if (!shard.is_object() || !shard.contains("keys") || !shard["keys"].is_array() ||
+      shard["keys"].empty() || !shard.contains("points") || !shard["points"].is_number_unsigned() ||
+      !shard.contains("rows") || !shard["rows"].is_array())
+    fail("no keys, points or rows");
+  for (const nlohmann::json& key : shard["keys"])
+    if (!key.is_string()) fail("a key that is not text");
+  for (const nlohmann::json& row : shard["rows"]) {
+    const bool shaped = row.is_object() && row.contains("point") &&
+                        row["point"].is_number_unsigned() && row.contains("status") &&
+                        row["status"].is_string() && row.contains("values") &&
+                        row["values"].is_object();
+    if (!shaped) fail("a row without its point, status or values");
+    for (const nlohmann::json& key : shard["keys"])
+      if (!row["values"].contains(key.get<std::string>()) ||
+          !row["values"][key.get<std::string>()].is_string())
+        fail("row of point " + std::to_string(row["point"].get<size_t>()) + " lacks the value of " +
+             key.get<std::string>());
+    if (row["status"] == "ok" && !(row.contains("summary") && row["summary"].is_object()))
+      fail("an ok row without its summary");
+  }
+  return shard;
 }
 
 // The design of merged shards, from their rows' values (every point is in one of them).
@@ -327,21 +365,20 @@ int MergeSweeps(const SweepOptions& options) {
   inputs.overrides = first.value("overrides", std::vector<std::string>{});
   inputs.design = DesignOfRows(first, lines, values);
   nlohmann::json identity = first;
-  for (const char* k : {"rows", "sensitivity", "interrupted", "key", "case", "kind"})
+  // Not this folder's: the shard's own run (its counts and times).
+  for (const char* k : {"rows", "sensitivity", "interrupted", "key", "case", "kind", "computed",
+                        "resumed", "workers", "processes", "wall_s", "coordinator_s"})
     identity.erase(k);
   identity["shard"] = "";
   std::vector<size_t> all(points);
   for (size_t p = 0; p < points; ++p) all[p] = p;
-  if (fs::exists(options.out) && !options.overwrite && !options.force_delete)
-    throw InputError(options.out, "--out",
-                     "the output folder already exists; choose another or pass --overwrite");
-  WriteStudyFolder(options, inputs, identity, all, lines, false,
-                   {{"computed", 0}, {"resumed", 0}, {"merged_shards", shards.size()}},
-                   options.out);
+  CheckStagingTarget(options.out, {options.overwrite, options.force_delete, "sweep"}, options.out);
+  const bool sensitivity = WriteStudyFolder(
+      options, inputs, identity, all, lines, false,
+      {{"computed", 0}, {"resumed", 0}, {"merged_shards", shards.size()}}, options.out);
   std::cout << "merged " << shards.size() << " shards, " << points
             << " points\nresults: " << options.out << "/ (sweep.csv, sweep.h5, sweep.json"
-            << (fs::exists(fs::path(options.out) / "sensitivity.csv") ? ", sensitivity.csv" : "")
-            << ")\n";
+            << (sensitivity ? ", sensitivity.csv" : "") << ")\n";
   return 0;
 }
 
@@ -370,8 +407,10 @@ StudyInputs ReadInputs(const SweepOptions& options) {
 // The study's folder, checked as StagedDirectory will check it, before any point runs
 // (--resume may replace the folder an interrupted run of the study wrote).
 fs::path CheckedOutFolder(const SweepOptions& options, const StudyInputs& inputs) {
-  const fs::path out = options.out.empty() ? fs::path("runs") / (CaseNameOf(inputs) + "-sweep")
-                                           : fs::path(options.out);
+  fs::path out = options.out.empty() ? fs::path("runs") / (CaseNameOf(inputs) + "-sweep")
+                                     : fs::path(options.out).lexically_normal();
+  // "runs/s1/" names the folder runs/s1 (its progress runs/s1.progress, not runs/s1/.progress).
+  if (out.has_parent_path() && out.filename().empty()) out = out.parent_path();
   CheckStagingTarget(out, {options.overwrite || options.resume, options.force_delete, "sweep"},
                      out.string());
   return out;
@@ -435,14 +474,15 @@ class StudyRun {
     if (interrupted) journal_.Sync();  // the progress on disk before the folder is written
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - progress_.start).count();
-    WriteStudyFolder(options_, inputs_, identity_, points_, lines_, interrupted,
-                     {{"computed", progress_.computed},
-                      {"resumed", resumed_},
-                      {"workers", executor.workers()},
-                      {"processes", executor.processes()},
-                      {"wall_s", wall},
-                      {"coordinator_s", sink_s_}},
-                     out_);
+    const bool sensitivity =
+        WriteStudyFolder(options_, inputs_, identity_, points_, lines_, interrupted,
+                         {{"computed", progress_.computed},
+                          {"resumed", resumed_},
+                          {"workers", executor.workers()},
+                          {"processes", executor.processes()},
+                          {"wall_s", wall},
+                          {"coordinator_s", sink_s_}},
+                         out_);
     if (!interrupted) journal_.Remove();
     const StudyDesign& design = inputs_.design;
     std::cout << "sweep of " << design.points() << " points (" << design.kind << ")"
@@ -452,9 +492,7 @@ class StudyRun {
               << ": " << progress_.failed << " failed, " << progress_.computed << " computed now, "
               << resumed_ << " resumed; " << executor.workers() << " workers on "
               << executor.processes() << " processes\nresults: " << out_.string()
-              << "/ (sweep.csv, sweep.h5, sweep.json"
-              << (design.kind != "grid" && !interrupted && shard_.second == 1 ? ", sensitivity.csv"
-                                                                              : "")
+              << "/ (sweep.csv, sweep.h5, sweep.json" << (sensitivity ? ", sensitivity.csv" : "")
               << ")\n";
     if (interrupted) {
       std::cerr << "wheeltrack: interrupted; " << progress_.done << " of " << points_.size()
@@ -463,7 +501,8 @@ class StudyRun {
                 << "/; rerun with --resume to finish\n";
       return 130;
     }
-    return progress_.failed == points_.size() ? 4 : 0;
+    // 4: every point failed (an empty shard has none to fail).
+    return !points_.empty() && progress_.failed == points_.size() ? 4 : 0;
   }
 
  private:

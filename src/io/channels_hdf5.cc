@@ -160,9 +160,10 @@ void WriteDataset(hid_t group, const std::string& name, std::span<const double> 
                                          H5P_DEFAULT, creation.get(), H5P_DEFAULT),
                               H5Dclose),
               path, where, "cannot create the dataset");
-  RequireOk(
-      H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-      path, where, "cannot write the dataset");
+  if (rows > 0)  // an empty table (a shard without points): the dataset alone
+    RequireOk(
+        H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+        path, where, "cannot write the dataset");
   WriteStringAttribute(dataset.get(), "unit", unit, path, where);
   // Closing writes the last chunks (compressed) of the dataset.
   if (!dataset.Close()) Fail(path, where, "cannot write the dataset");
@@ -213,8 +214,9 @@ void WriteTextDataset(hid_t group, const Hdf5TableColumn& column, const fs::path
   std::vector<const char*> texts;
   texts.reserve(column.texts.size());
   for (const std::string& t : column.texts) texts.push_back(t.c_str());
-  RequireOk(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()), path,
-            where, "cannot write the dataset");
+  if (rows > 0)
+    RequireOk(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()),
+              path, where, "cannot write the dataset");
   if (!dataset.Close()) Fail(path, where, "cannot write the dataset");
 }
 

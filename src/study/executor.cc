@@ -4,6 +4,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -45,19 +46,27 @@ class ThreadExecutor final : public Executor {
     std::vector<std::thread> pool;
     for (int t = 0; t < running; ++t) pool.emplace_back(work);
     size_t delivered = 0;
+    std::exception_ptr failure;  // a sink that threw: no more tasks, the pool joined, rethrown
     std::unique_lock<std::mutex> lock(mutex);
     while (true) {
       ready.wait(lock, [&] { return !done.empty() || running == 0; });
       if (done.empty()) break;
       auto [task, result] = std::move(done.front());
       done.pop_front();
+      if (failure) continue;
       lock.unlock();
-      sink(task, std::move(result));
-      ++delivered;
+      try {
+        sink(task, std::move(result));
+        ++delivered;
+      } catch (...) {
+        failure = std::current_exception();
+        next = requests.size();
+      }
       lock.lock();
     }
     lock.unlock();
     for (std::thread& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
     return delivered;
   }
 

@@ -36,7 +36,9 @@ class Executor {
   // Coordinator only. Runs the handler on every request and gives each result to `sink` as it
   // completes (on the calling thread, one at a time). Once InterruptRequested(), hands out no
   // more tasks and returns when the running ones have finished. Returns the number of results
-  // given to `sink`. May be called several times; the workers wait in between.
+  // given to `sink`. May be called several times; the workers wait in between. If `sink`
+  // throws, no more tasks are handed out and the exception leaves Map once the running tasks
+  // have finished.
   virtual size_t Map(std::span<const std::string> requests, const ResultSink& sink) = 0;
   // Every process other than the coordinator: runs the tasks the coordinator's Map calls hand
   // out until the coordinator's executor is destroyed. Returns at once on the coordinator.

@@ -47,6 +47,18 @@ StudyJournal::StudyJournal(const fs::path& folder, const std::string& identity, 
   if (resume && !exists)
     throw InputError(folder_.string(), "--resume",
                      "there is no study progress here to resume (run without --resume)");
+  // A folder without study.json is a study killed while it created it (nothing to resume), if
+  // it holds nothing else the journal writes; any other folder there is not ours to touch.
+  if (fs::exists(folder_, ec) && !exists) {
+    for (const auto& entry : fs::directory_iterator(folder_, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name != kPointsFile && name.rfind(std::string(kIdentityFile) + ".partial", 0) != 0)
+        throw InputError(folder_.string(), "--out",
+                         "is a folder wheeltrack did not write as a study's progress ('" + name +
+                             "' in it); move it away");
+    }
+    if (!resume) fs::remove_all(folder_, ec);
+  }
   if (!resume && fs::exists(folder_, ec)) {
     if (!restart)
       throw InputError(folder_.string(), "--resume",
@@ -63,7 +75,12 @@ StudyJournal::StudyJournal(const fs::path& folder, const std::string& identity, 
     std::string text = ReadAll(points);
     // A line cut short by a kill has no newline: dropped, and cut from the file.
     const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-    if (complete < text.size()) fs::resize_file(points, complete, ec);
+    if (complete < text.size()) {
+      fs::resize_file(points, complete, ec);
+      if (ec)
+        throw InputError(points.string(), "--resume",
+                         "cannot cut the line a kill left unfinished: " + ec.message());
+    }
     std::istringstream lines(text.substr(0, complete));
     for (std::string line; std::getline(lines, line);)
       if (!line.empty()) finished_.push_back(line);
@@ -71,7 +88,8 @@ StudyJournal::StudyJournal(const fs::path& folder, const std::string& identity, 
     fs::create_directories(folder_, ec);
     if (ec)
       throw InputError(folder_.string(), "--out", "cannot create the folder: " + ec.message());
-    WriteText(folder_ / kIdentityFile, identity + "\n");
+    // Renamed into place when complete: a kill leaves study.json whole or absent.
+    WriteTextAtomically(folder_ / kIdentityFile, identity + "\n", "the study's progress", "--out");
   }
   fd_ = ::open(points.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0)

@@ -27,10 +27,10 @@ CalibrationSpec ColumnSpec() {
 
 // Residuals and Jacobians at two points, the first one twice (its columns are then cached in the
 // serial run), and the residuals at one of its column points (cached too).
-struct Trace {
+struct ColumnRun {
   std::vector<std::vector<double>> residuals, jacobians;
 };
-Trace Exercise(const CalibrationProblem& problem) {
+ColumnRun Exercise(const CalibrationProblem& problem) {
   const int n = problem.num_parameters(), m = problem.num_residuals();
   const std::vector<double> a = problem.InitialPoint();
   std::vector<double> b = a;
@@ -41,7 +41,7 @@ Trace Exercise(const CalibrationProblem& problem) {
   std::vector<double> column_point = a;
   column_point[0] += problem.spec().optimizer.fd_relative_step *
                      (problem.parameters()[0].upper - problem.parameters()[0].lower);
-  Trace trace;
+  ColumnRun trace;
   std::string error;
   for (const std::vector<double>* u : std::vector<const std::vector<double>*>{&a, &b, &a}) {
     std::vector<double> r(m), jacobian(static_cast<size_t>(m) * n);
@@ -58,14 +58,14 @@ Trace Exercise(const CalibrationProblem& problem) {
 
 TEST(CalibrationProblemColumns, AnExecutorGivesTheSerialJacobianAndBooks) {
   const CalibrationProblem serial(ColumnSpec());
-  const Trace expected = Exercise(serial);
+  const ColumnRun expected = Exercise(serial);
 
   CalibrationProblem coordinator(ColumnSpec());
   const CalibrationProblem worker(ColumnSpec());
   std::unique_ptr<Executor> executor = MakeThreadExecutor(
       [&worker](const std::string& request) { return worker.ColumnTask(request); }, 2);
   coordinator.SetColumnExecutor(executor.get());
-  const Trace got = Exercise(coordinator);
+  const ColumnRun got = Exercise(coordinator);
 
   // Bit for bit: EXPECT_EQ on doubles is exact.
   EXPECT_EQ(got.residuals, expected.residuals);

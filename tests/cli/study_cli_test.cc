@@ -39,8 +39,10 @@ nlohmann::json ReadJson(const fs::path& file) { return nlohmann::json::parse(Rea
 
 TEST(CliStudy, GridTableIsInInputOrderWhateverTheThreads) {
   ScratchDir dir("study-grid");
-  const std::vector<std::string> grid = {"--grid", "vehicle.speed_kmh=40,80,120", "--grid",
-                                         "wheel.defect.depth=0.001,0.002"};
+  // The first three points simulate 5x longer than the last three: on 2 threads the later
+  // points finish first.
+  const std::vector<std::string> grid = {"--grid", "simulation.duration=0.01,0.002", "--grid",
+                                         "vehicle.speed_kmh=40,80,120"};
   const RunResult one = Study(dir.path(), "one", grid, {"--threads", "1"});
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const RunResult two = Study(dir.path(), "two", grid, {"--threads", "2"});
@@ -49,10 +51,34 @@ TEST(CliStudy, GridTableIsInInputOrderWhateverTheThreads) {
   EXPECT_EQ(ReadFile(dir.path() / "two/sweep.csv"), csv);
   const std::vector<std::string> lines = Lines(csv);
   ASSERT_EQ(lines.size(), 7u);
-  EXPECT_EQ(lines[1].rfind("0,40,0.001,ok,", 0), 0u) << lines[1];
-  EXPECT_EQ(lines[6].rfind("5,120,0.002,ok,", 0), 0u) << lines[6];
+  EXPECT_EQ(lines[1].rfind("0,0.01,40,ok,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[6].rfind("5,0.002,120,ok,", 0), 0u) << lines[6];
   // No progress folder is left once the study is complete.
   EXPECT_EQ(dir.Entries(), (std::set<std::string>{"one", "two"}));
+  // sweep.h5, read by Debian's h5py: the CSV's columns in order, numbers bit for bit (Python's
+  // float() of the shortest text is the same double), words as UTF-8 strings.
+  const std::string check =
+      "import csv, math, sys, h5py\n"
+      "g = h5py.File(sys.argv[1] + '/sweep.h5', 'r')['sweep']\n"
+      "rows = list(csv.reader(open(sys.argv[1] + '/sweep.csv')))\n"
+      "assert rows[0] == list(g.keys()), (rows[0], list(g.keys()))\n"
+      "for j, name in enumerate(rows[0]):\n"
+      "    for i, v in enumerate(g[name][()]):\n"
+      "        t = rows[i + 1][j]\n"
+      "        ok = v.decode() == t if isinstance(v, bytes) else (math.isnan(v) if t == '' "
+      "else float(t) == v)\n"
+      "        assert ok, (name, i, v, t)\n"
+      "print('ok', len(rows) - 1, len(rows[0]))\n";
+  WriteFile(dir.path() / "check_h5.py", check);
+  const std::string command = "/usr/bin/python3 " +
+                              ShellQuote((dir.path() / "check_h5.py").string()) + " " +
+                              ShellQuote((dir.path() / "one").string()) + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[512];
+  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  EXPECT_EQ(pclose(pipe), 0) << output;
+  EXPECT_EQ(output.rfind("ok 6 ", 0), 0u) << output;
 }
 
 // Runs the 200-point study in the background and SIGKILLs it once `lines` points are in its
@@ -126,7 +152,36 @@ TEST(CliStudy, ShardsMergedGiveTheOneRunTable) {
   EXPECT_EQ(ReadFile(dir.path() / "m/sweep.csv"), ReadFile(dir.path() / "all/sweep.csv"));
   const RunResult twice =
       RunWheeltrack({"sweep", "--merge", "s1", "s1", "--out", "m2"}, dir.path());
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_EQ(LineCount(twice.err), 1) << twice.err;
   EXPECT_NE(twice.err.find("is in two shards"), std::string::npos) << twice.err;
+  // The sweep.json of a one-key sweep of an earlier version, or of nothing: one line, exit 2.
+  fs::create_directories(dir.path() / "old");
+  WriteFile(dir.path() / "old/sweep.json", "{\"key\": \"vehicle.speed_kmh\", \"rows\": []}");
+  const RunResult old = RunWheeltrack({"sweep", "--merge", "old", "--out", "m3"}, dir.path());
+  EXPECT_EQ(old.exit_code, 2) << old.err;
+  EXPECT_EQ(LineCount(old.err), 1) << old.err;
+  EXPECT_NE(old.err.find("not the sweep.json of a study"), std::string::npos) << old.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "m3"));
+}
+
+TEST(CliStudy, ShardOptionsAndAFolderWithASlash) {
+  ScratchDir dir("study-shard-options");
+  const std::vector<std::string> grid = {"--grid", "vehicle.speed_kmh=40,60"};
+  for (const char* bad : {"3/-1", "0/2", "3/2", "1", "a/b", " 1/2"}) {
+    const RunResult r = Study(dir.path(), "x", grid, {"--shard", bad});
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--shard"), std::string::npos) << bad << ": " << r.err;
+  }
+  // A shard with no point of a small study is done, not failed (a merge can depend on it).
+  const RunResult empty = Study(dir.path(), "empty", grid, {"--shard", "3/3"});
+  EXPECT_EQ(empty.exit_code, 0) << empty.err;
+  // "s/" is the folder s; its progress s.progress, beside it, is gone once it is complete.
+  const RunResult slash = Study(dir.path(), "s/", grid);
+  ASSERT_EQ(slash.exit_code, 0) << slash.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "s/sweep.csv"));
+  EXPECT_FALSE(fs::exists(dir.path() / "s/.progress"));
+  EXPECT_FALSE(fs::exists(dir.path() / "s.progress"));
 }
 
 TEST(CliStudy, ResumeErrorsAreOneLine) {

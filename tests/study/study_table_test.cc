@@ -65,9 +65,9 @@ TEST(StudyTableTest, RowsInInputOrderWhateverTheOrderOfCompletion) {
   EXPECT_EQ(header.rfind("point,vehicle.speed_kmh,status,", 0), 0u) << header;
   EXPECT_NE(csv.find("\n1,60,failed,"), std::string::npos);
   EXPECT_NE(csv.find(",diverged; at 1;2\n"), std::string::npos);  // the error kept on one field
-  // The same lines in another order of arrival give the same table, byte for byte.
-  std::vector<std::optional<nlohmann::json>> again = {lines[0], lines[1], lines[2]};
-  EXPECT_EQ(StudyTableCsv(BuildStudyTable(design, {0, 1, 2}, again)), csv);
+  // The columns follow the first row that has them: point 2's third impact comes after point
+  // 0's outputs, whatever the order in which the points finished.
+  EXPECT_LT(header.find("impacts.1.time_s"), header.find("impacts.3.time_s")) << header;
 }
 
 }  // namespace
