@@ -31,7 +31,8 @@ class ThreadExecutor final : public Executor {
     std::mutex mutex;
     std::condition_variable ready;
     std::deque<std::pair<size_t, std::string>> done;
-    int running = std::min<int>(threads_, static_cast<int>(requests.size()));
+    const int pool_size = std::min<int>(threads_, static_cast<int>(requests.size()));
+    int running = pool_size;  // threads not yet done, under `mutex`
     auto work = [&] {
       for (size_t i = next++; i < requests.size() && !InterruptRequested(); i = next++) {
         std::string result = handler_(requests[i]);
@@ -44,7 +45,7 @@ class ThreadExecutor final : public Executor {
       ready.notify_one();
     };
     std::vector<std::thread> pool;
-    for (int t = 0; t < running; ++t) pool.emplace_back(work);
+    for (int t = 0; t < pool_size; ++t) pool.emplace_back(work);
     size_t delivered = 0;
     std::exception_ptr failure;  // a sink that threw: no more tasks, the pool joined, rethrown
     std::unique_lock<std::mutex> lock(mutex);
