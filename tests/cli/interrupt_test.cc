@@ -80,14 +80,15 @@ TEST(CliInterrupt, ALongRunStopsWhileItsBuffersAreAllocated) {
   ExpectNoPartialFolder(dir);
 }
 
-// Three values on one thread: 0.01 s of simulated time (~0.1 s of compute), then 0.21 s and
-// 0.41 s (seconds each). SIGINT after 1 s: the first has finished, the second is stopped during
-// its run, the third never starts.
+// Three points on one thread: 0.01 s of simulated time (~0.05 s of compute), then 0.41 s and
+// 0.81 s (seconds each; a study's point records no histories, so 0.2 s ran within the second).
+// SIGINT after 1 s: the first has finished, the second is stopped during its run, the third
+// never starts.
 TEST(CliInterrupt, SweepStopsOnSigintWith130AndKeepsWhatFinished) {
   ScratchDir dir("interrupt-sweep");
   const Signalled s = RunAndSignal(dir.path(),
                                    "sweep " + ShellQuote(kPaperCase.string()) +
-                                       " --range simulation.duration=0.01:0.41:0.2 --threads 1 "
+                                       " --range simulation.duration=0.01:0.81:0.4 --threads 1 "
                                        "--out sweep",
                                    "INT", 1.0);
   EXPECT_EQ(s.status, 130) << s.err;
