@@ -73,7 +73,7 @@ GivenDataIndices EstimateFirstOrderFromGivenData(const std::vector<double>& inpu
   std::vector<double> first(d);
   std::vector<std::vector<double>> draws(d);
   for (int b = 0; b < options.bootstrap; ++b) {
-    for (int k = 0; k < n; ++k) sample[k] = rows[rng() % static_cast<uint64_t>(n)];
+    for (int k = 0; k < n; ++k) sample[k] = rows[UniformBelow(rng, static_cast<uint64_t>(n))];
     indices(sample, &first);
     for (int i = 0; i < d; ++i)
       if (std::isfinite(first[i])) draws[i].push_back(first[i]);
@@ -82,20 +82,13 @@ GivenDataIndices EstimateFirstOrderFromGivenData(const std::vector<double>& inpu
   for (int i = 0; i < d; ++i) {
     std::vector<double>& v = draws[i];
     if (v.empty()) continue;
-    std::sort(v.begin(), v.end());
     // Resampling repeats rows within a class, which inflates the index by about bins / rows:
     // the percentiles are shifted by the bootstrap's own estimate of that bias.
     double mean = 0.0;
     for (double x : v) mean += x;
     const double bias = mean / v.size() - result.first[i];
-    auto quantile = [&](double q) {  // Hyndman and Fan type 7
-      const double h = q * (v.size() - 1);
-      const size_t lo = static_cast<size_t>(std::floor(h));
-      const size_t hi = std::min(lo + 1, v.size() - 1);
-      return v[lo] + (h - lo) * (v[hi] - v[lo]);
-    };
-    result.first_low[i] = quantile(tail) - bias;
-    result.first_high[i] = quantile(1.0 - tail) - bias;
+    result.first_low[i] = Percentile(v, tail) - bias;
+    result.first_high[i] = Percentile(v, 1.0 - tail) - bias;
   }
   return result;
 }

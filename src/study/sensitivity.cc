@@ -58,35 +58,6 @@ double Estimate(std::span<const double> rows, size_t d, std::span<const size_t> 
   return variance;
 }
 
-// Percentile p of the finite values (linear interpolation between order statistics, type 7
-// of Hyndman and Fan 1996); NaN when none is finite. Reorders `values`.
-double Percentile(std::span<double> values, double p) {
-  const auto finite_end = std::partition(values.begin(), values.end(),
-                                         [](double value) { return std::isfinite(value); });
-  const auto count = static_cast<size_t>(finite_end - values.begin());
-  if (count == 0) return kNaN;
-  std::sort(values.begin(), finite_end);
-  const double position = p * static_cast<double>(count - 1);
-  const auto below = static_cast<size_t>(position);
-  if (below + 1 >= count) return values[count - 1];
-  const double weight = position - static_cast<double>(below);
-  return values[below] + weight * (values[below + 1] - values[below]);
-}
-
-// Uniform integer in [0, range) from raw 64-bit draws (Lemire 2019, "Fast random integer
-// generation in an interval", ACM TOMACS 29(1)): the high word of draw * range, rejecting the
-// few low words that would bias it. The same on every standard library.
-size_t UniformBelow(std::mt19937_64& rng, uint64_t range) {
-  unsigned __int128 product = static_cast<unsigned __int128>(rng()) * range;
-  if (static_cast<uint64_t>(product) < range) {
-    const uint64_t threshold = (0 - range) % range;
-    while (static_cast<uint64_t>(product) < threshold) {
-      product = static_cast<unsigned __int128>(rng()) * range;
-    }
-  }
-  return static_cast<size_t>(product >> 64);
-}
-
 // The usable base rows of `outputs` (every one of their d + 2 values finite), shifted by the
 // mean of their f_A and f_B values (the indices do not change; the sums lose less to
 // round-off). Counts the rows dropped.
@@ -139,6 +110,35 @@ void Bootstrap(std::span<const double> rows, size_t d, size_t m, const SobolInde
 }
 
 }  // namespace
+
+// Percentile p of the finite values (linear interpolation between order statistics, type 7
+// of Hyndman and Fan 1996); NaN when none is finite. Reorders `values`.
+double Percentile(std::span<double> values, double p) {
+  const auto finite_end = std::partition(values.begin(), values.end(),
+                                         [](double value) { return std::isfinite(value); });
+  const auto count = static_cast<size_t>(finite_end - values.begin());
+  if (count == 0) return kNaN;
+  std::sort(values.begin(), finite_end);
+  const double position = p * static_cast<double>(count - 1);
+  const auto below = static_cast<size_t>(position);
+  if (below + 1 >= count) return values[count - 1];
+  const double weight = position - static_cast<double>(below);
+  return values[below] + weight * (values[below + 1] - values[below]);
+}
+
+// Uniform integer in [0, range) from raw 64-bit draws (Lemire 2019, "Fast random integer
+// generation in an interval", ACM TOMACS 29(1)): the high word of draw * range, rejecting the
+// few low words that would bias it. The same on every standard library.
+size_t UniformBelow(std::mt19937_64& rng, uint64_t range) {
+  unsigned __int128 product = static_cast<unsigned __int128>(rng()) * range;
+  if (static_cast<uint64_t>(product) < range) {
+    const uint64_t threshold = (0 - range) % range;
+    while (static_cast<uint64_t>(product) < threshold) {
+      product = static_cast<unsigned __int128>(rng()) * range;
+    }
+  }
+  return static_cast<size_t>(product >> 64);
+}
 
 std::vector<double> SaltelliPoints(int n, int d, uint64_t seed) {
   if (d < 1) throw std::invalid_argument("SaltelliPoints: d must be >= 1");

@@ -13,6 +13,8 @@
 #pragma once
 
 #include <cstdint>
+#include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -52,5 +54,13 @@ struct SobolIndices {
 // d + 2, fewer than two base rows are usable, or the outputs at A and B do not vary.
 SobolIndices EstimateSobolIndices(const std::vector<double>& outputs, int d,
                                   const SobolIndexOptions& options);
+
+// The bootstraps' helpers, shared with study/given_data.h.
+// Percentile p of the finite values (linear interpolation between order statistics, type 7
+// of Hyndman and Fan 1996); NaN when none is finite. Reorders `values`.
+double Percentile(std::span<double> values, double p);
+// Uniform integer in [0, range) from raw 64-bit draws (Lemire 2019), the same on every
+// standard library.
+size_t UniformBelow(std::mt19937_64& rng, uint64_t range);
 
 }  // namespace wt
