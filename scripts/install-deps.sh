@@ -24,6 +24,7 @@ packages=(
   python3-matplotlib     # the plots of examples/python/
   libboost-dev           # Boost.Random's Sobol sequence (study/sampling.h)
   libopenmpi-dev openmpi-bin  # MPI: studies and calibrations over ranks (mpi/)
+  strace                 # Mpi.NoLauncherNoInit: no MPI start without mpirun (tests/mpi/)
 )
 missing=()
 for p in "${packages[@]}"; do
