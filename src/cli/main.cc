@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "base/allocator.h"
 #include "base/errors.h"
 #include "base/format.h"
 #include "base/interrupt.h"
@@ -409,6 +410,7 @@ int RunMain(int argc, char** argv) {
 // Started by mpirun: one rank of the job (mpi/mpi_executor.h). Rank 0 prints; the same error on
 // every rank is printed once, one only a rank > 0 saw is printed "rank N: ..." (RunRank).
 int main(int argc, char** argv) {
+  wt::KeepFreedMemoryForReuse();  // before MPI and any thread (base/allocator.h)
 #ifdef WHEELTRACK_HAVE_MPI
   if (wt::StartedByMpiLauncher()) {
     wt::MpiSession session(&argc, &argv);
