@@ -51,14 +51,27 @@ GivenDataIndices EstimateFirstOrderFromGivenData(const std::vector<double>& inpu
   if (n < 2 * result.bins || result.bins < 2)
     throw std::invalid_argument("too few usable rows for " + std::to_string(result.bins) +
                                 " classes of at least 2");
+  // sorted[i]: the rows in the order of parameter i (ties by row); place[i][r]: where row r
+  // is in it. A resample is put in that order by counting its rows per place, O(n) instead of
+  // a sort per resample and parameter, and gives the order the sort gave: the same indices.
+  std::vector<std::vector<int>> sorted(d, rows);
+  std::vector<std::vector<int>> place(d, std::vector<int>(outputs.size(), 0));
+  for (int i = 0; i < d; ++i) {
+    std::sort(sorted[i].begin(), sorted[i].end(), [&](int a, int b) {
+      const double xa = inputs[static_cast<size_t>(a) * d + i];
+      const double xb = inputs[static_cast<size_t>(b) * d + i];
+      return xa < xb || (xa == xb && a < b);
+    });
+    for (int k = 0; k < n; ++k) place[i][sorted[i][k]] = k;
+  }
+  std::vector<int> count(n), order(n);
   auto indices = [&](const std::vector<int>& sample, std::vector<double>* first) {
-    std::vector<int> order = sample;
     for (int i = 0; i < d; ++i) {
-      std::sort(order.begin(), order.end(), [&](int a, int b) {
-        const double xa = inputs[static_cast<size_t>(a) * d + i];
-        const double xb = inputs[static_cast<size_t>(b) * d + i];
-        return xa < xb || (xa == xb && a < b);
-      });
+      std::fill(count.begin(), count.end(), 0);
+      for (int r : sample) ++count[place[i][r]];
+      int k = 0;
+      for (int at = 0; at < n; ++at)
+        for (int c = 0; c < count[at]; ++c) order[k++] = sorted[i][at];
       (*first)[i] = EpsilonSquared(outputs, order, result.bins);
     }
   };
