@@ -21,13 +21,19 @@ namespace {
 using namespace mpi_detail;
 using std::chrono::microseconds;
 
-// The coordinator's poll of remote results while they run: a result waits for half of it on
-// average (0.6% of a 20 ms task); each wake costs ~15 us of CPU on a loaded machine, ~6% of a
-// core while tasks run elsewhere (tests/mpi/mpi_executor_check.cc --bench).
-constexpr microseconds kCoordinatorPoll(250);
+// The coordinator's poll of remote results while they run: from the first interval, growing
+// with the time since the last remote result (a tenth of it), to the last. Each wake costs
+// ~15 us of CPU and preempts a computing thread: at a fixed 250 us that was ~6% of a core
+// (tests/mpi/mpi_executor_check.cc --bench). A worker holds a queued task (kQueuedPerRank), so
+// a result noticed late delays only its delivery, by ~10% of a task's time.
+constexpr microseconds kCoordinatorPollFirst(250), kCoordinatorPollLast(5000);
 // A worker rank's poll grows with its idleness, from the first to the idle bound (or the busy
 // bound while all its threads compute: then only the executor's stop can come).
 constexpr microseconds kWorkerPollFirst(20), kWorkerPollIdle(2000), kWorkerPollBusy(10000);
+// Tasks a worker rank holds beyond its threads: it starts the next one as it sends a result,
+// not a round trip through the coordinator's poll later (that wait, on a loaded 2-core machine,
+// was most of what 2 ranks lost to 2 threads). Only while more tasks are left than workers.
+constexpr int kQueuedPerRank = 1;
 // Waiting for local results alone: nothing else can arrive.
 constexpr microseconds kLocalOnlyWait(50000);
 
@@ -65,7 +71,7 @@ class MpiExecutor final : public Executor {
     else
       std::this_thread::sleep_for(timeout);
   }
-  int FreeRank();
+  int FreeRank(size_t untaken);  // -1: none
   void Hand(int rank, uint64_t epoch, size_t index, const std::string& request);
   bool TakeLocal(uint64_t epoch, const Deliver& deliver);
   bool TakeRemote(uint64_t epoch, const Deliver& deliver);
@@ -85,10 +91,16 @@ class MpiExecutor final : public Executor {
   bool stopped_ = false;  // a rank > 0: stop (or rank 0's exit) received
 };
 
-int MpiExecutor::FreeRank() {
+int MpiExecutor::FreeRank(size_t untaken) {
   for (int r = 1; r < Size(); ++r)
     if (busy_[r] < slots_[r]) return r;
-  return Pool().busy() < threads_ ? 0 : -1;
+  if (Pool().busy() < threads_) return 0;
+  // Queued tasks only while more are left than workers: at the end of a Map (and in a Map of
+  // few tasks, a Jacobian's columns) a queued task would wait while another worker idles.
+  if (untaken <= static_cast<size_t>(workers())) return -1;
+  for (int r = 1; r < Size(); ++r)
+    if (slots_[r] > 0 && busy_[r] < slots_[r] + kQueuedPerRank) return r;
+  return -1;
 }
 
 void MpiExecutor::Hand(int rank, uint64_t epoch, size_t index, const std::string& request) {
@@ -179,8 +191,9 @@ size_t MpiExecutor::Map(std::span<const std::string> requests, const ResultSink&
     ++delivered;
   };
   bool refilling = true;
+  auto last_remote = std::chrono::steady_clock::now();
   while (true) {
-    for (int r; (r = FreeRank()) >= 0;) {
+    for (int r; (r = FreeRank(requests.size() - taken())) >= 0;) {
       const std::optional<size_t> i = take();
       if (!i) break;
       Hand(r, epoch, *i, requests[*i]);
@@ -192,9 +205,16 @@ size_t MpiExecutor::Map(std::span<const std::string> requests, const ResultSink&
       continue;
     }
     bool progressed = TakeLocal(epoch, deliver);
-    progressed = TakeRemote(epoch, deliver) || progressed;
+    const auto now = std::chrono::steady_clock::now();
+    if (TakeRemote(epoch, deliver)) {
+      progressed = true;
+      last_remote = now;
+    }
     outbox_.Progress();
-    if (!progressed) Wait(RemoteWaiting() ? kCoordinatorPoll : kLocalOnlyWait);
+    if (progressed) continue;
+    const auto idle = std::chrono::duration_cast<microseconds>(now - last_remote);
+    Wait(RemoteWaiting() ? std::clamp(idle / 10, kCoordinatorPollFirst, kCoordinatorPollLast)
+                         : kLocalOnlyWait);
   }
   return delivered;
 }
@@ -274,7 +294,7 @@ void MpiExecutor::Serve() {
       last_event = now;
       continue;
     }
-    const microseconds bound = busy_[Rank()] == threads_ ? kWorkerPollBusy : kWorkerPollIdle;
+    const microseconds bound = busy_[Rank()] >= threads_ ? kWorkerPollBusy : kWorkerPollIdle;
     const auto idle = std::chrono::duration_cast<microseconds>(now - last_event);
     Wait(std::clamp(idle / 10, kWorkerPollFirst, bound));
   }
@@ -290,7 +310,7 @@ MpiExecutor::~MpiExecutor() {
     bool progressed = TakeRemote(0, drop);
     progressed = TakeLocal(0, drop) || progressed;
     outbox_.Progress();
-    if (!progressed) Wait(kCoordinatorPoll);
+    if (!progressed) Wait(kCoordinatorPollFirst);
   }
   for (int r = 1; r < Size(); ++r) {
     std::string stop;

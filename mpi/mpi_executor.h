@@ -6,15 +6,17 @@
 // non-zero). main() sees the launcher (StartedByMpiLauncher),
 // opens an MpiSession and installs MakeMpiExecutor as the executor factory. The same binary
 // started without a launcher never calls MPI_Init (a singleton init would exec orted and probe
-// the network) and runs on threads.
+// the network) and runs on threads. With every rank on one node and no PML chosen, the session
+// sets OpenMPI's ob1 (OMPI_MCA_pml), sparing UCX's 0.2 s start-up wait (mpi_session.cc).
 //
 // Work sharing. Rank 0 is the coordinator: its calling thread talks MPI and feeds the sink, and
 // it computes too, on its own worker threads, which take the next task themselves when they
 // finish one (no hop through the MPI thread). Every other rank's calling thread sits in Serve,
 // receives tasks and sends results; with one thread per rank it runs the handler itself, with
 // more its worker threads do and hand results back through a queue. Each free worker of any
-// rank gets the next task (chunk 1), so tasks of 10x differing cost balance; results arrive in
-// completion order. Only the thread that opened the MpiSession calls MPI (MPI_THREAD_FUNNELED).
+// rank gets the next task (chunk 1), so tasks of 10x differing cost balance; while more tasks
+// are left than workers, each other rank also holds one queued, which it starts as it sends a
+// result (no wait for the coordinator's poll). Results arrive in completion order. Only the thread that opened the MpiSession calls MPI (MPI_THREAD_FUNNELED).
 // Messages (MPI_BYTE, on a duplicate of MPI_COMM_WORLD): a task is its request bytes followed
 // by a 16-byte trailer (Map's epoch, task index), a result its bytes and the same trailer; sizes
 // come from the matched probe (MPI_Improbe, MPI_Mrecv), so results of MBs travel (< 2 GiB
@@ -22,13 +24,13 @@
 // earlier Map (left running by a sink that threw) is recognised by its epoch and dropped.
 //
 // Waiting without eating a core: OpenMPI's blocking receives spin, so both sides poll
-// (MPI_Improbe, MPI_Test) between short sleeps on the local result queue: the coordinator every
-// 250 us while remote tasks run (a result waits 125 us on average); a worker rank, idle, at an
-// interval growing from 20 us to 2 ms with the time since its last task, and every 10 ms while
-// all its threads compute. Local results wake the calling thread at once. Measured (2 cores
-// under a load of 6, tests/mpi/mpi_executor_check.cc --bench): rank 0 uses ~6% of a core while
-// remote tasks run, a worker rank ~1-3%; 20 ms tasks over 3 ranks lose ~5% to 1.2-2.5% on
-// threads of one process, mostly the scheduler's wake-up latency of the loaded machine.
+// (MPI_Improbe, MPI_Test) between short sleeps on the local result queue: the coordinator, while
+// remote tasks run, at an interval of a tenth of the time since the last remote result, from
+// 250 us to 5 ms; a worker rank, idle, at an interval growing from 20 us to 2 ms, and every
+// 10 ms while all its threads compute. Local results wake the calling thread at once. Measured
+// (tests/mpi/mpi_executor_check.cc --bench, 3 ranks on 2 cores): 150 tasks of 20 ms lose 1.2%
+// (0.6% on threads of one process), 1 ms tasks cost 96 us each, and rank 0 waiting on remote
+// tasks uses 0.4% of a core (4.4% with the fixed 250 us poll and no queued task).
 //
 // Threads per rank: `threads` > 0 as given; 0 = the cores this rank may run on (its CPU
 // affinity), shared among the ranks of the node when the rank is not bound. The commands pass 1

@@ -155,9 +155,25 @@ bool StartedByMpiLauncher() {
   return false;
 }
 
+namespace {
+
+// OpenMPI on one node with no PML chosen: ob1 (shared memory through vader), the one it falls
+// back to anyway where no InfiniBand card is. Its default first tries UCX, whose start-up
+// waited 0.2 s of every run here (MPI_Init 0.28 s wall, 0.05 s CPU; 0.07 s with ob1),
+// for messages of a few kB per point. `--mca pml ...` or OMPI_MCA_pml is always obeyed.
+void PreferOb1OnOneNode() {
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const char* local_size = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  if (size == nullptr || local_size == nullptr || std::strcmp(size, local_size) != 0) return;
+  setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
+}
+
+}  // namespace
+
 MpiSession::MpiSession(int* argc, char*** argv) {
   using namespace mpi_detail;
   if (g_open) throw std::logic_error("MpiSession: one per process");
+  PreferOb1OnOneNode();
   int provided = MPI_THREAD_SINGLE;
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
   if (provided < MPI_THREAD_FUNNELED) {

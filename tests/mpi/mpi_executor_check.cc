@@ -140,7 +140,7 @@ void CheckLargeAndEmpty(wt::Executor& executor) {
 }
 
 // Once interrupted (here: SIGINT at the 5th result), Map hands out nothing more, collects the
-// running tasks (at most one per worker) and returns.
+// tasks it gave out (one per worker, and one queued on each other rank) and returns.
 void CheckInterrupt(wt::Executor& executor) {
   wt::InstallInterruptHandler();
   const std::vector<std::string> requests = Prefixed(1, std::vector<std::string>(60, U64(5)));
@@ -150,7 +150,8 @@ void CheckInterrupt(wt::Executor& executor) {
   });
   Check(wt::InterruptRequested(), "SIGINT sets the flag");
   Check(given == got, "Map counts what it gave");
-  Check(given >= 5 && given <= 5 + static_cast<size_t>(executor.workers()),
+  const size_t out = executor.workers() + (executor.processes() - 1);  // kQueuedPerRank
+  Check(given >= 5 && given <= 5 + out,
         "interrupted: the running tasks only, got " + std::to_string(given));
   wt::ClearInterrupt();
   std::signal(SIGINT, SIG_DFL);
