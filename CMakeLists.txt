@@ -160,7 +160,7 @@ if(WHEELTRACK_MPI)
 endif()
 set(WHEELTRACK_MPI_TESTS Mpi.ExecutorThreeRanks Mpi.ExecutorOneRank Mpi.NoLauncherNoInit
                          Mpi.RankErrors Mpi.SweepThreeRanksEqualsSerial)
-list(APPEND WHEELTRACK_MPI_TESTS Mpi.CalibrateColumns Mpi.CalibrateStarts)
+list(APPEND WHEELTRACK_MPI_TESTS Mpi.CalibrateColumns Mpi.CalibrateStarts Mpi.PmlChoice)
 set(WHEELTRACK_MPI_SKIPPED "WHEELTRACK_MPI=OFF")
 if(WHEELTRACK_MPI AND MPI_CXX_FOUND)
   file(GLOB WHEELTRACK_MPI_SOURCES CONFIGURE_DEPENDS mpi/*.cc)
@@ -183,6 +183,9 @@ if(WHEELTRACK_BUILD_TESTS AND TARGET wheeltrack_mpi AND MPIEXEC_EXECUTABLE)
            COMMAND ${WHEELTRACK_MPIRUN} 3 $<TARGET_FILE:wheeltrack_mpi_check>)
   add_test(NAME Mpi.ExecutorOneRank
            COMMAND ${WHEELTRACK_MPIRUN} 1 $<TARGET_FILE:wheeltrack_mpi_check>)
+  add_test(NAME Mpi.PmlChoice
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/pml_choice_check.sh
+                   ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} $<TARGET_FILE:wheeltrack_mpi_check>)
   add_test(NAME Mpi.NoLauncherNoInit
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/no_launcher_check.sh
                    $<TARGET_FILE:wheeltrack> $<TARGET_FILE:wheeltrack_mpi_check>)

@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
@@ -316,6 +317,11 @@ int main(int argc, char** argv) {
   wt::MpiSession session(&argc, &argv);
   g_rank = session.rank();
   if (mode == "--init-anyway") return 0;
+  if (mode == "--pml") {  // the PML the session left for MPI_Init (pml_choice_check.sh)
+    const char* pml = std::getenv("OMPI_MCA_pml");
+    if (g_rank == 0) std::printf("%s\n", pml != nullptr ? pml : "(unset)");
+    return 0;
+  }
   wt::SetExecutorFactory(&wt::MakeMpiExecutor);
   if (mode == "--bench") return RunBench();
   if (mode == "--bench-cpu") return RunBenchCpu();
