@@ -7,7 +7,8 @@
 // opens an MpiSession and installs MakeMpiExecutor as the executor factory. The same binary
 // started without a launcher never calls MPI_Init (a singleton init would exec orted and probe
 // the network) and runs on threads. With every rank on one node and no PML chosen, the session
-// sets OpenMPI's ob1 (OMPI_MCA_pml), sparing UCX's 0.2 s start-up wait (mpi_session.cc).
+// sets OpenMPI's ob1 (OMPI_MCA_pml), sparing the 0.2 s that the cm PML's probes of PSM
+// transports waited at every start here (mpi_session.cc).
 //
 // Work sharing. Rank 0 is the coordinator: its calling thread talks MPI and feeds the sink, and
 // it computes too, on its own worker threads, which take the next task themselves when they

@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <streambuf>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -157,14 +159,48 @@ bool StartedByMpiLauncher() {
 
 namespace {
 
-// OpenMPI on one node with no PML chosen: ob1 (shared memory through vader), the one it falls
-// back to anyway where no InfiniBand card is. Its default first tries UCX, whose start-up
-// waited 0.2 s of every run here (MPI_Init 0.28 s wall, 0.05 s CPU; 0.07 s with ob1),
-// for messages of a few kB per point. `--mca pml ...` or OMPI_MCA_pml is always obeyed.
+// The value of the last `pml = ...` line of OpenMPI's parameter files (the list it reads, or
+// its default: the user's, then Debian's), "" if none has one.
+std::string PmlOfParameterFiles() {
+  const char* list = std::getenv("OMPI_MCA_mca_base_param_files");
+  if (list == nullptr) list = std::getenv("OMPI_MCA_mca_param_files");
+  std::string files = list != nullptr ? list : "";
+  if (list == nullptr) {
+    if (const char* home = std::getenv("HOME"))
+      files = std::string(home) + "/.openmpi/mca-params.conf,";
+    files += "/etc/openmpi/openmpi-mca-params.conf";
+  }
+  std::string value;
+  std::stringstream names(files);
+  for (std::string name; std::getline(names, name, ',');) {
+    std::ifstream file(name);
+    for (std::string line; std::getline(file, line);) {
+      const size_t key = line.find_first_not_of(" \t"), eq = line.find('=');
+      if (key == std::string::npos || line[key] == '#' || eq == std::string::npos) continue;
+      const size_t key_end = line.find_last_not_of(" \t", eq - 1);
+      if (key_end == std::string::npos || line.compare(key, key_end + 1 - key, "pml") != 0)
+        continue;
+      const size_t from = line.find_first_not_of(" \t", eq + 1);
+      const size_t to = line.find_last_not_of(" \t\r");
+      value = from == std::string::npos ? "" : line.substr(from, to + 1 - from);
+    }
+  }
+  return value;
+}
+
+// OpenMPI on one node with no PML chosen: ob1 (shared memory through vader). Debian's default,
+// `pml = ^ucx`, leaves it to pick between ob1 and cm, and cm's probes of the PSM and PSM2
+// transports (Omni-Path, TrueScale) waited 0.2 s of every run here (MPI_Init 0.25 s of wall,
+// 0.04 s of CPU; 0.04 s with ob1), for messages of a few kB per point. A PML named by
+// `--mca pml`, OMPI_MCA_pml or a parameter file (other than an exclusion that spares ob1) is
+// obeyed; a job over several nodes is left alone.
 void PreferOb1OnOneNode() {
   const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
   const char* local_size = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
   if (size == nullptr || local_size == nullptr || std::strcmp(size, local_size) != 0) return;
+  if (std::getenv("OMPI_MCA_pml") != nullptr) return;
+  const std::string chosen = PmlOfParameterFiles();
+  if (!chosen.empty() && (chosen[0] != '^' || chosen.find("ob1") != std::string::npos)) return;
   setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
 }
 
