@@ -142,9 +142,9 @@ std::string SensitivityCsv(const SweepOptions& options, const StudyDesign& desig
       csv += output + "," + design.keys[i];
       for (double v : {s.first[i], s.first_low[i], s.first_high[i], s.total[i], s.total_low[i],
                        s.total_high[i]})
-        csv += "," + number(v);
-      csv += "," + std::to_string(s.rows_used) + "," + std::to_string(s.rows_dropped) + "," +
-             method + "\n";
+        csv.append(",").append(number(v));  // (not "," + ...: GCC 12's false -Wrestrict)
+      csv.append(",").append(std::to_string(s.rows_used)).append(",");
+      csv.append(std::to_string(s.rows_dropped)).append(",").append(method).append("\n");
       entry["parameters"][design.keys[i]] = {{"first_order", s.first[i]},
                                              {"first_interval", {s.first_low[i], s.first_high[i]}},
                                              {"total", s.total[i]},
@@ -247,23 +247,6 @@ bool WriteStudyFolder(const SweepOptions& options, const StudyInputs& inputs,
   WriteText(staged.path() / "sweep.json", ToJson(json));
   staged.Commit();
   return sensitivity_written;
-}
-
-// Line i of the journal, parsed; the file and line in the error when it is not one we wrote.
-nlohmann::json ParseJournalLine(const StudyJournal& journal, size_t i) {
-  const std::string where =
-      (journal.folder() / "points.jsonl").string() + ":" + std::to_string(i + 1);
-  try {
-    nlohmann::json line = nlohmann::json::parse(journal.finished()[i]);
-    const bool ok = line.is_object() && line.contains("status") && line["status"] == "ok";
-    if (!line.is_object() || !line.contains("point") || !line.at("point").is_number_unsigned() ||
-        !line.contains("status") || !line.at("status").is_string() ||
-        (ok && !(line.contains("summary") && line.at("summary").is_object())))
-      throw InputError(where, "--resume", "a line without its point and status");
-    return line;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(where, "--resume", std::string("not a line wheeltrack wrote: ") + e.what());
-  }
 }
 
 // The sweep.json of a shard folder.
@@ -432,7 +415,9 @@ class StudyRun {
       points_.push_back(p);
     progress_.total = points_.size();
     for (size_t i = 0; i < journal_.finished().size(); ++i) {
-      nlohmann::json line = ParseJournalLine(journal_, i);
+      nlohmann::json line = ParseStudyPointLine(
+          journal_.finished()[i],
+          (journal_.folder() / "points.jsonl").string() + ":" + std::to_string(i + 1));
       const size_t p = line.at("point").get<size_t>();
       if (p >= lines_.size() || p % shard_.second != shard_.first || lines_[p]) continue;
       progress_.failed += line.value("status", "") != "ok";

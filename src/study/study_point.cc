@@ -73,6 +73,20 @@ std::string RunStudyPoint(const StudyInputs& inputs, size_t point) {
   return line.dump();
 }
 
+nlohmann::json ParseStudyPointLine(const std::string& text, const std::string& where) {
+  try {
+    nlohmann::json line = nlohmann::json::parse(text);
+    const bool ok = line.is_object() && line.contains("status") && line["status"] == "ok";
+    if (!line.is_object() || !line.contains("point") || !line.at("point").is_number_unsigned() ||
+        !line.contains("status") || !line.at("status").is_string() ||
+        (ok && !(line.contains("summary") && line.at("summary").is_object())))
+      throw InputError(where, "--resume", "a line without its point and status");
+    return line;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where, "--resume", std::string("not a line wheeltrack wrote: ") + e.what());
+  }
+}
+
 std::vector<std::pair<std::string, double>> ScalarOutputs(const nlohmann::json& summary) {
   std::vector<std::pair<std::string, double>> out;
   for (auto it = summary.begin(); it != summary.end(); ++it) {

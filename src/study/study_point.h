@@ -33,6 +33,11 @@ Case StudyPointCase(const StudyInputs& inputs, size_t point);
 // stopped it, "status": "not run". Never throws (the executor's contract).
 std::string RunStudyPoint(const StudyInputs& inputs, size_t point);
 
+// A line of RunStudyPoint read back (the journal's, on --resume): an object with "point" (a
+// whole number), "status" (text) and, when "ok", a "summary" object. Throws InputError naming
+// `where` (FILE:LINE) and "--resume" for anything else; the point's range is the caller's.
+nlohmann::json ParseStudyPointLine(const std::string& text, const std::string& where);
+
 // The scalar outputs of a summary.json, flattened to dotted names in the summary's order:
 // numbers and booleans (0/1) of nested objects ("peak.contact_force_N"), and for each list of
 // objects its length ("impacts.count") and its items' numbers, counted from 1
