@@ -1,5 +1,6 @@
 #include "study/study_point.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "base/errors.h"
@@ -27,6 +28,16 @@ void Flatten(const nlohmann::json& value, const std::string& name,
       if (value[i].is_object() || value[i].is_number())
         Flatten(value[i], name + "." + std::to_string(i + 1), out);
   }
+}
+
+// Levels of objects and arrays in `value`, counted up to kMaxSummaryDepth + 1 (a summary.json
+// has 3; ScalarOutputs recurses once per level).
+constexpr int kMaxSummaryDepth = 16;
+int Depth(const nlohmann::json& value, int level = 0) {
+  if (!value.is_structured() || level > kMaxSummaryDepth) return level;
+  int deepest = level + 1;
+  for (const nlohmann::json& item : value) deepest = std::max(deepest, Depth(item, level + 1));
+  return deepest;
 }
 
 }  // namespace
@@ -74,17 +85,27 @@ std::string RunStudyPoint(const StudyInputs& inputs, size_t point) {
 }
 
 nlohmann::json ParseStudyPointLine(const std::string& text, const std::string& where) {
+  nlohmann::json line;
   try {
-    nlohmann::json line = nlohmann::json::parse(text);
-    const bool ok = line.is_object() && line.contains("status") && line["status"] == "ok";
-    if (!line.is_object() || !line.contains("point") || !line.at("point").is_number_unsigned() ||
-        !line.contains("status") || !line.at("status").is_string() ||
-        (ok && !(line.contains("summary") && line.at("summary").is_object())))
-      throw InputError(where, "--resume", "a line without its point and status");
-    return line;
+    line = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(where, "--resume", std::string("not a line wheeltrack wrote: ") + e.what());
   }
+  const auto fail = [&](const std::string& why) {
+    throw InputError(where, "--resume", "not a line wheeltrack wrote: " + why);
+  };
+  if (!line.is_object() || !line.contains("point") || !line["point"].is_number_unsigned() ||
+      !line.contains("status") || !line["status"].is_string())
+    fail("no point and status");
+  const std::string status = line["status"].get<std::string>();
+  if (status != "ok" && status != "failed") fail("the status is neither ok nor failed");
+  if (line.contains("error") && !line["error"].is_string()) fail("an error that is not text");
+  if (line.contains("wall_s") && !line["wall_s"].is_number()) fail("a wall_s that is no number");
+  if (status == "ok" && !(line.contains("summary") && line["summary"].is_object()))
+    fail("an ok point without its summary");
+  if (status == "ok" && Depth(line["summary"]) > kMaxSummaryDepth)
+    fail("a summary nested deeper than " + std::to_string(kMaxSummaryDepth) + " levels");
+  return line;
 }
 
 std::vector<std::pair<std::string, double>> ScalarOutputs(const nlohmann::json& summary) {
@@ -95,7 +116,9 @@ std::vector<std::pair<std::string, double>> ScalarOutputs(const nlohmann::json& 
     if (it.key() == "contact_loss" && it.value().is_array()) {
       double total = 0.0;
       for (const auto& loss : it.value())
-        total += loss.value("end_s", 0.0) - loss.value("start_s", 0.0);
+        if (loss.is_object() && loss.contains("end_s") && loss["end_s"].is_number() &&
+            loss.contains("start_s") && loss["start_s"].is_number())
+          total += loss["end_s"].get<double>() - loss["start_s"].get<double>();
       out.emplace_back("contact_loss.total_s", total);
     }
   }

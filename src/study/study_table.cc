@@ -50,9 +50,10 @@ StudyTable BuildStudyTable(const StudyDesign& design, const std::vector<size_t>&
 
 std::string StudyTableCsv(const StudyTable& table) {
   std::string csv = "point";
-  for (const std::string& k : table.keys) csv += "," + CsvSafeField(k, ",\n\"");
+  // (append, not "," + ...: GCC 12 warns falsely of -Wrestrict there)
+  for (const std::string& k : table.keys) csv.append(",").append(CsvSafeField(k, ",\n\""));
   csv += ",status";
-  for (const std::string& o : table.outputs) csv += "," + o;
+  for (const std::string& o : table.outputs) csv.append(",").append(CsvSafeField(o, ",\n\""));
   csv += ",error\n";
   for (const StudyTable::Row& r : table.rows) {
     csv += std::to_string(r.point);

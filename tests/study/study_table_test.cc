@@ -72,3 +72,22 @@ TEST(StudyTableTest, RowsInInputOrderWhateverTheOrderOfCompletion) {
 
 }  // namespace
 }  // namespace wt
+
+namespace wt {
+namespace {
+
+// An output name from a (hand-edited) journal with a comma or a quote stays one CSV field, as
+// keys and values do (base/format.h CsvSafeField: our CSVs are split on ',' without quoting).
+TEST(StudyTableTest, OutputNamesStayOneFieldOfTheCsvHeader) {
+  StudyDesign design;
+  design.kind = "table";
+  design.keys = {"vehicle.speed_kmh"};
+  design.values = {"40"};
+  std::vector<std::optional<nlohmann::json>> lines(1);
+  lines[0] = nlohmann::json::parse(R"({"point":0,"status":"ok","summary":{"a,\"b":1}})");
+  const std::string csv = StudyTableCsv(BuildStudyTable(design, {0}, lines));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "point,vehicle.speed_kmh,status,a;;b,error");
+}
+
+}  // namespace
+}  // namespace wt
