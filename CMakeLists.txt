@@ -262,7 +262,7 @@ endif()
 #   CXX=clang++ cmake -S . -B build-fuzz -DWHEELTRACK_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 #     -DWHEELTRACK_BUILD_TESTS=OFF -DWHEELTRACK_BUILD_BENCHMARKS=OFF
 #   cmake --build build-fuzz -j --target fuzz_case_loader fuzz_trace_csv fuzz_spec_loader \
-#     fuzz_synth_options fuzz_frf_csv fuzz_trace_mat fuzz_trace_hdf5
+#     fuzz_synth_options fuzz_frf_csv fuzz_trace_mat fuzz_trace_hdf5 fuzz_study_resume
 #   tests/fuzz/run-fuzzers.sh build-fuzz 60
 option(WHEELTRACK_FUZZ "Build the libFuzzer targets fuzz_* of tests/fuzz/ (Clang)"
        OFF)
@@ -299,7 +299,7 @@ if(WHEELTRACK_FUZZ)
   # trace_mat and trace_hdf5 write well-formed files through matio and libhdf5 (not
   # instrumented) and fuzz the readers' checks on them (tests/fuzz/measured_fuzz_support.h).
   foreach(fuzz_target case_loader trace_csv spec_loader synth_options frf_csv trace_mat
-                      trace_hdf5)
+                      trace_hdf5 study_resume)
     add_executable(fuzz_${fuzz_target} tests/fuzz/${fuzz_target}_fuzz.cc)
     target_link_libraries(fuzz_${fuzz_target} PRIVATE wheeltrack_fuzz_calibration)
     # --wrap=_Exit: a WT_CHECK failure becomes a crash libFuzzer records (fuzz_support.h).

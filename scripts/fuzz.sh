@@ -8,5 +8,5 @@ CXX=clang++ cmake -S . -B build-fuzz -DWHEELTRACK_FUZZ=ON -DCMAKE_BUILD_TYPE=Deb
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only -DNDEBUG" \
   -DWHEELTRACK_BUILD_TESTS=OFF -DWHEELTRACK_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_case_loader fuzz_trace_csv fuzz_spec_loader \
-  fuzz_synth_options fuzz_frf_csv fuzz_trace_mat fuzz_trace_hdf5
+  fuzz_synth_options fuzz_frf_csv fuzz_trace_mat fuzz_trace_hdf5 fuzz_study_resume
 tests/fuzz/run-fuzzers.sh build-fuzz "$seconds"

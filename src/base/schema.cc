@@ -257,6 +257,9 @@ std::string ClosestKey(const std::string& key, const std::vector<std::string>& c
   std::string best;
   size_t best_distance = 4;  // at most 3 edits away
   for (const std::string& c : candidates) {
+    // The distance is at least the difference in length: a long or mangled key costs nothing.
+    const size_t length_gap = key.size() > c.size() ? key.size() - c.size() : c.size() - key.size();
+    if (length_gap >= best_distance) continue;
     const size_t d = EditDistance(key, c);
     if (d < best_distance) {
       best_distance = d;

@@ -10,7 +10,7 @@
 #              configure it with CXX=clang++ cmake -S . -B build-fuzz -DWHEELTRACK_FUZZ=ON)
 #   SECONDS    time per target (default 60)
 #   TARGETS    which targets, default "case_loader trace_csv spec_loader synth_options
-#              frf_csv trace_mat trace_hdf5"
+#              frf_csv trace_mat trace_hdf5 study_resume"
 #   FUZZ_ARGS  extra libFuzzer flags, e.g. "-jobs=2 -workers=2" or "-max_len=8192"
 #
 # The seed corpora (tests/fuzz/corpus/<target>/) and regressions (tests/fuzz/regressions/
@@ -29,14 +29,15 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 build_dir=${1:-${BUILD_DIR:-build-fuzz}}
 seconds=${2:-${FUZZ_SECONDS:-$seconds_from_env}}
 [[ $seconds == 0 && -z ${2:-} && -z ${FUZZ_SECONDS:-} ]] && seconds=60  # SECONDS not set
-targets=${TARGETS:-case_loader trace_csv spec_loader synth_options frf_csv trace_mat trace_hdf5}
+targets=${TARGETS:-case_loader trace_csv spec_loader synth_options frf_csv trace_mat trace_hdf5
+  study_resume}
 if ! [[ $seconds =~ ^[0-9]+$ ]] || ((seconds < 1)); then
   echo "run-fuzzers.sh: SECONDS must be a positive whole number, not '$seconds'" >&2
   exit 2
 fi
 
 declare -A seeds=([case_loader]=case [trace_csv]=trace [spec_loader]=spec [synth_options]=synth
-  [frf_csv]=frf_csv [trace_mat]=trace_mat [trace_hdf5]=trace_hdf5)
+  [frf_csv]=frf_csv [trace_mat]=trace_mat [trace_hdf5]=trace_hdf5 [study_resume]=study_resume)
 stamp=$(date +%Y%m%d-%H%M%S)
 status=0
 for target in $targets; do
