@@ -36,10 +36,15 @@ namespace wt {
 void UseSingleThreadedBlas() {
   static std::once_flag once;
   std::call_once(once, [] {
-    // OpenBLAS's pthread build starts one thread per core; other BLAS have no such symbol.
+    // OpenBLAS's pthread build starts one thread per core when it loads; other BLAS have no
+    // such symbols. Those threads spin (sched_yield) for their first ~0.1 s of CPU, on the cores
+    // the runs need, and are never used with one thread: stopped here.
     using SetThreads = void (*)(int);
+    using Shutdown = int (*)();
     if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
       set(1);
+    if (auto stop = reinterpret_cast<Shutdown>(dlsym(RTLD_DEFAULT, "blas_thread_shutdown_")))
+      stop();
   });
 }
 
