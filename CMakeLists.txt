@@ -167,6 +167,17 @@ if(WHEELTRACK_MPI AND MPI_CXX_FOUND)
   add_library(wheeltrack_mpi STATIC ${WHEELTRACK_MPI_SOURCES})
   target_include_directories(wheeltrack_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(wheeltrack_mpi PUBLIC wheeltrack_core MPI::MPI_CXX)
+  # OpenMPI's folder of openmpi-mca-params.conf, which mpi_session.cc reads for a chosen PML
+  # ("" elsewhere: then it never picks one).
+  find_program(WHEELTRACK_OMPI_INFO ompi_info)
+  set(ompi_sysconfdir "")
+  if(WHEELTRACK_OMPI_INFO)
+    execute_process(COMMAND ${WHEELTRACK_OMPI_INFO} --path sysconfdir OUTPUT_VARIABLE ompi_path
+                    ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
+    string(REGEX REPLACE "^.*Sysconfdir: *" "" ompi_sysconfdir "${ompi_path}")
+  endif()
+  target_compile_definitions(wheeltrack_mpi PRIVATE
+                             WHEELTRACK_OMPI_SYSCONFDIR="${ompi_sysconfdir}")
   target_link_libraries(wheeltrack PRIVATE wheeltrack_mpi)
   target_compile_definitions(wheeltrack PRIVATE WHEELTRACK_HAVE_MPI)
   set(WHEELTRACK_MPI_SKIPPED "no mpiexec found")

@@ -36,7 +36,8 @@ class LocalPool {
   LocalPool(const LocalPool&) = delete;
   LocalPool& operator=(const LocalPool&) = delete;
 
-  // Gives the task to a free thread (the caller keeps count: busy() < threads).
+  // Gives the task to the next free thread, queued until one is (a worker rank may hold one
+  // task more than its threads: mpi_executor.cc kQueuedPerRank).
   void Push(PoolTask task);
   // What a thread that finished a task calls for its next one, false when there is none (rank 0
   // during a Map: the threads take the next task themselves, no hop through the MPI thread).

@@ -21,11 +21,12 @@ namespace {
 using namespace mpi_detail;
 using std::chrono::microseconds;
 
-// The coordinator's poll of remote results while they run: from the first interval, growing
-// with the time since the last remote result (a tenth of it), to the last. Each wake costs
-// ~15 us of CPU and preempts a computing thread: at a fixed 250 us that was ~6% of a core
-// (tests/mpi/mpi_executor_check.cc --bench). A worker holds a queued task (kQueuedPerRank), so
-// a result noticed late delays only its delivery, by ~10% of a task's time.
+// The coordinator's poll of remote results while they run. While a worker rank holds a queued
+// task (kQueuedPerRank), a result noticed late delays only its delivery: the interval grows
+// from the first with the time since the last remote result (a tenth of it) to the last. Each
+// wake costs ~15 us of CPU and preempts a computing thread: at a fixed 250 us that was ~6% of
+// a core (tests/mpi/mpi_executor_check.cc --bench). Without a queued task (a Map's end, a Map
+// of few tasks: a Jacobian's columns) a late look would idle a worker: the first interval.
 constexpr microseconds kCoordinatorPollFirst(250), kCoordinatorPollLast(5000);
 // A worker rank's poll grows with its idleness, from the first to the idle bound (or the busy
 // bound while all its threads compute: then only the executor's stop can come).
@@ -76,6 +77,8 @@ class MpiExecutor final : public Executor {
   bool TakeLocal(uint64_t epoch, const Deliver& deliver);
   bool TakeRemote(uint64_t epoch, const Deliver& deliver);
   bool RemoteWaiting() const;
+  // The coordinator's sleep between looks for remote results (kCoordinatorPoll*).
+  microseconds CoordinatorPoll(std::chrono::steady_clock::duration idle) const;
   bool ServeMessages();
   bool SendResults();
   void ComputeHere(Trailer task, const std::string& request);
@@ -156,6 +159,14 @@ bool MpiExecutor::TakeRemote(uint64_t epoch, const Deliver& deliver) {
   return any;
 }
 
+microseconds MpiExecutor::CoordinatorPoll(std::chrono::steady_clock::duration idle) const {
+  bool queued = false;  // then a late look at a result costs no worker any time
+  for (int r = 1; r < Size(); ++r) queued = queued || busy_[r] > slots_[r];
+  if (!queued) return kCoordinatorPollFirst;
+  return std::clamp(std::chrono::duration_cast<microseconds>(idle) / 10, kCoordinatorPollFirst,
+                    kCoordinatorPollLast);
+}
+
 bool MpiExecutor::RemoteWaiting() const {
   if (!outbox_.empty()) return true;
   for (int r = 1; r < Size(); ++r)
@@ -212,9 +223,7 @@ size_t MpiExecutor::Map(std::span<const std::string> requests, const ResultSink&
     }
     outbox_.Progress();
     if (progressed) continue;
-    const auto idle = std::chrono::duration_cast<microseconds>(now - last_remote);
-    Wait(RemoteWaiting() ? std::clamp(idle / 10, kCoordinatorPollFirst, kCoordinatorPollLast)
-                         : kLocalOnlyWait);
+    Wait(RemoteWaiting() ? CoordinatorPoll(now - last_remote) : kLocalOnlyWait);
   }
   return delivered;
 }

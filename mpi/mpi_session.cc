@@ -159,33 +159,39 @@ bool StartedByMpiLauncher() {
 
 namespace {
 
-// The value of the last `pml = ...` line of OpenMPI's parameter files (the list it reads, or
-// its default: the user's, then Debian's), "" if none has one.
-std::string PmlOfParameterFiles() {
+// The PML OpenMPI's parameter files choose: the files of its list (OMPI_MCA_mca_base_param_files,
+// else the user's, then the system's in WHEELTRACK_OMPI_SYSCONFDIR), of which the first with
+// a `pml = ...` line wins (OpenMPI reads the list from its end), and in it the last such line.
+// "" if none has one; nullopt if the system's file is not known (a build without ompi_info).
+std::optional<std::string> PmlOfParameterFiles() {
   const char* list = std::getenv("OMPI_MCA_mca_base_param_files");
   if (list == nullptr) list = std::getenv("OMPI_MCA_mca_param_files");
   std::string files = list != nullptr ? list : "";
   if (list == nullptr) {
+    if (std::string(WHEELTRACK_OMPI_SYSCONFDIR).empty()) return std::nullopt;
     if (const char* home = std::getenv("HOME"))
       files = std::string(home) + "/.openmpi/mca-params.conf,";
-    files += "/etc/openmpi/openmpi-mca-params.conf";
+    files += WHEELTRACK_OMPI_SYSCONFDIR "/openmpi-mca-params.conf";
   }
-  std::string value;
+  constexpr const char* kBlanks = " \t\r";
   std::stringstream names(files);
   for (std::string name; std::getline(names, name, ',');) {
     std::ifstream file(name);
+    std::optional<std::string> value;
     for (std::string line; std::getline(file, line);) {
-      const size_t key = line.find_first_not_of(" \t"), eq = line.find('=');
+      const size_t key = line.find_first_not_of(kBlanks), eq = line.find('=');
       if (key == std::string::npos || line[key] == '#' || eq == std::string::npos) continue;
-      const size_t key_end = line.find_last_not_of(" \t", eq - 1);
+      const size_t key_end = line.find_last_not_of(kBlanks, eq - 1);
       if (key_end == std::string::npos || line.compare(key, key_end + 1 - key, "pml") != 0)
         continue;
-      const size_t from = line.find_first_not_of(" \t", eq + 1);
-      const size_t to = line.find_last_not_of(" \t\r");
-      value = from == std::string::npos ? "" : line.substr(from, to + 1 - from);
+      const size_t from = line.find_first_not_of(kBlanks, eq + 1);
+      value = from == std::string::npos
+                  ? ""
+                  : line.substr(from, line.find_last_not_of(kBlanks) + 1 - from);
     }
+    if (value) return value;
   }
-  return value;
+  return "";
 }
 
 // OpenMPI on one node with no PML chosen: ob1 (shared memory through vader). Debian's default,
@@ -199,8 +205,9 @@ void PreferOb1OnOneNode() {
   const char* local_size = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
   if (size == nullptr || local_size == nullptr || std::strcmp(size, local_size) != 0) return;
   if (std::getenv("OMPI_MCA_pml") != nullptr) return;
-  const std::string chosen = PmlOfParameterFiles();
-  if (!chosen.empty() && (chosen[0] != '^' || chosen.find("ob1") != std::string::npos)) return;
+  const std::optional<std::string> chosen = PmlOfParameterFiles();
+  if (!chosen) return;
+  if (!chosen->empty() && ((*chosen)[0] != '^' || chosen->find("ob1") != std::string::npos)) return;
   setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
 }
 

@@ -30,8 +30,8 @@ std::string FormatWholeOrShortest(double value);
 double RoundToSignificant(double value, int digits);
 
 // `text` as one unquoted CSV field: every byte of `replaced` (by default the separator, the
-// line break and the quote) becomes ';'. The readers of our CSVs split on ',' without quoting.
-std::string CsvSafeField(std::string_view text, std::string_view replaced = ",\n\"");
+// line breaks and the quote) becomes ';'. The readers of our CSVs split on ',' without quoting.
+std::string CsvSafeField(std::string_view text, std::string_view replaced = ",\n\r\"");
 
 // Levenshtein distance (insertions, deletions, substitutions) between two names, for the
 // "did you mean" hints of unknown keys and variables.

@@ -139,7 +139,7 @@ std::string SensitivityCsv(const SweepOptions& options, const StudyDesign& desig
     nlohmann::json entry = {
         {"rows_used", s.rows_used}, {"rows_dropped", s.rows_dropped}, {"method", method}};
     for (int i = 0; i < d; ++i) {
-      csv += output + "," + design.keys[i];
+      csv.append(CsvSafeField(output)).append(",").append(CsvSafeField(design.keys[i]));
       for (double v : {s.first[i], s.first_low[i], s.first_high[i], s.total[i], s.total_low[i],
                        s.total_high[i]})
         csv.append(",").append(number(v));  // (not "," + ...: GCC 12's false -Wrestrict)

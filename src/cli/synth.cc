@@ -38,7 +38,8 @@ OutputDimensions DimensionsOf(const Case& c) {
   d.masses = c.vehicle.names;
   if (NonlinearSupports::Any(track)) {  // the support_* channels' elements
     const TrackModel model(c.rail, track);
-    for (const SupportElement& e : NonlinearSupports(model).elements())
+    const NonlinearSupports supports(model);  // named: a temporary's elements() would dangle
+    for (const SupportElement& e : supports.elements())
       d.nonlinear_supports.push_back({e.sleeper + 1, e.name});
   }
   return d;

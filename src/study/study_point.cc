@@ -30,11 +30,11 @@ void Flatten(const nlohmann::json& value, const std::string& name,
   }
 }
 
-// Levels of objects and arrays in `value`, counted up to kMaxSummaryDepth + 1 (a summary.json
-// has 3; ScalarOutputs recurses once per level).
-constexpr int kMaxSummaryDepth = 16;
+// Levels of objects and arrays in `value`, counted up to kMaxLineDepth + 1: a line's summary
+// may have 16 (a summary.json has 3); ScalarOutputs and writing sweep.json recurse per level.
+constexpr int kMaxSummaryDepth = 16, kMaxLineDepth = kMaxSummaryDepth + 1;
 int Depth(const nlohmann::json& value, int level = 0) {
-  if (!value.is_structured() || level > kMaxSummaryDepth) return level;
+  if (!value.is_structured() || level > kMaxLineDepth) return level;
   int deepest = level + 1;
   for (const nlohmann::json& item : value) deepest = std::max(deepest, Depth(item, level + 1));
   return deepest;
@@ -101,10 +101,11 @@ nlohmann::json ParseStudyPointLine(const std::string& text, const std::string& w
   if (status != "ok" && status != "failed") fail("the status is neither ok nor failed");
   if (line.contains("error") && !line["error"].is_string()) fail("an error that is not text");
   if (line.contains("wall_s") && !line["wall_s"].is_number()) fail("a wall_s that is no number");
-  if (status == "ok" && !(line.contains("summary") && line["summary"].is_object()))
-    fail("an ok point without its summary");
-  if (status == "ok" && Depth(line["summary"]) > kMaxSummaryDepth)
-    fail("a summary nested deeper than " + std::to_string(kMaxSummaryDepth) + " levels");
+  if (status == "ok" && !line.contains("summary")) fail("an ok point without its summary");
+  if (line.contains("summary") && !line["summary"].is_object()) fail("a summary that is no object");
+  // (the whole line: sweep.json copies its summary, and writing nests once per level)
+  if (Depth(line) > kMaxLineDepth)
+    fail("nested deeper than " + std::to_string(kMaxSummaryDepth) + " levels");
   return line;
 }
 

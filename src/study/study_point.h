@@ -34,9 +34,9 @@ Case StudyPointCase(const StudyInputs& inputs, size_t point);
 std::string RunStudyPoint(const StudyInputs& inputs, size_t point);
 
 // A line of RunStudyPoint read back (the journal's, on --resume): an object with "point" (a
-// whole number), "status" "ok" or "failed", "error" text if any, "wall_s" a number if any and,
-// when "ok", a "summary" object nested at most 16 levels. Throws InputError naming `where`
-// (FILE:LINE) and "--resume" for anything else; the point's range is the caller's.
+// whole number), "status" "ok" or "failed", "error" text if any, "wall_s" a number if any, a
+// "summary" object (required when "ok"), nested at most 16 levels. Throws InputError naming
+// `where` (FILE:LINE) and "--resume" for anything else; the point's range is the caller's.
 nlohmann::json ParseStudyPointLine(const std::string& text, const std::string& where);
 
 // The scalar outputs of a summary.json, flattened to dotted names in the summary's order:

@@ -51,15 +51,15 @@ StudyTable BuildStudyTable(const StudyDesign& design, const std::vector<size_t>&
 std::string StudyTableCsv(const StudyTable& table) {
   std::string csv = "point";
   // (append, not "," + ...: GCC 12 warns falsely of -Wrestrict there)
-  for (const std::string& k : table.keys) csv.append(",").append(CsvSafeField(k, ",\n\""));
+  for (const std::string& k : table.keys) csv.append(",").append(CsvSafeField(k));
   csv += ",status";
-  for (const std::string& o : table.outputs) csv.append(",").append(CsvSafeField(o, ",\n\""));
+  for (const std::string& o : table.outputs) csv.append(",").append(CsvSafeField(o));
   csv += ",error\n";
   for (const StudyTable::Row& r : table.rows) {
     csv += std::to_string(r.point);
     for (const std::string& v : r.values) {
       csv += ',';
-      csv += CsvSafeField(v, ",\n\"");
+      csv += CsvSafeField(v);
     }
     csv += ',';
     csv += r.status;
@@ -68,7 +68,7 @@ std::string StudyTableCsv(const StudyTable& table) {
       if (std::isfinite(x)) csv += FormatShortest(x);
     }
     csv += ',';
-    csv += CsvSafeField(r.error, ",\n\"");
+    csv += CsvSafeField(r.error);
     csv += '\n';
   }
   return csv;

@@ -12,7 +12,18 @@
 namespace wt {
 namespace {
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+// An ASan build replaces the allocator: GCC says so by __SANITIZE_ADDRESS__, Clang by
+// __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WT_ALLOCATOR_REPLACED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define WT_ALLOCATOR_REPLACED 1
+#endif
+
+#if defined(__GLIBC__) && !defined(WT_ALLOCATOR_REPLACED)
 TEST(Allocator, FreedBlocksOfAModelStayForReuse) {
   KeepFreedMemoryForReuse();
   constexpr size_t kBlock = 8 << 20;  // 8 MiB: a 1000 x 1000 dense matrix

@@ -114,6 +114,7 @@ TEST(RoundToSignificant, IsTheValueOfTheRoundedText) {
 TEST(CsvSafeField, ReplacesTheSeparatorsByASemicolon) {
   // cli/calibrate.cc's status column: ',', line break and quote.
   EXPECT_EQ(CsvSafeField("failed: \"a\", b\nc"), "failed: ;a;; b;c");
+  EXPECT_EQ(CsvSafeField("a\r\nb"), "a;;b");  // a lone CR ends a record for many readers
   // cli/commands.cc's sweep error column: ',' and line break only.
   EXPECT_EQ(CsvSafeField("bad \"x\", y\nz", ",\n"), "bad \"x\"; y;z");
   EXPECT_EQ(CsvSafeField(""), "");

@@ -4,8 +4,9 @@
 // The input is a --points CSV, then a line "%%", then the journal's points.jsonl (no "%%": all
 // of it is the CSV, and the journal is empty). Both go to files in /dev/shm. The CSV is read
 // by MakeDesign; when it is refused, the journal is read against a fixed 3-point design. Each
-// finished line goes through ParseStudyPointLine and the sweep's resume rule (a point in range,
-// the first line of a point wins), then the table is built and written as CSV and HDF5 columns.
+// finished line goes through ParseStudyPointLine, is copied as sweep.json takes it and written,
+// and goes through the sweep's resume rule (a point in range, the first line of a point wins);
+// then the table is built and written as CSV and HDF5 columns.
 //
 // Expected outcomes are a design or a wt::InputError, a journal or a wt::InputError, and for
 // each line a JSON object or a wt::InputError. A crash, a sanitizer report, another exception, a
@@ -140,6 +141,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                                                                std::to_string(i));
         WT_FUZZ_EXPECT(line.is_object() && line.at("point").is_number_unsigned());
         const size_t p = line.at("point").get<size_t>();
+        // As sweep.json takes the line (src/cli/sweep.cc StudyJson), then written.
+        nlohmann::json row;
+        for (const char* member : {"status", "summary", "error", "wall_s"})
+          if (line.contains(member)) row[member] = line.at(member);
+        if (row.contains("summary") && row.contains("wall_s"))
+          row["summary"]["wall_time_s"] = row["wall_s"];
+        WT_FUZZ_EXPECT(!row.dump().empty());
         if (p < lines.size() && !lines[p]) lines[p] = std::move(line);
       } catch (const wt::InputError& e) {
         CheckError(e);

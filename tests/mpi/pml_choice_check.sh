@@ -19,4 +19,16 @@ got=$(OMPI_MCA_mca_base_param_files=$conf run) || { echo "FAIL: the job with $co
 printf 'btl = ^openib\n  pml=^ucx\n' >"$conf"
 got=$(OMPI_MCA_mca_base_param_files=$conf run) || { echo "FAIL: the job with $conf failed"; exit 1; }
 [ "$got" = "ob1" ] || { echo "FAIL: with a file's 'pml=^ucx' rank 0 has '$got'"; exit 1; }
-echo "ok: one node: ob1 unless a PML is named (--mca pml ^ucx and a file's include list kept)"
+# The first file of the list that names a PML wins (OpenMPI reads the list from its end): the
+# user's include list over the system's exclusion.
+system=$(mktemp)
+trap 'rm -f "$conf" "$system"' EXIT
+printf 'pml = ob1,cm\n' >"$conf"
+printf 'pml = ^ucx\n' >"$system"
+got=$(OMPI_MCA_mca_base_param_files=$conf,$system run) || { echo "FAIL: two files"; exit 1; }
+[ "$got" = "(unset)" ] || { echo "FAIL: the first file's 'pml = ob1,cm' lost to the second's: '$got'"; exit 1; }
+printf 'btl = ^openib\n' >"$conf"
+got=$(OMPI_MCA_mca_base_param_files=$conf,$system run) || { echo "FAIL: two files"; exit 1; }
+[ "$got" = "ob1" ] || { echo "FAIL: no pml in the first file, '^ucx' in the second: '$got'"; exit 1; }
+echo "ok: one node: ob1 unless a PML is named (--mca pml ^ucx, a file's include list kept;" \
+  "the first file naming one wins)"

@@ -41,6 +41,7 @@ TEST(StudyPointLine, AnythingElseIsOneErrorNamingTheFileAndLine) {
            R"({"point":2,"status":"not run"})",              // never journaled
            R"({"point":2,"status":"failed","error":5})",     // an error that is no text
            R"({"point":2,"status":"failed","wall_s":"x"})",  // nor a number
+           R"({"point":2,"status":"failed","summary":5})",   // a summary that is no object
        }) {
     try {
       ParseStudyPointLine(line, kWhere);
@@ -53,7 +54,7 @@ TEST(StudyPointLine, AnythingElseIsOneErrorNamingTheFileAndLine) {
   }
 }
 
-TEST(StudyPointLine, ASummaryNestedDeeperThanAnyWheeltrackWritesIsRefused) {
+TEST(StudyPointLine, ALineNestedDeeperThanAnyWheeltrackWritesIsRefused) {
   std::string deep = "1";
   for (int level = 0; level < 17; ++level) deep = R"({"a":)" + deep + "}";
   const std::string line = R"({"point":0,"status":"ok","summary":)" + deep + "}";
