@@ -25,13 +25,14 @@
 // earlier Map (left running by a sink that threw) is recognised by its epoch and dropped.
 //
 // Waiting without eating a core: OpenMPI's blocking receives spin, so both sides poll
-// (MPI_Improbe, MPI_Test) between short sleeps on the local result queue: the coordinator, while
-// remote tasks run, at an interval of a tenth of the time since the last remote result, from
-// 250 us to 5 ms; a worker rank, idle, at an interval growing from 20 us to 2 ms, and every
-// 10 ms while all its threads compute. Local results wake the calling thread at once. Measured
-// (tests/mpi/mpi_executor_check.cc --bench, 3 ranks on 2 cores): 150 tasks of 20 ms lose 1.2%
-// (0.6% on threads of one process), 1 ms tasks cost 96 us each, and rank 0 waiting on remote
-// tasks uses 0.4% of a core (4.4% with the fixed 250 us poll and no queued task).
+// (MPI_Improbe, MPI_Test) between short sleeps on the local result queue: the coordinator,
+// while remote tasks run, every 250 us, and while a worker holds a queued task at an interval
+// of a tenth of the time since the last remote result, up to 5 ms; a worker rank, idle, at an
+// interval growing from 20 us to 2 ms, and every 10 ms while all its threads compute. Local
+// results wake the calling thread at once. Measured (tests/mpi/mpi_executor_check.cc --bench,
+// 3 ranks on 2 idle cores): 150 tasks of 20 ms lose 0.7% (0.6% on threads of one process),
+// 1 ms tasks cost 82-84 us each, rank 0 waiting on 3 remote tasks uses 4.6% of a core; in a
+// 2-rank study of 200 points, rank 0 woke 3000 times, against 5900 with the fixed poll.
 //
 // Threads per rank: `threads` > 0 as given; 0 = the cores this rank may run on (its CPU
 // affinity), shared among the ranks of the node when the rank is not bound. The commands pass 1
