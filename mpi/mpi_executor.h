@@ -17,7 +17,8 @@
 // more its worker threads do and hand results back through a queue. Each free worker of any
 // rank gets the next task (chunk 1), so tasks of 10x differing cost balance; while more tasks
 // are left than workers, each other rank also holds one queued, which it starts as it sends a
-// result (no wait for the coordinator's poll). Results arrive in completion order. Only the thread that opened the MpiSession calls MPI (MPI_THREAD_FUNNELED).
+// result (no wait for the coordinator's poll). Results arrive in completion order. Only the
+// thread that opened the MpiSession calls MPI (MPI_THREAD_FUNNELED).
 // Messages (MPI_BYTE, on a duplicate of MPI_COMM_WORLD): a task is its request bytes followed
 // by a 16-byte trailer (Map's epoch, task index), a result its bytes and the same trailer; sizes
 // come from the matched probe (MPI_Improbe, MPI_Mrecv), so results of MBs travel (< 2 GiB

@@ -412,7 +412,7 @@ int RunMain(int argc, char** argv) {
 // every rank is printed once, one only a rank > 0 saw is printed "rank N: ..." (RunRank).
 int main(int argc, char** argv) {
   wt::KeepFreedMemoryForReuse();  // before MPI and any thread (base/allocator.h)
-  wt::UseSingleThreadedBlas();     // stops OpenBLAS's idle threads (integration/dense_eigen.h)
+  wt::UseSingleThreadedBlas();    // stops OpenBLAS's idle threads (integration/dense_eigen.h)
 #ifdef WHEELTRACK_HAVE_MPI
   if (wt::StartedByMpiLauncher()) {
     wt::MpiSession session(&argc, &argv);

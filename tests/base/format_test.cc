@@ -51,7 +51,8 @@ TEST(FormatShortest, WritesTheTextsOfTheSweepAndTheCaseWriter) {
 }
 
 TEST(FormatSignificant, WritesTheTextsOfTheCsvColumns) {
-  // the CSV writer (io/run_folder.cc) and the sweep figures (cli/commands.cc): 9 significant digits.
+  // the CSV writer (io/run_folder.cc) and the sweep figures (cli/commands.cc): 9 significant
+  // digits.
   EXPECT_EQ(FormatSignificant(0.1 + 0.2, kCsvDigits), "0.3");
   EXPECT_EQ(FormatSignificant(0.123456789012, kCsvDigits), "0.123456789");
   EXPECT_EQ(FormatSignificant(1.5e-5, kCsvDigits), "1.5e-05");

@@ -137,8 +137,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       WT_FUZZ_EXPECT(!journal.finished()[i].empty());
       WT_FUZZ_EXPECT(journal.finished()[i].find('\n') == std::string::npos);
       try {
-        nlohmann::json line = wt::ParseStudyPointLine(journal.finished()[i], "fuzz:" +
-                                                                               std::to_string(i));
+        nlohmann::json line =
+            wt::ParseStudyPointLine(journal.finished()[i], "fuzz:" + std::to_string(i));
         WT_FUZZ_EXPECT(line.is_object() && line.at("point").is_number_unsigned());
         const size_t p = line.at("point").get<size_t>();
         // As sweep.json takes the line (src/cli/sweep.cc StudyJson), then written.
