@@ -1,8 +1,8 @@
 // The given-data estimator's ordering by counting (study/given_data.cc) against the plain
 // definition: each resample sorted by (parameter, row) and the classes taken in that order.
 // Inputs with many ties and rows with failed outputs, the cases where an order could differ.
-// The same order gives the same sums; the two copies of the formula may still be compiled with
-// different fused multiply-adds, hence kUlps. A wrong order moves an index by ~1e-3.
+// The reference reckons the same classes another way, so the two agree to round-off, kRoundOff
+// (sums of ~90 terms of order 1); a wrong order moves an index by ~1e-3.
 #include "study/given_data.h"
 
 #include <gtest/gtest.h>
@@ -17,23 +17,23 @@
 namespace wt {
 namespace {
 
-// Kelley's epsilon squared of y over the rows `order`, in `bins` equal classes.
+// Kelley's epsilon squared of y over the rows `order`, in `bins` equal classes, from the sum of
+// squares within the classes (the estimator sums between them): an independent reckoning.
 double ReferenceEpsilonSquared(const std::vector<double>& y, const std::vector<int>& order,
                                int bins) {
-  const int n = static_cast<int>(order.size());
-  double mean = 0.0, sst = 0.0, ssb = 0.0;
-  for (int r : order) mean += y[r];
-  mean /= n;
+  const size_t n = order.size();
+  double mean = 0.0, total = 0.0, within = 0.0;
+  for (int r : order) mean += y[r] / n;
+  for (int r : order) total += (y[r] - mean) * (y[r] - mean);
   for (int b = 0; b < bins; ++b) {
-    const int from = static_cast<int>(static_cast<long>(n) * b / bins);
-    const int to = static_cast<int>(static_cast<long>(n) * (b + 1) / bins);
+    const size_t from = n * b / bins, to = n * (b + 1) / bins;
     double class_mean = 0.0;
-    for (int k = from; k < to; ++k) class_mean += y[order[k]];
-    class_mean /= (to - from);
-    ssb += (to - from) * (class_mean - mean) * (class_mean - mean);
+    for (size_t k = from; k < to; ++k) class_mean += y[order[k]] / (to - from);
+    for (size_t k = from; k < to; ++k)
+      within += (y[order[k]] - class_mean) * (y[order[k]] - class_mean);
   }
-  for (int r : order) sst += (y[r] - mean) * (y[r] - mean);
-  return (ssb - (bins - 1) * (sst - ssb) / (n - bins)) / sst;
+  const double between = total - within;
+  return (between - (bins - 1) * within / (n - bins)) / total;
 }
 
 std::vector<double> ReferenceIndices(const std::vector<double>& x, int d,
@@ -49,7 +49,7 @@ std::vector<double> ReferenceIndices(const std::vector<double>& x, int d,
   return first;
 }
 
-constexpr double kUlps = 1e-13;
+constexpr double kRoundOff = 1e-12;
 
 TEST(SobolGivenData, CountingOrderEqualsSortingEachResample) {
   constexpr int n = 90, d = 3;
@@ -86,12 +86,14 @@ TEST(SobolGivenData, CountingOrderEqualsSortingEachResample) {
     for (int i = 0; i < d; ++i) draws[i].push_back(f[i]);
   }
   for (int i = 0; i < d; ++i) {
-    EXPECT_NEAR(got.first[i], first[i], kUlps) << "parameter " << i;
+    EXPECT_NEAR(got.first[i], first[i], kRoundOff) << "parameter " << i;
     double mean = 0.0;
     for (double v : draws[i]) mean += v;
     const double bias = mean / draws[i].size() - first[i];
-    EXPECT_NEAR(got.first_low[i], Percentile(draws[i], 0.025) - bias, kUlps) << "parameter " << i;
-    EXPECT_NEAR(got.first_high[i], Percentile(draws[i], 0.975) - bias, kUlps) << "parameter " << i;
+    EXPECT_NEAR(got.first_low[i], Percentile(draws[i], 0.025) - bias, kRoundOff)
+        << "parameter " << i;
+    EXPECT_NEAR(got.first_high[i], Percentile(draws[i], 0.975) - bias, kRoundOff)
+        << "parameter " << i;
   }
 }
 
