@@ -89,9 +89,9 @@ bool NumericInputs(const StudyDesign& design, const StudyTable& table, std::vect
   x->clear();
   for (const StudyTable::Row& r : table.rows)
     for (const std::string& v : r.values) {
-      char* end = nullptr;
-      x->push_back(std::strtod(v.c_str(), &end));
-      if (v.empty() || *end != '\0') return false;
+      double number = NAN;
+      if (!ParseFiniteNumber(v, &number)) return false;
+      x->push_back(number);
     }
   return x->size() == table.rows.size() * design.keys.size();
 }

@@ -16,13 +16,6 @@
 namespace wt {
 namespace {
 
-// `text` as a finite double, or false.
-bool ParseNumber(std::string_view text, double* value) {
-  text = TrimBlanks(text);
-  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), *value);
-  return ec == std::errc() && end == text.data() + text.size() && std::isfinite(*value);
-}
-
 std::vector<std::string> Split(std::string_view text, char separator) {
   std::vector<std::string> parts;
   size_t start = 0;
@@ -60,7 +53,7 @@ std::vector<std::string> GridAxis(const std::string& text, const std::string& op
   for (std::string& v : Split(rest, ',')) {
     if (v.empty()) throw InputError(option, text, "an empty value in the list");
     double number = 0.0;
-    values.push_back(ParseNumber(v, &number) ? FormatShortest(number) : v);
+    values.push_back(ParseFiniteNumber(v, &number) ? FormatShortest(number) : v);
   }
   return values;
 }
@@ -106,7 +99,7 @@ VariedKey ParseVaried(const std::string& text) {
   const std::vector<std::string> parts = Split(rest, ':');
   if (parts.size() < 2 || parts.size() > 3 || (parts.size() == 3 && parts[2] != "log"))
     throw InputError("--vary", text, "expected KEY=LO:HI or KEY=LO:HI:log");
-  if (!ParseNumber(parts[0], &v.lo) || !ParseNumber(parts[1], &v.hi))
+  if (!ParseFiniteNumber(parts[0], &v.lo) || !ParseFiniteNumber(parts[1], &v.hi))
     throw InputError("--vary", text, "LO and HI must be numbers");
   v.log = parts.size() == 3;
   if (!(v.lo < v.hi)) throw InputError("--vary", text, "LO must be below HI");
@@ -198,7 +191,8 @@ StudyDesign TableDesign(const std::string& file) {
     for (size_t k = 0; k < fields.size(); ++k) {
       if (fields[k].empty()) throw InputError(where, design.keys[k], "an empty value");
       double number = 0.0;
-      design.values.push_back(ParseNumber(fields[k], &number) ? FormatShortest(number) : fields[k]);
+      design.values.push_back(ParseFiniteNumber(fields[k], &number) ? FormatShortest(number)
+                                                                    : fields[k]);
     }
     if (design.points() > kMaxStudyPoints)
       throw InputError(where, "row", "more than " + std::to_string(kMaxStudyPoints) + " points");
@@ -220,7 +214,7 @@ std::vector<double> ParseRangeValues(const std::string& text, const std::string&
   if (parts.size() != 3) throw InputError(option, text, "expected KEY=FROM:TO:STEP");
   double number[3];
   for (int i = 0; i < 3; ++i)
-    if (!ParseNumber(parts[i], &number[i]))
+    if (!ParseFiniteNumber(parts[i], &number[i]))
       throw InputError(option, text, "'" + parts[i] + "' is not a number");
   const double from = number[0], to = number[1], step = number[2];
   if (step == 0 || (to - from) / step < 0)
@@ -233,6 +227,12 @@ std::vector<double> ParseRangeValues(const std::string& text, const std::string&
     values.push_back(RoundToSignificant(from + i * step, 12));
   }
   return values;
+}
+
+bool ParseFiniteNumber(std::string_view text, double* value) {
+  text = TrimBlanks(text);
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return ec == std::errc() && end == text.data() + text.size() && std::isfinite(*value);
 }
 
 void RequireCaseKey(const std::string& key, const std::string& option) {

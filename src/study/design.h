@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wt {
@@ -56,6 +57,10 @@ StudyDesign MakeDesign(const DesignOptions& options);
 // digits). Throws InputError naming `option`.
 std::vector<double> ParseRangeValues(const std::string& text, const std::string& option,
                                      std::string* key);
+
+// `text` (blanks around it allowed) as a finite double, or false: the rule by which a design
+// value is a number (in the table, its HDF5 columns and the sensitivity's inputs).
+bool ParseFiniteNumber(std::string_view text, double* value);
 
 // Throws InputError (naming `option`) unless `key` names a case key or an entry of a case
 // table array ("track.sleeper_override[3].gap").

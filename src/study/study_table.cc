@@ -83,9 +83,8 @@ std::vector<Hdf5TableColumn> StudyTableColumns(const StudyTable& table) {
     Hdf5TableColumn column{table.keys[k], {}, {}, ""};
     bool numeric = true;
     for (const StudyTable::Row& r : table.rows) {
-      char* end = nullptr;
-      const double x = std::strtod(r.values[k].c_str(), &end);
-      numeric = numeric && end && *end == '\0' && !r.values[k].empty();
+      double x = NAN;
+      numeric = numeric && ParseFiniteNumber(r.values[k], &x);
       column.numbers.push_back(x);
       column.texts.push_back(r.values[k]);
     }
