@@ -379,14 +379,19 @@ std::shared_ptr<const CalibrationProblem::ModelOutputs> CalibrationProblem::RunM
     if (it != cache_.end()) it->second = out;  // in place: the cache's order stays the serial one
     return out;
   }
+  CountAndCacheRun(model_values, out);
+  return out;
+}
+
+void CalibrationProblem::CountAndCacheRun(const std::vector<double>& model_values,
+                                          std::shared_ptr<const ModelOutputs> run) const {
   ++simulations_;
-  if (!out->ok) ++failed_simulations_;
+  if (!run->ok) ++failed_simulations_;
   if (cache_.size() >= kCacheSize && !cache_order_.empty()) {
     cache_.erase(cache_order_.front());
     cache_order_.erase(cache_order_.begin());
   }
-  if (cache_.emplace(model_values, out).second) cache_order_.push_back(model_values);
-  return out;
+  if (cache_.emplace(model_values, std::move(run)).second) cache_order_.push_back(model_values);
 }
 
 void CalibrationProblem::Record(std::span<const double> u, double cost, const std::string& status,

@@ -217,6 +217,10 @@ class CalibrationProblem {
   // RunModel's cache and counts as if it had run `model_values` with this outcome here.
   void NoteRemoteModelRun(const std::vector<double>& model_values, bool ok,
                           const std::string& error) const;
+  // A model run not yet cached: counted (simulations, failures) and cached, the oldest of
+  // kCacheSize entries dropped. Under mutex_.
+  void CountAndCacheRun(const std::vector<double>& model_values,
+                        std::shared_ptr<const ModelOutputs> run) const;
   // r(u) into residuals through `run` (RunModel or ComputeModel), recording nothing: the cost,
   // NaN on failure with *status the failure ("ok" otherwise); *model the run used (null when
   // u is outside its bounds).

@@ -79,17 +79,11 @@ void CalibrationProblem::NoteRemoteModelRun(const std::vector<double>& model_val
                                             const std::string& error) const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (cache_.count(model_values)) return;  // the serial run would have had it cached
-  ++simulations_;
-  if (!ok) ++failed_simulations_;
-  if (cache_.size() >= kCacheSize && !cache_order_.empty()) {
-    cache_.erase(cache_order_.front());
-    cache_order_.erase(cache_order_.begin());
-  }
   auto entry = std::make_shared<ModelOutputs>();
   entry->ok = ok;
   entry->error = error;
   entry->remote = true;
-  if (cache_.emplace(model_values, std::move(entry)).second) cache_order_.push_back(model_values);
+  CountAndCacheRun(model_values, std::move(entry));
 }
 
 std::vector<CalibrationProblem::ModelRun> CalibrationProblem::model_runs() const {
