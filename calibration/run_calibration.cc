@@ -188,11 +188,11 @@ SolverOutcome SolveStaged(const CalibrationProblem& problem, const std::vector<d
   return outcome;
 }
 
-// One start from u0 as RunCalibration's loop runs it (not a polish).
+// One start from u0 as RunCalibration's loop runs it (a polish skips the staged bands).
 SolverOutcome RunStart(const CalibrationProblem& problem, const std::vector<double>& u0,
-                       StartLog* log) {
+                       bool polish, StartLog* log) {
   const OptimizerSettings& settings = problem.spec().optimizer;
-  return settings.strategy == Strategy::kStaged ? SolveStaged(problem, u0, settings, true, log)
+  return settings.strategy == Strategy::kStaged ? SolveStaged(problem, u0, settings, !polish, log)
                                                 : Solve(problem, u0, settings, 0.0);
 }
 
@@ -324,7 +324,7 @@ std::string StartTask(const CalibrationSpec& spec, const std::string& request) {
   try {
     CalibrationProblem problem(spec);  // its own books: the start's alone
     problem.KeepModelRuns();
-    r.outcome = RunStart(problem, u0, &r.log);
+    r.outcome = RunStart(problem, u0, /*polish=*/false, &r.log);
     r.records = problem.evaluations();
     r.runs = problem.model_runs();
   } catch (const std::exception& e) {  // the spec loaded on this process before: not expected
@@ -370,8 +370,7 @@ CalibrationRun RunCalibration(const CalibrationProblem& problem, Executor* start
       outcome = std::move(apart->at(k)->outcome);
       log = std::move(apart->at(k)->log);
     } else {
-      outcome = staged ? SolveStaged(problem, u0, settings, !polish, &log)
-                       : Solve(problem, u0, settings, 0.0);
+      outcome = RunStart(problem, u0, polish, &log);
     }
     polish = false;
     if (!staged)
